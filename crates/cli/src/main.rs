@@ -1,0 +1,34 @@
+//! `txtmp`: batch use of txtmp from scene files.
+
+mod mesh_cmd;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Fast, accurate texture mapping on the CPU.
+#[derive(Parser)]
+#[command(name = "txtmp", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    Mesh(mesh_cmd::MeshArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Mesh(args) => mesh_cmd::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("txtmp: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

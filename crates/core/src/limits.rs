@@ -1,0 +1,40 @@
+//! Documented limits on user input. Anything beyond them is a
+//! [`crate::Error::Limit`], never an attempt to allocate.
+
+/// Most segments along one parameter direction of a generated surface.
+pub const MAX_SEGMENTS: u32 = 4096;
+
+/// Most quadrilateral cells (`nu × nv`) of one generated surface: 2^22, so at
+/// most 8 388 608 triangles (about 140 MB of vertices and indices).
+pub const MAX_CELLS: u64 = 1 << 22;
+
+/// Most control points along one direction of a Bézier surface (its degree
+/// is one less). Bernstein evaluation costs grow with the square of it.
+pub const MAX_BEZIER_POINTS: usize = 64;
+
+/// Most control points along one direction of a B-spline surface.
+pub const MAX_BSPLINE_POINTS: usize = 1024;
+
+/// Most vertices of an imported or hand-built triangle mesh.
+pub const MAX_MESH_VERTICES: usize = 1 << 24;
+
+/// Most triangles of an imported or hand-built triangle mesh.
+pub const MAX_MESH_TRIANGLES: usize = 1 << 24;
+
+/// Widest and tallest output image, in pixels.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// Largest procedural texture side, in texels.
+pub const MAX_TEXTURE_SIDE: u32 = 8192;
+
+/// Largest scene, model or OBJ file read, in bytes (1 GiB).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// Most models in one scene.
+pub const MAX_MODELS: usize = 4096;
+
+/// Most texture layers on one model.
+pub const MAX_LAYERS: usize = 16;
+
+/// Most transformation steps on one model.
+pub const MAX_TRANSFORMS: usize = 256;

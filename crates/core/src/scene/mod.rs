@@ -1,0 +1,207 @@
+//! Scene files (TOML): output, camera, light, render options and models
+//! with texture layers. The schema is documented in `docs/scene.md`;
+//! unknown keys are errors.
+
+mod options;
+mod read;
+mod texture;
+
+pub use options::{
+    Colormap, Dither, Filter, Hidden, Interpolation, MAX_SUPERSAMPLES, Mapping, Mode, Shading, Wrap,
+};
+pub use texture::TextureSource;
+
+use std::path::{Path, PathBuf};
+
+use glam::{DVec2, DVec3};
+
+use crate::error::Result;
+use crate::mesh::Model;
+
+/// The image to make.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    /// Width and height in pixels.
+    pub size: [u32; 2],
+    /// Background colour, 8-bit RGB.
+    pub background: [u8; 3],
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            size: [512, 512],
+            background: [0, 0, 0],
+        }
+    }
+}
+
+/// How the camera projects (thesis A.1 PROJECTION).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// Perspective with a vertical field of view in degrees.
+    Perspective {
+        /// Vertical field of view, degrees, in (0, 180).
+        fov_y_deg: f64,
+    },
+    /// Axonometric (orthographic) with the world-space height of the view.
+    Axonometric {
+        /// Height of the view volume, world units.
+        height: f64,
+    },
+}
+
+/// The camera: a right-handed look-at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    /// Projection and its parameter.
+    pub projection: Projection,
+    /// Eye position.
+    pub eye: DVec3,
+    /// Point looked at (not the eye).
+    pub target: DVec3,
+    /// Up direction (not along the line of sight).
+    pub up: DVec3,
+}
+
+/// A directional light plus ambient.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Light {
+    /// Direction towards the light (need not be unit length).
+    pub direction: DVec3,
+    /// Diffuse intensity, ≥ 0.
+    pub intensity: f64,
+    /// Ambient intensity, in [0, 1].
+    pub ambient: f64,
+}
+
+impl Default for Light {
+    fn default() -> Self {
+        Self {
+            direction: DVec3::new(1.0, -1.0, 2.0),
+            intensity: 1.0,
+            ambient: 0.2,
+        }
+    }
+}
+
+/// Render options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Texture filter.
+    pub filter: Filter,
+    /// Shading on or off.
+    pub shading: Shading,
+    /// Back-face culling.
+    pub culling: bool,
+    /// Hidden-surface method.
+    pub hidden: Hidden,
+    /// Textured frame or wireframe.
+    pub mode: Mode,
+    /// Perspective-correct or affine interpolation.
+    pub interpolation: Interpolation,
+    /// Colormap emulation of the 8-bit display.
+    pub colormap: Colormap,
+    /// Dithering with the colormap.
+    pub dither: Dither,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            filter: Filter::Bilinear,
+            shading: Shading::Gouraud,
+            culling: true,
+            hidden: Hidden::ZBuffer,
+            mode: Mode::Textured,
+            interpolation: Interpolation::Perspective,
+            colormap: Colormap::None,
+            dither: Dither::None,
+        }
+    }
+}
+
+/// One texture layer on a model (thesis §5.4: several textures blended by
+/// a transparency coefficient).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    /// The texture.
+    pub texture: TextureSource,
+    /// Where (s, t) come from.
+    pub mapping: Mapping,
+    /// 0 hides what lies below; 1 leaves it unchanged (thesis A.1).
+    pub transparency: f64,
+    /// Scale of s and t (how many times the texture repeats).
+    pub repeat: DVec2,
+    /// Wrap mode outside [0, 1].
+    pub wrap: Wrap,
+    /// Flip t (for textures uploaded with row 0 at t = 0).
+    pub flip_v: bool,
+}
+
+/// A model placed in the scene with its layers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneModel {
+    /// Optional name (used for OBJ groups and the app's lists).
+    pub name: Option<String>,
+    /// Geometry and transformation.
+    pub model: Model,
+    /// Texture layers, bottom first.
+    pub layers: Vec<Layer>,
+}
+
+/// A whole scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The image to make.
+    pub output: Output,
+    /// The camera.
+    pub camera: Camera,
+    /// The light.
+    pub light: Light,
+    /// Render options.
+    pub render: RenderOptions,
+    /// The models.
+    pub models: Vec<SceneModel>,
+}
+
+/// The scene the app opens with: a checker-mapped superellipsoid.
+pub const DEFAULT_SCENE: &str = include_str!("default.toml");
+
+impl Scene {
+    /// Reads a scene file; relative paths in it resolve against its folder.
+    ///
+    /// # Errors
+    /// I/O failure, TOML syntax, a missing or unknown key, a wrong type or
+    /// an invalid value; the error names the file, line and field. Files
+    /// the scene names (OBJ and model files) are read too, and their errors
+    /// name them.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = crate::io::read_text(path)?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::from_toml(&text, path, base)
+    }
+
+    /// Parses scene text; errors name `name` as the file, and relative
+    /// paths resolve against `base_dir`.
+    ///
+    /// # Errors
+    /// As [`Scene::from_file`].
+    pub fn from_toml(text: &str, name: &Path, base_dir: &Path) -> Result<Self> {
+        read::scene(text, name, base_dir)
+    }
+
+    /// The embedded default scene ([`DEFAULT_SCENE`]).
+    ///
+    /// # Panics
+    /// Never: a test parses it.
+    #[must_use]
+    pub fn default_scene() -> Self {
+        Self::from_toml(
+            DEFAULT_SCENE,
+            &PathBuf::from("<default scene>"),
+            Path::new("."),
+        )
+        .expect("the embedded default scene is valid")
+    }
+}

@@ -1,0 +1,236 @@
+//! Reading a scene file into a [`Scene`], checking every value where it is
+//! read so that errors point at the right line.
+
+use std::path::Path;
+
+use glam::{DVec2, DVec3};
+
+use super::{
+    Camera, Colormap, Dither, Filter, Hidden, Interpolation, Layer, Light, Mapping, Mode, Output,
+    Projection, RenderOptions, Scene, SceneModel, Shading, TextureSource, Wrap,
+};
+use crate::error::Result;
+use crate::io::model_file::read_model;
+use crate::limits::{MAX_IMAGE_SIDE, MAX_LAYERS, MAX_MODELS};
+use crate::toml_read::{Source, Table, Value};
+
+pub(super) fn scene(text: &str, name: &Path, base_dir: &Path) -> Result<Scene> {
+    let src = Source::new(name, text);
+    let doc = src.parse()?;
+    let mut t = Table::root(&src, &doc);
+    let output = t
+        .with("output", |v| output(&mut v.table()?))?
+        .unwrap_or_default();
+    let camera = t.need("camera", |v| camera(&mut v.table()?))?;
+    let light = t
+        .with("light", |v| light(&mut v.table()?))?
+        .unwrap_or_default();
+    let render = t
+        .with("render", |v| render(&mut v.table()?))?
+        .unwrap_or_default();
+    let models = t.need("model", |v| v.map_array(|m| model(&m, base_dir)))?;
+    if models.is_empty() {
+        return Err(t.error("model", "a scene needs at least one [[model]]"));
+    }
+    if models.len() > MAX_MODELS {
+        return Err(t.error("model", format!("the most models is {MAX_MODELS}")));
+    }
+    t.finish()?;
+    Ok(Scene {
+        output,
+        camera,
+        light,
+        render,
+        models,
+    })
+}
+
+fn output(t: &mut Table<'_>) -> Result<Output> {
+    let d = Output::default();
+    let size = t
+        .with("size", |v| v.u32s::<2>(1, MAX_IMAGE_SIDE))?
+        .unwrap_or(d.size);
+    let background = t
+        .with("background", |v| v.u32s::<3>(0, 255))?
+        .map_or(d.background, |c| c.map(|c| c as u8));
+    t.finish()?;
+    Ok(Output { size, background })
+}
+
+/// A finite number in (lo, hi), exclusive, or the default.
+fn number_in(t: &mut Table<'_>, key: &'static str, lo: f64, hi: f64) -> Result<Option<f64>> {
+    t.with(key, |v| {
+        let x = v.f64()?;
+        if x > lo && x < hi {
+            Ok(x)
+        } else {
+            Err(v.error(format!(
+                "must be between {lo} and {hi} (exclusive), got {x}"
+            )))
+        }
+    })
+}
+
+fn camera(t: &mut Table<'_>) -> Result<Camera> {
+    let projection = t
+        .with("projection", |v| v.choice(&["perspective", "axonometric"]))?
+        .unwrap_or(0);
+    let projection = if projection == 0 {
+        Projection::Perspective {
+            fov_y_deg: number_in(t, "fov_y_deg", 0.0, 180.0)?.unwrap_or(45.0),
+        }
+    } else {
+        Projection::Axonometric {
+            height: number_in(t, "height", 0.0, f64::INFINITY)?.unwrap_or(2.0),
+        }
+    };
+    let eye = t.need("eye", |v| v.vec3())?;
+    let target = t.need("target", |v| v.vec3())?;
+    let up = t.with("up", |v| v.vec3())?.unwrap_or(DVec3::Z);
+    let sight = target - eye;
+    if sight.length_squared() == 0.0 {
+        return Err(t.error("target", "must differ from `eye`"));
+    }
+    if sight.cross(up).length_squared() <= 1e-12 * sight.length_squared() * up.length_squared() {
+        return Err(t.error(
+            "up",
+            "must not be zero or along the line from `eye` to `target`",
+        ));
+    }
+    t.finish()?;
+    Ok(Camera {
+        projection,
+        eye,
+        target,
+        up,
+    })
+}
+
+fn light(t: &mut Table<'_>) -> Result<Light> {
+    let d = Light::default();
+    let direction = t
+        .with("direction", |v| {
+            let d = v.vec3()?;
+            if d.length_squared() == 0.0 {
+                return Err(v.error("must not be zero"));
+            }
+            Ok(d)
+        })?
+        .unwrap_or(d.direction);
+    let intensity = t
+        .with("intensity", |v| unit_or_more(&v, f64::INFINITY))?
+        .unwrap_or(d.intensity);
+    let ambient = t
+        .with("ambient", |v| unit_or_more(&v, 1.0))?
+        .unwrap_or(d.ambient);
+    t.finish()?;
+    Ok(Light {
+        direction,
+        intensity,
+        ambient,
+    })
+}
+
+/// A number in [0, hi].
+fn unit_or_more(v: &Value<'_>, hi: f64) -> Result<f64> {
+    let x = v.f64()?;
+    if (0.0..=hi).contains(&x) {
+        Ok(x)
+    } else {
+        Err(v.error(format!("must be from 0 to {hi}, got {x}")))
+    }
+}
+
+fn render(t: &mut Table<'_>) -> Result<RenderOptions> {
+    let d = RenderOptions::default();
+    let filter = t
+        .with("filter", |v| {
+            Filter::parse(v.str()?).map_err(|m| v.error(m))
+        })?
+        .unwrap_or(d.filter);
+    let options = RenderOptions {
+        filter,
+        shading: named(t, "shading", Shading::NAMES, Shading::from_index)?.unwrap_or(d.shading),
+        culling: t.with("culling", |v| v.bool())?.unwrap_or(d.culling),
+        hidden: named(t, "hidden", Hidden::NAMES, Hidden::from_index)?.unwrap_or(d.hidden),
+        mode: named(t, "mode", Mode::NAMES, Mode::from_index)?.unwrap_or(d.mode),
+        interpolation: named(
+            t,
+            "interpolation",
+            Interpolation::NAMES,
+            Interpolation::from_index,
+        )?
+        .unwrap_or(d.interpolation),
+        colormap: named(t, "colormap", Colormap::NAMES, Colormap::from_index)?
+            .unwrap_or(d.colormap),
+        dither: named(t, "dither", Dither::NAMES, Dither::from_index)?.unwrap_or(d.dither),
+    };
+    t.finish()?;
+    Ok(options)
+}
+
+fn named<T>(
+    t: &mut Table<'_>,
+    key: &'static str,
+    names: &[&str],
+    from_index: fn(usize) -> T,
+) -> Result<Option<T>> {
+    t.with(key, |v| v.choice(names).map(from_index))
+}
+
+fn model(v: &Value<'_>, base_dir: &Path) -> Result<SceneModel> {
+    let mut t = v.table()?;
+    let name = t.with("name", |v| v.str().map(str::to_owned))?;
+    let model = read_model(&mut t, base_dir, 0)?;
+    let layers = t
+        .with("layer", |v| v.map_array(|l| layer(&l, base_dir)))?
+        .unwrap_or_default();
+    if layers.len() > MAX_LAYERS {
+        return Err(t.error(
+            "layer",
+            format!("the most layers on a model is {MAX_LAYERS}"),
+        ));
+    }
+    t.finish()?;
+    Ok(SceneModel {
+        name,
+        model,
+        layers,
+    })
+}
+
+fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
+    let mut t = v.table()?;
+    let texture = t.need("texture", |v| {
+        TextureSource::parse(v.str()?, base_dir).map_err(|m| v.error(m))
+    })?;
+    let mapping =
+        named(&mut t, "mapping", Mapping::NAMES, Mapping::from_index)?.unwrap_or(Mapping::Uv);
+    let transparency = t
+        .with("transparency", |v| unit_or_more(&v, 1.0))?
+        .unwrap_or(0.0);
+    let repeat = t
+        .with("repeat", |v| {
+            let r = v.vec2()?;
+            if r.x > 0.0 && r.y > 0.0 {
+                Ok(r)
+            } else {
+                Err(v.error(format!(
+                    "both scales must be positive, got [{}, {}]",
+                    r.x, r.y
+                )))
+            }
+        })?
+        .unwrap_or(DVec2::ONE);
+    let wrap = named(&mut t, "wrap", Wrap::NAMES, Wrap::from_index)?.unwrap_or(Wrap::Repeat);
+    let flip_v = t.with("flip_v", |v| v.bool())?.unwrap_or(false);
+    t.finish()?;
+    Ok(Layer {
+        texture,
+        mapping,
+        transparency,
+        repeat,
+        wrap,
+        flip_v,
+    })
+}

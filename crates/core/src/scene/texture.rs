@@ -1,0 +1,50 @@
+//! Where a layer's texture comes from: an image file or a procedural name.
+
+use std::path::{Path, PathBuf};
+
+use crate::limits::MAX_TEXTURE_SIDE;
+
+/// A layer's texture.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TextureSource {
+    /// An image file (PNG, JPEG, EXR or the thesis's format), resolved
+    /// against the scene file's folder.
+    Image(PathBuf),
+    /// `checker:SIZE:CHECKS`: a SIZE×SIZE image whose texel (i, j), j the
+    /// row from the top, is white when ⌊i·CHECKS/SIZE⌋ + ⌊j·CHECKS/SIZE⌋
+    /// is even and black otherwise.
+    Checker {
+        /// Side in texels, 1 to [`MAX_TEXTURE_SIDE`].
+        size: u32,
+        /// Checks along each side, 1 to `size`.
+        checks: u32,
+    },
+}
+
+impl TextureSource {
+    /// Parses a layer's `texture` string: `checker:SIZE:CHECKS`, or else an
+    /// image path relative to `base_dir`.
+    ///
+    /// # Errors
+    /// A malformed `checker:` description, or an empty path.
+    pub fn parse(text: &str, base_dir: &Path) -> Result<Self, String> {
+        if let Some(rest) = text.strip_prefix("checker:") {
+            let bad = || {
+                format!(
+                    "\"{text}\": expected checker:SIZE:CHECKS with 1 ≤ CHECKS ≤ SIZE ≤ {MAX_TEXTURE_SIDE}"
+                )
+            };
+            let (size, checks) = rest.split_once(':').ok_or_else(bad)?;
+            let size: u32 = size.parse().map_err(|_| bad())?;
+            let checks: u32 = checks.parse().map_err(|_| bad())?;
+            if !(1..=MAX_TEXTURE_SIDE).contains(&size) || !(1..=size).contains(&checks) {
+                return Err(bad());
+            }
+            return Ok(Self::Checker { size, checks });
+        }
+        if text.is_empty() {
+            return Err("an empty texture path".into());
+        }
+        Ok(Self::Image(base_dir.join(text)))
+    }
+}

@@ -1,0 +1,3 @@
+//! txtmp: fast, accurate texture mapping on the CPU (re-exports txtmp-core).
+
+pub use txtmp_core::*;
