@@ -1,3 +1,3 @@
-//! txtmp: fast, accurate texture mapping on the CPU (re-exports txtmp-core).
+#![doc = include_str!("../README.md")]
 
 pub use txtmp_core::*;
