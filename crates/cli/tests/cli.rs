@@ -1,0 +1,159 @@
+//! The `txtmp` binary, run as a user would.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use txtmp_core::Scene;
+use txtmp_core::io::obj::parse_obj;
+
+fn txtmp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_txtmp"))
+        .args(args)
+        .output()
+        .expect("txtmp runs")
+}
+
+fn workspace(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn mesh_writes_every_model_of_a_scene_as_obj() {
+    let dir = scratch("cli_mesh");
+    let scene_path = workspace("examples/scenes/mesh_files.toml");
+    let out = dir.join("out.obj");
+    let run = txtmp(&[
+        "mesh",
+        scene_path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    // One group per model, named as in the scene, with the library's meshes.
+    let groups: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("o ")).collect();
+    assert_eq!(groups, ["tetrahedron", "pillow"]);
+    let scene = Scene::from_file(&scene_path).unwrap();
+    let meshes: Vec<_> = scene
+        .models
+        .iter()
+        .map(|m| m.model.world_mesh().unwrap())
+        .collect();
+    let back = parse_obj(&text).unwrap();
+    let triangles: usize = meshes.iter().map(|m| m.triangle_count()).sum();
+    assert_eq!(back.triangles.len(), triangles);
+    let first = meshes[0].vertices[0].position;
+    assert!(text.contains(&format!("v {} {} {}", first.x, first.y, first.z)));
+    for key in ["vt ", "vn "] {
+        let count = text.lines().filter(|l| l.starts_with(key)).count();
+        assert_eq!(
+            count,
+            meshes.iter().map(|m| m.vertices.len()).sum::<usize>(),
+            "{key}"
+        );
+    }
+}
+
+#[test]
+fn mesh_reads_model_files_too() {
+    let dir = scratch("cli_model");
+    let out = dir.join("pillow.obj");
+    let input = workspace("examples/models/pillow.txm");
+    let run = txtmp(&[
+        "mesh",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-v",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(String::from_utf8_lossy(&run.stderr).contains("triangles"));
+    assert!(parse_obj(&std::fs::read_to_string(&out).unwrap()).is_ok());
+}
+
+#[test]
+fn bad_scenes_fail_clearly_and_leave_no_file() {
+    let dir = scratch("cli_bad");
+    let scene = dir.join("bad.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\neye = [0, -5, 2]\ntarget = [0, 0, 0]\n\n[[model]]\nkind = \"superellipsoid\"\nsegments = [10, -3]\n",
+    )
+    .unwrap();
+    let out = dir.join("out.obj");
+    let run = txtmp(&["mesh", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("bad.toml:7:") && err.contains("model[0].segments[1]"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.exists());
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "stray files left"
+    );
+}
+
+#[test]
+fn an_output_in_a_missing_folder_is_an_error() {
+    let dir = scratch("cli_missing");
+    let out = dir.join("no/such/folder/out.obj");
+    let scene = workspace("examples/scenes/fig3_3_superellipsoid.toml");
+    let run = txtmp(&["mesh", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("out.obj") && err.contains("cannot write"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+}
+
+#[test]
+fn a_failed_export_keeps_the_old_file() {
+    let dir = scratch("cli_keep");
+    let out = dir.join("out.obj");
+    std::fs::write(&out, "old").unwrap();
+    let missing = dir.join("missing.toml");
+    let run = txtmp(&[
+        "mesh",
+        missing.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("missing.toml"));
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+}
+
+#[test]
+fn help_explains_the_mesh_command() {
+    let run = txtmp(&["mesh", "--help"]);
+    assert!(run.status.success());
+    let help = String::from_utf8_lossy(&run.stdout);
+    for word in ["OBJ", "--output", "vt", "vn", "atomically"] {
+        assert!(help.contains(word), "no {word} in:\n{help}");
+    }
+    let run = txtmp(&["frobnicate"]);
+    assert_eq!(run.status.code(), Some(2), "usage errors exit 2");
+}

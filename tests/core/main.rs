@@ -1,0 +1,10 @@
+//! Integration tests of the library, a module per area.
+
+mod bad_input;
+mod files;
+mod hand_mesh;
+mod patches;
+mod scenes;
+mod stability;
+mod superquadric;
+mod support;

@@ -1,0 +1,235 @@
+//! Scene files: the examples, the default scene, and what the schema means.
+
+use std::path::{Path, PathBuf};
+
+use glam::{DMat4, DVec2, DVec3};
+use txtmp::mesh::{Transform, world_from_object};
+use txtmp::scene::{Filter, Hidden, Mapping, Mode, Projection, Shading, TextureSource, Wrap};
+use txtmp::{Geometry, Scene};
+
+fn examples() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_example_scene_loads_and_tessellates() {
+    let files = examples();
+    assert!(files.len() >= 7, "{files:?}");
+    let mut kinds = std::collections::BTreeSet::new();
+    for path in &files {
+        let scene = Scene::from_file(path).unwrap_or_else(|e| panic!("{e}"));
+        for m in &scene.models {
+            kinds.insert(m.model.geometry.kind());
+            let mesh = m.model.world_mesh().unwrap();
+            assert!(
+                mesh.is_finite() && mesh.triangle_count() > 0,
+                "{}",
+                path.display()
+            );
+        }
+    }
+    let all = [
+        "bezier",
+        "bspline",
+        "mesh",
+        "superellipsoid",
+        "superhyperboloid",
+        "supertoroid",
+    ];
+    assert_eq!(kinds.into_iter().collect::<Vec<_>>(), all);
+}
+
+#[test]
+fn the_default_scene_is_a_checker_superellipsoid() {
+    let scene = Scene::default_scene();
+    assert_eq!(scene.models.len(), 1);
+    assert_eq!(scene.models[0].model.geometry.kind(), "superellipsoid");
+    assert_eq!(
+        scene.models[0].layers[0].texture,
+        TextureSource::Checker {
+            size: 256,
+            checks: 8
+        }
+    );
+}
+
+#[test]
+fn every_key_of_the_schema_is_read() {
+    let text = r#"
+[output]
+size = [320, 200]
+background = [1, 2, 3]
+
+[camera]
+projection = "axonometric"
+height = 5.5
+eye = [1, 2, 3]
+target = [0, 0, 0]
+up = [0, 1, 0]
+
+[light]
+direction = [0, 0, 1]
+intensity = 0.5
+ambient = 0.25
+
+[render]
+filter = "super:4"
+shading = "none"
+culling = false
+hidden = "depth-sort"
+mode = "wireframe"
+interpolation = "affine"
+colormap = "adaptive"
+dither = "fs"
+
+[[model]]
+name = "first"
+kind = "superhyperboloid"
+m = 0.5
+n = 2
+a = [1, 2, 3]
+v_max = 0.75
+segments = [8, 4]
+transform = [{ translate = [1, 0, 0] }, { scale = 2 }]
+
+[[model.layer]]
+texture = "pictures/brick.png"
+mapping = "normal-sphere"
+transparency = 0.5
+repeat = [2, 3]
+wrap = "mirror"
+flip_v = true
+"#;
+    let scene = Scene::from_toml(text, Path::new("s.toml"), Path::new("/base")).unwrap();
+    assert_eq!(scene.output.size, [320, 200]);
+    assert_eq!(scene.output.background, [1, 2, 3]);
+    assert_eq!(
+        scene.camera.projection,
+        Projection::Axonometric { height: 5.5 }
+    );
+    assert_eq!(scene.camera.up, DVec3::Y);
+    assert_eq!(scene.light.intensity, 0.5);
+    assert_eq!(scene.render.filter, Filter::Super(4));
+    assert_eq!(scene.render.shading, Shading::None);
+    assert!(!scene.render.culling);
+    assert_eq!(scene.render.hidden, Hidden::DepthSort);
+    assert_eq!(scene.render.mode, Mode::Wireframe);
+    let m = &scene.models[0];
+    assert_eq!(m.name.as_deref(), Some("first"));
+    let Geometry::Superquadric(q) = &m.model.geometry else {
+        panic!()
+    };
+    assert_eq!(
+        (q.m, q.n, q.a, q.segments),
+        (0.5, 2.0, [1.0, 2.0, 3.0], [8, 4])
+    );
+    assert_eq!(
+        m.model.transform,
+        vec![
+            Transform::Translate(DVec3::X),
+            Transform::Scale(DVec3::splat(2.0))
+        ]
+    );
+    let l = &m.layers[0];
+    assert_eq!(
+        l.texture,
+        TextureSource::Image(PathBuf::from("/base/pictures/brick.png"))
+    );
+    assert_eq!(l.mapping, Mapping::NormalSphere);
+    assert_eq!(
+        (l.transparency, l.repeat, l.wrap, l.flip_v),
+        (0.5, DVec2::new(2.0, 3.0), Wrap::Mirror, true)
+    );
+}
+
+#[test]
+fn every_filter_name_parses_and_prints_back() {
+    for name in [
+        "point",
+        "bilinear",
+        "trilinear",
+        "sat",
+        "sat-adaptive",
+        "ri2",
+        "ri3",
+        "ri4",
+        "ewa",
+        "super:1",
+        "jitter:16",
+    ] {
+        assert_eq!(Filter::parse(name).unwrap().to_string(), name);
+    }
+    assert_eq!(Filter::parse("ri1").unwrap(), Filter::parse("sat").unwrap());
+    for bad in ["Bilinear", "super:0", "super:17", "jitter:x", "ri5", ""] {
+        assert!(Filter::parse(bad).is_err(), "{bad}");
+    }
+}
+
+#[test]
+fn transform_steps_apply_in_the_order_listed() {
+    let steps = [
+        Transform::Rotate {
+            axis: DVec3::Z,
+            angle_deg: 90.0,
+        },
+        Transform::Translate(DVec3::X),
+    ];
+    let m = world_from_object(&steps);
+    // Rotate first: +x goes to +y, then moves by +x.
+    let p = m.transform_point3(DVec3::X);
+    assert!((p - DVec3::new(1.0, 1.0, 0.0)).length() < 1e-12, "{p:?}");
+    // A rotation about an arbitrary axis keeps the axis fixed and turns
+    // perpendicular vectors by the angle.
+    let axis = DVec3::new(1.0, 1.0, 1.0);
+    let r = Transform::Rotate {
+        axis,
+        angle_deg: 120.0,
+    }
+    .matrix();
+    assert!((r.transform_vector3(axis) - axis).length() < 1e-12);
+    let q = r.transform_point3(DVec3::X);
+    assert!((q - DVec3::Y).length() < 1e-12, "{q:?}"); // 120° about (1,1,1) cycles the axes
+    assert_eq!(world_from_object(&[]), DMat4::IDENTITY);
+}
+
+#[test]
+fn mirroring_keeps_normals_outward() {
+    let text = r#"
+[camera]
+eye = [0, -5, 0]
+target = [0, 0, 0]
+[[model]]
+kind = "superellipsoid"
+transform = [{ scale = [-1, 1, 1] }]
+"#;
+    let scene = Scene::from_toml(text, Path::new("s.toml"), Path::new(".")).unwrap();
+    let mesh = scene.models[0].model.world_mesh().unwrap();
+    for t in 0..mesh.triangle_count() {
+        let c: glam::Vec3 = mesh.triangle_positions(t).iter().sum::<glam::Vec3>() / 3.0;
+        assert!(mesh.face_normal(t).dot(c) > 0.0);
+    }
+    for v in &mesh.vertices {
+        assert!(v.normal.dot(v.position) > 0.0, "{v:?}");
+    }
+}
+
+#[test]
+fn mesh_paths_resolve_against_the_scene_folder() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/mesh_files.toml");
+    let scene = Scene::from_file(&path).unwrap();
+    // The model file's own rotation comes before the scene's translation.
+    let pillow = &scene.models[1].model;
+    assert_eq!(pillow.transform.len(), 2);
+    assert!(matches!(pillow.transform[0], Transform::Rotate { .. }));
+    assert_eq!(
+        pillow.transform[1],
+        Transform::Translate(DVec3::new(1.8, 0.0, 0.0))
+    );
+}
