@@ -157,3 +157,62 @@ fn help_explains_the_mesh_command() {
     let run = txtmp(&["frobnicate"]);
     assert_eq!(run.status.code(), Some(2), "usage errors exit 2");
 }
+
+/// Each kind of bad input, as a scene and as a model file: exit status 1,
+/// a message naming file, line and field, no panic, no output.
+#[test]
+fn every_kind_of_bad_input_exits_1_with_its_place() {
+    const CAMERA: &str = "[camera]\neye = [0, -5, 2]\ntarget = [0, 0, 0]\n[[model]]\n";
+    const MODEL: &str = "format = \"txtmp-model\"\nversion = 1\n";
+    let cases = [
+        ("missing field", "kind = \"supertoroid\"\n", "k"),
+        (
+            "wrong type",
+            "kind = \"superellipsoid\"\nm = \"round\"\n",
+            "m",
+        ),
+        ("NaN", "kind = \"superellipsoid\"\nn = nan\n", "n"),
+        (
+            "negative segments",
+            "kind = \"superellipsoid\"\nsegments = [-8, 4]\n",
+            "segments[0]",
+        ),
+        (
+            "order above points",
+            "kind = \"bspline\"\ncontrol_points = [[[0,0,0],[1,0,0]],[[0,1,0],[1,1,0]]]\norder = [2, 3]\n",
+            "order",
+        ),
+        ("truncated", "kind = \"superellipsoid\"\na = [1.0, 2", ""),
+    ];
+    let dir = scratch("cli_bad_table");
+    for (what, body, field) in cases {
+        for (ext, head, prefix) in [("toml", CAMERA, "model[0]."), ("txm", MODEL, "")] {
+            let input = dir.join(format!("in.{ext}"));
+            let text = format!("{head}{body}");
+            std::fs::write(&input, &text).unwrap();
+            let out = dir.join("out.obj");
+            let run = txtmp(&["mesh", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+            let err = String::from_utf8_lossy(&run.stderr);
+            assert_eq!(run.status.code(), Some(1), "{what} ({ext}): {err}");
+            assert!(!err.contains("panicked"), "{what} ({ext}): {err}");
+            assert!(!out.exists(), "{what} ({ext}) left an output");
+            // The line is the last one, where each case puts its fault; a
+            // missing field is reported at the table that lacks it.
+            let line = match (what, ext) {
+                ("missing field", "toml") => 4,
+                ("missing field", _) => 1,
+                _ => text.lines().count(),
+            };
+            assert!(
+                err.contains(&format!("in.{ext}:{line}:")),
+                "{what} ({ext}): {err}"
+            );
+            if !field.is_empty() {
+                assert!(
+                    err.contains(&format!(": {prefix}{field}: ")),
+                    "{what} ({ext}): {err}"
+                );
+            }
+        }
+    }
+}
