@@ -1,0 +1,129 @@
+//! Homogeneous clipping (thesis §3.3) of triangles against the near plane
+//! (z ≤ w), the far plane (z ≥ 0) and a guard band |x|, |y| ≤ G·w that keeps
+//! snapped screen coordinates within fixed-point range.
+//!
+//! Sutherland–Hodgman on fixed-size arrays (no allocation). The point where
+//! an edge crosses a plane is computed from its two ends in a canonical
+//! order, so two triangles sharing the edge get bit-identical points and
+//! the mesh stays watertight after clipping.
+
+use glam::{Vec2, Vec4};
+
+/// A vertex in clip space with the attributes interpolated across it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct ClipVert {
+    /// Clip-space position.
+    pub pos: Vec4,
+    /// Surface parameters (u, v).
+    pub uv: Vec2,
+    /// Gouraud intensity.
+    pub shade: f32,
+}
+
+impl ClipVert {
+    fn lerp(self, other: Self, t: f32) -> Self {
+        Self {
+            pos: self.pos + (other.pos - self.pos) * t,
+            uv: self.uv + (other.uv - self.uv) * t,
+            shade: self.shade + (other.shade - self.shade) * t,
+        }
+    }
+
+    fn key(&self) -> [u32; 4] {
+        self.pos.to_array().map(f32::to_bits)
+    }
+}
+
+/// Most vertices a triangle can have after clipping by six planes.
+pub(crate) const MAX_CLIPPED: usize = 9;
+
+/// The six planes' signed distances (inside ≥ 0) for guard band `g`.
+#[inline]
+fn distances(p: Vec4, g: f32) -> [f32; 6] {
+    [
+        p.w - p.z,
+        p.z,
+        p.x + g * p.w,
+        g * p.w - p.x,
+        p.y + g * p.w,
+        g * p.w - p.y,
+    ]
+}
+
+/// How a triangle relates to the view volume.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Outcome {
+    /// Wholly inside: draw as is.
+    Inside,
+    /// Wholly outside one plane: skip.
+    Outside,
+    /// Crosses a plane: clip.
+    Crossing,
+}
+
+/// Classifies a triangle without clipping it. A triangle wholly outside
+/// the view volume proper (|x|, |y| ≤ w) is outside even within the guard
+/// band.
+#[inline]
+pub(crate) fn classify(v: &[ClipVert; 3], g: f32) -> Outcome {
+    let screen = v.map(|v| distances(v.pos, 1.0));
+    for k in 2..6 {
+        if screen.iter().all(|d| d[k] < 0.0) {
+            return Outcome::Outside;
+        }
+    }
+    let d = v.map(|v| distances(v.pos, g));
+    let mut crossing = false;
+    for k in 0..6 {
+        let outside = [d[0][k] < 0.0, d[1][k] < 0.0, d[2][k] < 0.0];
+        // NaN counts as outside, so a broken vertex never reaches setup.
+        let nan = d.iter().any(|d| d[k].is_nan());
+        if nan || outside.iter().all(|&o| o) {
+            return Outcome::Outside;
+        }
+        crossing |= outside.iter().any(|&o| o);
+    }
+    if crossing {
+        Outcome::Crossing
+    } else {
+        Outcome::Inside
+    }
+}
+
+/// Clips a triangle to the volume; returns the polygon's vertex count
+/// (0, or 3 to [`MAX_CLIPPED`]) written to `out`.
+pub(crate) fn clip(v: &[ClipVert; 3], g: f32, out: &mut [ClipVert; MAX_CLIPPED]) -> usize {
+    let mut a = [ClipVert::default(); MAX_CLIPPED];
+    a[..3].copy_from_slice(v);
+    let mut n = 3;
+    let mut b = [ClipVert::default(); MAX_CLIPPED];
+    for k in 0..6 {
+        let mut m = 0;
+        for i in 0..n {
+            let (p, q) = (a[i], a[(i + 1) % n]);
+            let (dp, dq) = (distances(p.pos, g)[k], distances(q.pos, g)[k]);
+            if dp >= 0.0 {
+                b[m] = p;
+                m += 1;
+            }
+            if (dp >= 0.0) != (dq >= 0.0) && m < MAX_CLIPPED {
+                // Canonical order: the same edge seen from either
+                // triangle gives the same point.
+                let (s, e, ds, de) = if p.key() < q.key() {
+                    (p, q, dp, dq)
+                } else {
+                    (q, p, dq, dp)
+                };
+                b[m] = s.lerp(e, ds / (ds - de));
+                m += 1;
+            }
+        }
+        n = m;
+        if n < 3 {
+            return 0;
+        }
+        a[..n].copy_from_slice(&b[..n]);
+    }
+    out[..n].copy_from_slice(&a[..n]);
+    n
+}

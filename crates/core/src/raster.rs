@@ -1,0 +1,310 @@
+//! Scan conversion in screen order (thesis §5.4): edge functions over
+//! snapped vertices, with the top-left fill rule.
+//!
+//! Vertices snap to 1/256 pixel ([`SUBPIXEL`]); edge functions are exact
+//! in i64. A pixel is covered when its centre is strictly inside all three
+//! edges, or on an edge that is a top or left edge — so triangles sharing
+//! an edge cover each pixel along it exactly once (watertight).
+//!
+//! Attributes are interpolated with barycentrics from the edge functions:
+//! depth (z/w) linearly, (u, v) and intensity either perspective-correct
+//! (through 1/w) or affinely. The footprint — (u, v) and its derivatives
+//! along x and y — is computed here, in [`Setup::footprint`], and nowhere
+//! else.
+
+use glam::Vec2;
+
+use crate::clip::ClipVert;
+
+/// Sub-pixel bits of snapped vertex coordinates.
+pub const SUBPIXEL: i32 = 8;
+const ONE: i64 = 1 << SUBPIXEL;
+const HALF: i64 = ONE / 2;
+
+/// A projected vertex: snapped pixel position, depth, 1/w, attributes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct ScreenVert {
+    /// x in 1/256 pixels.
+    pub x: i32,
+    /// y in 1/256 pixels (down).
+    pub y: i32,
+    /// Depth z/w: 1 near, 0 far.
+    pub z: f32,
+    /// 1/w.
+    pub iw: f32,
+    /// (u, v).
+    pub uv: Vec2,
+    /// Gouraud intensity.
+    pub shade: f32,
+}
+
+impl ScreenVert {
+    /// Projects a clip vertex with w > 0 onto a `width × height` screen.
+    #[inline]
+    pub(crate) fn project(v: &ClipVert, width: u32, height: u32) -> Self {
+        let iw = 1.0 / v.pos.w;
+        let scale = ONE as f32;
+        let x = (v.pos.x * iw + 1.0) * 0.5 * width as f32;
+        let y = (1.0 - v.pos.y * iw) * 0.5 * height as f32;
+        Self {
+            x: (x * scale).round() as i32,
+            y: (y * scale).round() as i32,
+            z: v.pos.z * iw,
+            iw,
+            uv: v.uv,
+            shade: v.shade,
+        }
+    }
+}
+
+/// Twice the signed area of (a, b, c) in 1/256² pixels; positive when the
+/// triangle runs counter-clockwise as seen on screen — a front face.
+#[inline]
+pub(crate) fn signed_area(a: &ScreenVert, b: &ScreenVert, c: &ScreenVert) -> i64 {
+    let (ax, ay) = (i64::from(a.x), i64::from(a.y));
+    (i64::from(c.x) - ax) * (i64::from(b.y) - ay) - (i64::from(b.x) - ax) * (i64::from(c.y) - ay)
+}
+
+/// A triangle ready for scan conversion: vertices ordered so that
+/// [`signed_area`] is positive, and the pixel rows it may touch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RasterTri {
+    pub v: [ScreenVert; 3],
+    /// Index of the prepared model it belongs to.
+    pub model: u32,
+    /// First and last pixel row whose centre it may cover.
+    pub rows: [i32; 2],
+}
+
+impl RasterTri {
+    /// Orders `v` for scan conversion; `None` for zero area or no pixel
+    /// rows on a `height`-row screen.
+    pub(crate) fn new(mut v: [ScreenVert; 3], model: u32, height: u32) -> Option<Self> {
+        let area = signed_area(&v[0], &v[1], &v[2]);
+        if area == 0 {
+            return None;
+        }
+        if area < 0 {
+            v.swap(1, 2);
+        }
+        let lo = v.iter().map(|p| p.y).min().unwrap_or(0);
+        let hi = v.iter().map(|p| p.y).max().unwrap_or(0);
+        let rows = [
+            first_centre(i64::from(lo)).max(0),
+            last_centre(i64::from(hi)).min(height as i64 - 1),
+        ];
+        (rows[0] <= rows[1]).then(|| Self {
+            v,
+            model,
+            rows: [rows[0] as i32, rows[1] as i32],
+        })
+    }
+}
+
+/// First pixel whose centre is at or after `c` (in 1/256 pixels).
+fn first_centre(c: i64) -> i64 {
+    (c - HALF + ONE - 1).div_euclid(ONE)
+}
+
+/// Last pixel whose centre is at or before `c`.
+fn last_centre(c: i64) -> i64 {
+    (c - HALF).div_euclid(ONE)
+}
+
+/// One edge function `E(p) = a·x + b·y + c` (positive inside) with its
+/// top-left bias.
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    a: i64,
+    b: i64,
+    c: i64,
+    bias: i64,
+}
+
+impl Edge {
+    /// The edge from p to q of a triangle with positive [`signed_area`].
+    fn new(p: &ScreenVert, q: &ScreenVert) -> Self {
+        let (px, py, qx, qy) = (
+            i64::from(p.x),
+            i64::from(p.y),
+            i64::from(q.x),
+            i64::from(q.y),
+        );
+        // E(r) = (r.x − p.x)(q.y − p.y) − (q.x − p.x)(r.y − p.y)
+        let a = qy - py;
+        let b = -(qx - px);
+        let c = -(a * px + b * py);
+        // Counter-clockwise on screen (y down): a top edge runs left
+        // (dy = 0, dx < 0), a left edge runs down (dy > 0). Only those own
+        // the pixels whose centres lie exactly on them.
+        let (dx, dy) = (qx - px, qy - py);
+        let top_left = dy > 0 || (dy == 0 && dx < 0);
+        Self {
+            a,
+            b,
+            c,
+            bias: if top_left { 0 } else { -1 },
+        }
+    }
+
+    #[inline]
+    fn at(&self, x: i64, y: i64) -> i64 {
+        self.a * x + self.b * y + self.c
+    }
+}
+
+/// What the rasterizer hands a pixel: interpolated values at its centre.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Fragment {
+    /// Depth z/w.
+    pub z: f32,
+    /// Surface parameters at the pixel centre.
+    pub uv: Vec2,
+    /// ∂(u, v)/∂x and ∂(u, v)/∂y, per pixel (zero unless asked for).
+    pub d_dx: Vec2,
+    /// See `d_dx`.
+    pub d_dy: Vec2,
+    /// Gouraud intensity.
+    pub shade: f32,
+}
+
+/// Per-pixel work: decides (by depth) whether to take a fragment and
+/// what to write.
+pub(crate) trait PixelOp {
+    /// Whether fragments need the (u, v) derivatives.
+    const NEEDS_DERIVATIVES: bool;
+    /// Moves to the row whose first pixel is at `offset` in the op's
+    /// buffers.
+    fn set_row(&mut self, offset: usize);
+    /// Handles the fragment at column `x` of the current row; returns
+    /// whether the pixel was shaded.
+    fn pixel(&mut self, x: usize, model: u32, frag: &Fragment) -> bool;
+}
+
+/// A triangle's edge functions and attribute planes.
+pub(crate) struct Setup {
+    e: [Edge; 3],
+    inv_area: f32,
+    /// Attributes at the three vertices: z, 1/w, u·q, v·q, shade·q with q
+    /// = 1/w (perspective) or 1 (affine).
+    z: [f32; 3],
+    q: [f32; 3],
+    uq: [f32; 3],
+    vq: [f32; 3],
+    sq: [f32; 3],
+    /// Derivatives of the barycentrics per pixel step in x and y.
+    dl_dx: [f32; 3],
+    dl_dy: [f32; 3],
+    x_range: [i64; 2],
+}
+
+impl Setup {
+    /// Sets up `t` for pixel columns `0..width`.
+    pub(crate) fn new(t: &RasterTri, width: u32, perspective: bool) -> Self {
+        let [p0, p1, p2] = &t.v;
+        // λ0 is opposite p0, so it is edge p1 → p2.
+        let e = [Edge::new(p1, p2), Edge::new(p2, p0), Edge::new(p0, p1)];
+        let area = signed_area(p0, p1, p2) as f32;
+        let inv_area = 1.0 / area;
+        let q = if perspective {
+            t.v.map(|v| v.iw)
+        } else {
+            [1.0; 3]
+        };
+        let lo = t.v.iter().map(|p| p.x).min().unwrap_or(0);
+        let hi = t.v.iter().map(|p| p.x).max().unwrap_or(0);
+        Self {
+            inv_area,
+            z: t.v.map(|v| v.z),
+            q,
+            uq: [0, 1, 2].map(|k| t.v[k].uv.x * q[k]),
+            vq: [0, 1, 2].map(|k| t.v[k].uv.y * q[k]),
+            sq: [0, 1, 2].map(|k| t.v[k].shade * q[k]),
+            dl_dx: e.map(|e| (e.a * ONE) as f32 * inv_area),
+            dl_dy: e.map(|e| (e.b * ONE) as f32 * inv_area),
+            x_range: [
+                first_centre(i64::from(lo)).max(0),
+                last_centre(i64::from(hi)).min(i64::from(width) - 1),
+            ],
+            e,
+        }
+    }
+
+    /// The fragment at barycentrics `l`.
+    #[inline]
+    fn fragment(&self, l: [f32; 3], derivatives: bool) -> Fragment {
+        let dot = |a: &[f32; 3], w: &[f32; 3]| a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
+        let z = dot(&self.z, &l);
+        let qq = dot(&self.q, &l);
+        let inv = 1.0 / qq;
+        let nu = dot(&self.uq, &l);
+        let nv = dot(&self.vq, &l);
+        let uv = Vec2::new(nu * inv, nv * inv);
+        let shade = dot(&self.sq, &l) * inv;
+        let (d_dx, d_dy) = if derivatives {
+            self.footprint(nu, nv, qq)
+        } else {
+            (Vec2::ZERO, Vec2::ZERO)
+        };
+        Fragment {
+            z,
+            uv,
+            d_dx,
+            d_dy,
+            shade,
+        }
+    }
+
+    /// The footprint's derivatives (thesis §5.4): with u = N/Q for planes
+    /// N, Q affine on screen, ∂u/∂x = (N_x·Q − N·Q_x)/Q², the exact
+    /// Jacobian of the screen-to-texture map at the pixel centre.
+    #[inline]
+    fn footprint(&self, nu: f32, nv: f32, qq: f32) -> (Vec2, Vec2) {
+        let dot = |a: &[f32; 3], w: &[f32; 3]| a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
+        let inv2 = 1.0 / (qq * qq);
+        let d = |dl: &[f32; 3]| {
+            let qx = dot(&self.q, dl);
+            Vec2::new(
+                (dot(&self.uq, dl) * qq - nu * qx) * inv2,
+                (dot(&self.vq, dl) * qq - nv * qx) * inv2,
+            )
+        };
+        (d(&self.dl_dx), d(&self.dl_dy))
+    }
+
+    /// Scan-converts pixel row `y`, calling `op` for each covered pixel;
+    /// returns how many it shaded.
+    #[inline]
+    pub(crate) fn row<P: PixelOp>(&self, y: i64, model: u32, op: &mut P) -> u64 {
+        let [x0, x1] = self.x_range;
+        if x0 > x1 {
+            return 0;
+        }
+        let (cx, cy) = (x0 * ONE + HALF, y * ONE + HALF);
+        let mut ev = self.e.map(|e| e.at(cx, cy));
+        let step = self.e.map(|e| e.a * ONE);
+        let bias = self.e.map(|e| e.bias);
+        let mut shaded = 0;
+        for x in x0..=x1 {
+            if (ev[0] + bias[0]) | (ev[1] + bias[1]) | (ev[2] + bias[2]) >= 0 {
+                let l = ev.map(|e| e as f32 * self.inv_area);
+                let frag = self.fragment(l, P::NEEDS_DERIVATIVES);
+                shaded += u64::from(op.pixel(x as usize, model, &frag));
+            }
+            for k in 0..3 {
+                ev[k] += step[k];
+            }
+        }
+        shaded
+    }
+
+    /// Depth at pixel centre (x, y) on the triangle's plane.
+    #[inline]
+    pub(crate) fn depth_at(&self, x: f32, y: f32) -> f32 {
+        let (cx, cy) = (f64::from(x) * ONE as f64, f64::from(y) * ONE as f64);
+        let l = self.e.map(|e| {
+            ((e.a as f64 * cx + e.b as f64 * cy + e.c as f64) * f64::from(self.inv_area)) as f32
+        });
+        self.z[0] * l[0] + self.z[1] * l[1] + self.z[2] * l[2]
+    }
+}

@@ -1,0 +1,404 @@
+//! One frame, in four phases (see the module above): vertices → triangles
+//! (classify, clip, project, cull) in fixed chunks → binning into bands →
+//! bands. Chunk and band boundaries depend only on the scene and the size,
+//! never on the thread count, and each output pixel is written by one band
+//! in a fixed triangle order: the frame is the same for any thread count.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::shade::{BandRows, Coverage, Shade};
+use super::{BAND_ROWS, Control, Prepared, RenderStats};
+use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
+use crate::error::{Error, Location, Result};
+use crate::pool::{Pool, Shards};
+use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
+use crate::sample::{Bilinear, Point, Sampler};
+use crate::scene::{Filter, Hidden, Mode, Shading};
+use crate::target::Target;
+
+/// Vertices per task of the vertex phase.
+const VERTEX_CHUNK: usize = 16_384;
+/// Triangles per task of the triangle phase.
+const TRIANGLE_CHUNK: usize = 8_192;
+
+/// What the band phase does at each pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Pass {
+    Shade,
+    Coverage,
+}
+
+/// The guard band, in units of w, that keeps snapped coordinates
+/// (1/256 pixel) well inside i32 and edge products inside i64.
+fn guard_band(w: u32, h: u32) -> f32 {
+    (65_536.0 / w.max(h) as f32 - 1.0).max(1.0)
+}
+
+pub(super) fn render(
+    pool: &Pool,
+    p: &Prepared,
+    target: &mut Target,
+    control: &Control,
+    pass: Pass,
+) -> Result<RenderStats> {
+    let [w, h] = p.view.size;
+    if target.width() != w || target.height() != h {
+        return Err(Error::input(
+            Location::field("target"),
+            format!(
+                "target is {}×{}, the scene was prepared for {w}×{h}",
+                target.width(),
+                target.height()
+            ),
+        ));
+    }
+    target.color.fill(p.background);
+    target.depth.fill(0.0);
+    if pass == Pass::Coverage {
+        target.coverage.clear();
+        target.coverage.resize(target.color.len(), 0);
+    }
+    control.bands_done.store(0, Ordering::Relaxed);
+    let mut stats = RenderStats {
+        triangles_in: *p.triangle_start.last().unwrap_or(&0) as u64,
+        ..RenderStats::default()
+    };
+
+    transform_vertices(pool, p, &mut target.scratch.verts);
+    let chunks = build_triangles(pool, p, target, &mut stats);
+    if control.cancel.load(Ordering::Relaxed) {
+        stats.cancelled = true;
+        return Ok(stats);
+    }
+    bin(p, &mut target.scratch, chunks);
+    stats.pixels_shaded = draw_bands(pool, p, target, control, pass, chunks);
+    stats.cancelled = control.cancel.load(Ordering::Relaxed);
+    Ok(stats)
+}
+
+/// Phase 1: every vertex to clip space, with its Gouraud intensity.
+fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) {
+    let total = *p.vertex_start.last().unwrap_or(&0);
+    verts.resize(total, ClipVert::default());
+    let clip_from_world = p.view.clip_from_world.as_mat4();
+    let (light, diffuse, ambient) = p.light;
+    let lit = p.shading == Shading::Gouraud;
+    let out = Shards::new(verts);
+    pool.run(total.div_ceil(VERTEX_CHUNK), &|c| {
+        let start = c * VERTEX_CHUNK;
+        let end = (start + VERTEX_CHUNK).min(total);
+        // SAFETY: chunk c alone writes start..end.
+        let out = unsafe { out.range(start, end) };
+        let mut m = p.vertex_start.partition_point(|&s| s <= start) - 1;
+        for (k, o) in out.iter_mut().enumerate() {
+            let g = start + k;
+            while p.vertex_start[m + 1] <= g {
+                m += 1;
+            }
+            let v = &p.models[m].mesh.vertices[g - p.vertex_start[m]];
+            let shade = if lit {
+                ambient + diffuse * v.normal.dot(light).max(0.0)
+            } else {
+                1.0
+            };
+            *o = ClipVert {
+                pos: clip_from_world * v.position.extend(1.0),
+                uv: v.uv,
+                shade,
+            };
+        }
+    });
+}
+
+/// Phase 2: classify, clip, project and cull every triangle, chunk by
+/// chunk; returns the number of chunks used.
+fn build_triangles(
+    pool: &Pool,
+    p: &Prepared,
+    target: &mut Target,
+    stats: &mut RenderStats,
+) -> usize {
+    let [w, h] = p.view.size;
+    let g = guard_band(w, h);
+    let total = *p.triangle_start.last().unwrap_or(&0);
+    let count = total.div_ceil(TRIANGLE_CHUNK);
+    let scratch = &mut target.scratch;
+    if scratch.chunks.len() < count {
+        scratch.chunks.resize_with(count, Vec::new);
+    }
+    let verts = &scratch.verts;
+    let out = Shards::new(&mut scratch.chunks[..count]);
+    let [outside, culled, clipped, drawn, empty] = [0; 5].map(AtomicU64::new);
+    pool.run(count, &|c| {
+        // SAFETY: chunk c alone writes its list.
+        let list = &mut unsafe { out.range(c, c + 1) }[0];
+        list.clear();
+        let start = c * TRIANGLE_CHUNK;
+        let end = (start + TRIANGLE_CHUNK).min(total);
+        let mut m = p.triangle_start.partition_point(|&s| s <= start) - 1;
+        let mut local = [0u64; 5];
+        let mut poly = [ClipVert::default(); MAX_CLIPPED];
+        for t in start..end {
+            while p.triangle_start[m + 1] <= t {
+                m += 1;
+            }
+            let base = p.vertex_start[m];
+            let tri = p.models[m].mesh.triangles[t - p.triangle_start[m]];
+            let cv = tri.map(|i| verts[base + i as usize]);
+            let n = match clip::classify(&cv, g) {
+                Outcome::Outside => {
+                    local[0] += 1;
+                    continue;
+                }
+                Outcome::Inside => {
+                    poly[..3].copy_from_slice(&cv);
+                    3
+                }
+                Outcome::Crossing => {
+                    local[2] += 1;
+                    clip::clip(&cv, g, &mut poly)
+                }
+            };
+            if n < 3 {
+                local[4] += 1;
+                continue;
+            }
+            let before = list.len();
+            let sv: [ScreenVert; MAX_CLIPPED] = poly.map(|v| ScreenVert::project(&v, w, h));
+            let mut back = false;
+            for k in 1..n - 1 {
+                let v = [sv[0], sv[k], sv[k + 1]];
+                let area = crate::raster::signed_area(&v[0], &v[1], &v[2]);
+                if p.culling && area < 0 {
+                    back = true;
+                    continue;
+                }
+                if let Some(rt) = RasterTri::new(v, m as u32, h) {
+                    list.push(rt);
+                }
+            }
+            match (list.len() - before, back) {
+                (0, true) => local[1] += 1,
+                (0, false) => local[4] += 1,
+                (made, _) => local[3] += made as u64,
+            }
+        }
+        for (a, l) in [&outside, &culled, &clipped, &drawn, &empty]
+            .iter()
+            .zip(local)
+        {
+            a.fetch_add(l, Ordering::Relaxed);
+        }
+    });
+    stats.outside = outside.into_inner();
+    stats.culled = culled.into_inner();
+    stats.clipped = clipped.into_inner();
+    stats.drawn = drawn.into_inner();
+    stats.empty = empty.into_inner();
+    count
+}
+
+/// Phase 3 (serial): the draw order (painter's order for the depth sort:
+/// farthest first by each triangle's farthest vertex, as the thesis), then
+/// each band's list of triangles in that order.
+fn bin(p: &Prepared, s: &mut crate::target::Scratch, chunks: usize) {
+    let bands = p.bands();
+    s.order.clear();
+    if p.hidden == Hidden::DepthSort && p.mode == Mode::Textured {
+        s.keys.clear();
+        for (c, list) in s.chunks[..chunks].iter().enumerate() {
+            for (i, t) in list.iter().enumerate() {
+                let far =
+                    t.v.iter()
+                        .map(|v| v.z)
+                        .fold(f32::INFINITY, f32::min)
+                        .max(0.0);
+                s.keys.push((far.to_bits(), c as u32, i as u32));
+            }
+        }
+        s.keys.sort_unstable();
+        s.order.extend(s.keys.iter().map(|&(_, c, i)| (c, i)));
+    } else {
+        for (c, list) in s.chunks[..chunks].iter().enumerate() {
+            s.order
+                .extend((0..list.len()).map(|i| (c as u32, i as u32)));
+        }
+    }
+    let band_of = |row: i32| (row as u32 / BAND_ROWS) as usize;
+    s.bin_start.clear();
+    s.bin_start.resize(bands + 1, 0);
+    for &(c, i) in &s.order {
+        let t = &s.chunks[c as usize][i as usize];
+        for b in band_of(t.rows[0])..=band_of(t.rows[1]) {
+            s.bin_start[b + 1] += 1;
+        }
+    }
+    for b in 0..bands {
+        s.bin_start[b + 1] += s.bin_start[b];
+    }
+    s.bin.clear();
+    s.bin.resize(s.bin_start[bands] as usize, (0, 0));
+    for &(c, i) in &s.order {
+        let t = &s.chunks[c as usize][i as usize];
+        for b in band_of(t.rows[0])..=band_of(t.rows[1]) {
+            s.bin[s.bin_start[b] as usize] = (c, i);
+            s.bin_start[b] += 1;
+        }
+    }
+    for b in (1..=bands).rev() {
+        s.bin_start[b] = s.bin_start[b - 1];
+    }
+    s.bin_start[0] = 0;
+}
+
+/// Phase 4: every band, in parallel; returns the pixels shaded.
+fn draw_bands(
+    pool: &Pool,
+    p: &Prepared,
+    target: &mut Target,
+    control: &Control,
+    pass: Pass,
+    chunks: usize,
+) -> u64 {
+    let [w, h] = p.view.size;
+    let w_us = w as usize;
+    let scratch = &target.scratch;
+    let lists = &scratch.chunks[..chunks];
+    let color = Shards::new(&mut target.color);
+    let depth = Shards::new(&mut target.depth);
+    let coverage = Shards::new(&mut target.coverage);
+    let shaded = AtomicU64::new(0);
+    pool.run(p.bands(), &|b| {
+        if control.cancel.load(Ordering::Relaxed) {
+            return;
+        }
+        let y0 = b as u32 * BAND_ROWS;
+        let y1 = (y0 + BAND_ROWS).min(h);
+        let (lo, hi) = (y0 as usize * w_us, y1 as usize * w_us);
+        // SAFETY: band b alone owns rows y0..y1.
+        let mut rows = unsafe {
+            BandRows {
+                color: color.range(lo, hi),
+                depth: depth.range(lo, hi),
+                coverage: if pass == Pass::Coverage {
+                    coverage.range(lo, hi)
+                } else {
+                    &mut []
+                },
+                row: 0,
+            }
+        };
+        let entries =
+            &scratch.bin[scratch.bin_start[b] as usize..scratch.bin_start[b + 1] as usize];
+        let tris = || entries.iter().map(|&(c, i)| &lists[c as usize][i as usize]);
+        let n = match pass {
+            Pass::Coverage => band(
+                tris(),
+                y0,
+                y1,
+                w,
+                p.perspective,
+                &mut Coverage { rows: &mut rows },
+            ),
+            Pass::Shade => match p.filter {
+                Filter::Point => shade_band(p, Point, tris(), y0, y1, &mut rows),
+                _ => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
+            },
+        };
+        shaded.fetch_add(n, Ordering::Relaxed);
+        control.bands_done.fetch_add(1, Ordering::Relaxed);
+    });
+    shaded.into_inner()
+}
+
+fn shade_band<'t, S: Sampler>(
+    p: &Prepared,
+    sampler: S,
+    tris: impl Iterator<Item = &'t RasterTri> + Clone,
+    y0: u32,
+    y1: u32,
+    rows: &mut BandRows<'_>,
+) -> u64 {
+    let w = p.view.size[0];
+    let wire = p.mode == Mode::Wireframe;
+    let mut op = Shade {
+        p,
+        sampler,
+        rows,
+        depth_test: wire || p.hidden == Hidden::ZBuffer,
+        depth_only: wire,
+    };
+    let n = band(tris.clone(), y0, y1, w, p.perspective, &mut op);
+    if wire {
+        let ink = if p.background.iter().map(|&c| u32::from(c)).sum::<u32>() > 3 * 127 {
+            [0; 3]
+        } else {
+            [255; 3]
+        };
+        for t in tris {
+            wire_edges(t, y0, y1, w, ink, p.perspective, op.rows);
+        }
+    }
+    n
+}
+
+/// Scan-converts `tris` over rows `y0..y1`.
+fn band<'t, P: PixelOp>(
+    tris: impl Iterator<Item = &'t RasterTri>,
+    y0: u32,
+    y1: u32,
+    w: u32,
+    perspective: bool,
+    op: &mut P,
+) -> u64 {
+    let mut n = 0;
+    for t in tris {
+        let setup = Setup::new(t, w, perspective);
+        let first = (t.rows[0] as u32).max(y0);
+        let last = (t.rows[1] as u32).min(y1 - 1);
+        for y in first..=last {
+            op.set_row(((y - y0) * w) as usize);
+            n += setup.row(i64::from(y), t.model, op);
+        }
+    }
+    n
+}
+
+/// Draws the triangle's edges where they are not hidden: a pixel on an
+/// edge takes the ink if the triangle's own depth at the pixel centre is
+/// within a small tolerance of the depth buffer (thesis figs. 3.3–3.5).
+fn wire_edges(
+    t: &RasterTri,
+    y0: u32,
+    y1: u32,
+    w: u32,
+    ink: [u8; 3],
+    perspective: bool,
+    rows: &mut BandRows<'_>,
+) {
+    let setup = Setup::new(t, w, perspective);
+    let sub = f32::from(1u16 << crate::raster::SUBPIXEL);
+    for k in 0..3 {
+        let (a, b) = (&t.v[k], &t.v[(k + 1) % 3]);
+        let (ax, ay, bx, by) = (
+            a.x as f32 / sub,
+            a.y as f32 / sub,
+            b.x as f32 / sub,
+            b.y as f32 / sub,
+        );
+        let steps = (bx - ax).abs().max((by - ay).abs()).ceil().max(1.0) as u32;
+        for s in 0..=steps {
+            let f = s as f32 / steps as f32;
+            let (x, y) = (ax + (bx - ax) * f, ay + (by - ay) * f);
+            let (px, py) = (x.floor(), y.floor());
+            if px < 0.0 || py < y0 as f32 || px >= w as f32 || py >= y1 as f32 {
+                continue;
+            }
+            let i = (py as u32 - y0) as usize * w as usize + px as usize;
+            let z = setup.depth_at(px + 0.5, py + 0.5);
+            if z >= rows.depth[i] * (1.0 - 1e-3) - 1e-7 {
+                rows.color[i] = ink;
+            }
+        }
+    }
+}

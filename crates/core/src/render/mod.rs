@@ -1,0 +1,299 @@
+//! Frames: [`Renderer::prepare`] turns a [`Scene`] into a [`Prepared`]
+//! (world-space meshes, textures, the view), then [`Renderer::render`]
+//! draws it into a [`Target`].
+//!
+//! `prepare` does everything a frame does not need to redo and skips what
+//! the scene does not use: textures are built once each, lighting is not
+//! computed with shading off. `render` allocates nothing once the target
+//! has seen the scene: its working memory lives in the target and keeps
+//! its capacity. It runs in four phases on the renderer's threads —
+//! vertices, then triangles (cull, clip, project) in fixed chunks, then a
+//! serial binning into 16-row bands, then the bands — and every result is
+//! independent of the thread count, so frames are bit-identical for any.
+
+mod frame;
+mod shade;
+
+use std::sync::atomic::{AtomicBool, AtomicUsize};
+
+use glam::{DVec3, Vec3};
+
+use crate::error::{Error, Location, Result};
+use crate::mesh::Mesh;
+use crate::pool::Pool;
+use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, TextureSource, Wrap};
+use crate::target::Target;
+use crate::texture::Texture;
+use crate::view::View;
+
+/// Rows per band: the unit of parallel work and of progress.
+pub const BAND_ROWS: u32 = 16;
+
+/// What a frame did, for tests and `--verbose`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Triangles of all models.
+    pub triangles_in: u64,
+    /// Skipped wholly outside the view volume (before any setup).
+    pub outside: u64,
+    /// Culled as back faces.
+    pub culled: u64,
+    /// Front faces (or any face, without culling) that cover no pixel
+    /// centre: zero area on screen or too small.
+    pub empty: u64,
+    /// That crossed a clipping plane and were clipped.
+    pub clipped: u64,
+    /// Triangles handed to scan conversion (after clipping).
+    pub drawn: u64,
+    /// Pixels shaded (passed the depth test).
+    pub pixels_shaded: u64,
+    /// Whether the frame was cancelled (bands not drawn keep the background).
+    pub cancelled: bool,
+}
+
+/// Progress and cancellation of a frame, shared with another thread.
+#[derive(Debug, Default)]
+pub struct Control {
+    /// Set to stop the frame early.
+    pub cancel: AtomicBool,
+    /// Bands finished so far.
+    pub bands_done: AtomicUsize,
+}
+
+/// A layer ready to sample.
+#[derive(Clone, Debug)]
+pub(crate) struct PreparedLayer {
+    pub texture: usize,
+    pub wrap: Wrap,
+    pub repeat: [f32; 2],
+    pub flip_v: bool,
+    /// Weight of what lies below, in 1/256 (transparency · 256).
+    pub keep: u32,
+}
+
+/// A model ready to draw: its world-space mesh and layers.
+#[derive(Clone, Debug)]
+pub(crate) struct PreparedModel {
+    pub mesh: Mesh,
+    pub layers: Vec<PreparedLayer>,
+}
+
+/// A scene ready to render at one size.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    pub(crate) view: View,
+    pub(crate) models: Vec<PreparedModel>,
+    pub(crate) textures: Vec<Texture>,
+    pub(crate) background: [u8; 3],
+    pub(crate) filter: Filter,
+    pub(crate) shading: Shading,
+    pub(crate) culling: bool,
+    pub(crate) hidden: Hidden,
+    pub(crate) mode: Mode,
+    pub(crate) perspective: bool,
+    /// Unit direction towards the light, diffuse and ambient intensity.
+    pub(crate) light: (Vec3, f32, f32),
+    /// First vertex of each model in the frame's vertex list, plus the end.
+    pub(crate) vertex_start: Vec<usize>,
+    /// First triangle of each model, plus the end.
+    pub(crate) triangle_start: Vec<usize>,
+}
+
+impl Prepared {
+    /// The view (camera matrices and size).
+    #[must_use]
+    pub fn view(&self) -> &View {
+        &self.view
+    }
+
+    /// A target of the prepared size.
+    ///
+    /// # Errors
+    /// Never for a prepared scene (its size was checked).
+    pub fn new_target(&self) -> Result<Target> {
+        Target::new(self.view.size[0], self.view.size[1])
+    }
+
+    /// Number of bands a frame is drawn in.
+    #[must_use]
+    pub fn bands(&self) -> usize {
+        self.view.size[1].div_ceil(BAND_ROWS) as usize
+    }
+
+    /// Textures built for the scene.
+    #[must_use]
+    pub fn texture_count(&self) -> usize {
+        self.textures.len()
+    }
+}
+
+/// Renders prepared scenes on a fixed set of threads.
+pub struct Renderer {
+    pool: Pool,
+}
+
+impl Renderer {
+    /// A renderer using `threads` threads (0 means all cores).
+    #[must_use]
+    pub fn new(threads: usize) -> Self {
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, usize::from)
+        } else {
+            threads
+        };
+        Self {
+            pool: Pool::new(threads),
+        }
+    }
+
+    /// Threads in use.
+    #[must_use]
+    pub fn threads(&self) -> usize {
+        self.pool.threads()
+    }
+
+    /// Prepares `scene`: meshes in world space, each texture once, the view.
+    ///
+    /// # Errors
+    /// A size out of range, a texture that cannot be loaded, or an option
+    /// this release does not implement yet (filters other than `point` and
+    /// `bilinear`, mappings other than `uv`, the colormap).
+    pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
+        let [w, h] = scene.output.size;
+        crate::target::check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
+        let opts = &scene.render;
+        if !matches!(opts.filter, Filter::Point | Filter::Bilinear) {
+            return Err(Error::unsupported(
+                Location::field("render.filter"),
+                format!(
+                    "filter {} is not implemented yet; use point or bilinear",
+                    opts.filter
+                ),
+            ));
+        }
+        if opts.colormap != crate::scene::Colormap::None {
+            return Err(Error::unsupported(
+                Location::field("render.colormap"),
+                "the 8-bit colormap is not implemented yet",
+            ));
+        }
+        let mut sources: Vec<&TextureSource> = Vec::new();
+        let mut textures = Vec::new();
+        let mut models = Vec::with_capacity(scene.models.len());
+        for (k, m) in scene.models.iter().enumerate() {
+            let mesh = m.model.world_mesh().map_err(|e| {
+                let field = format!("model[{k}].{}", e.field);
+                e.at(Location::field(field))
+            })?;
+            let mut layers = Vec::with_capacity(m.layers.len());
+            for (l, layer) in m.layers.iter().enumerate() {
+                if layer.mapping != Mapping::Uv {
+                    return Err(Error::unsupported(
+                        Location::field(format!("model[{k}].layer[{l}].mapping")),
+                        format!("mapping {} is not implemented yet; use uv", layer.mapping),
+                    ));
+                }
+                let texture = match sources.iter().position(|s| **s == layer.texture) {
+                    Some(i) => i,
+                    None => {
+                        let field = format!("model[{k}].layer[{l}].texture");
+                        textures.push(Texture::from_source(&layer.texture).map_err(
+                            |e| match e {
+                                Error::Io { path, source, .. } => Error::input(
+                                    Location::field(field),
+                                    format!("cannot read {}: {source}", path.display()),
+                                ),
+                                other => other,
+                            },
+                        )?);
+                        sources.push(&layer.texture);
+                        textures.len() - 1
+                    }
+                };
+                layers.push(PreparedLayer {
+                    texture,
+                    wrap: layer.wrap,
+                    repeat: [layer.repeat.x as f32, layer.repeat.y as f32],
+                    flip_v: layer.flip_v,
+                    keep: (layer.transparency * 256.0).round() as u32,
+                });
+            }
+            models.push(PreparedModel { mesh, layers });
+        }
+        let bounds = bounding_sphere(&models);
+        let view = View::new(&scene.camera, [w, h], bounds);
+        let mut vertex_start = vec![0];
+        let mut triangle_start = vec![0];
+        for m in &models {
+            vertex_start.push(vertex_start.last().copied().unwrap_or(0) + m.mesh.vertices.len());
+            triangle_start
+                .push(triangle_start.last().copied().unwrap_or(0) + m.mesh.triangles.len());
+        }
+        let light = &scene.light;
+        Ok(Prepared {
+            view,
+            models,
+            textures,
+            background: scene.output.background,
+            filter: opts.filter,
+            shading: opts.shading,
+            culling: opts.culling,
+            hidden: opts.hidden,
+            mode: opts.mode,
+            perspective: opts.interpolation == crate::scene::Interpolation::Perspective,
+            light: (
+                light.direction.normalize_or(DVec3::Z).as_vec3(),
+                light.intensity as f32,
+                light.ambient as f32,
+            ),
+            vertex_start,
+            triangle_start,
+        })
+    }
+
+    /// Draws `prepared` into `target` (which must have its size).
+    ///
+    /// # Errors
+    /// A target of another size.
+    pub fn render(
+        &self,
+        prepared: &Prepared,
+        target: &mut Target,
+        control: &Control,
+    ) -> Result<RenderStats> {
+        frame::render(&self.pool, prepared, target, control, frame::Pass::Shade)
+    }
+
+    /// Counts, for every pixel, how many triangles cover it (no depth test,
+    /// no shading) into `target.coverage`; for testing watertightness.
+    ///
+    /// # Errors
+    /// A target of another size.
+    pub fn coverage(&self, prepared: &Prepared, target: &mut Target) -> Result<RenderStats> {
+        frame::render(
+            &self.pool,
+            prepared,
+            target,
+            &Control::default(),
+            frame::Pass::Coverage,
+        )
+    }
+}
+
+fn relocate(e: Error, field: &str) -> Error {
+    match e {
+        Error::Input { message, .. } => Error::input(Location::field(field), message),
+        Error::Limit { message, .. } => Error::limit(Location::field(field), message),
+        other => other,
+    }
+}
+
+/// A sphere around every vertex: the box's centre and half diagonal.
+fn bounding_sphere(models: &[PreparedModel]) -> Option<(DVec3, f64)> {
+    let (lo, hi) = models
+        .iter()
+        .filter_map(|m| m.mesh.bounds())
+        .reduce(|(a, b), (c, d)| (a.min(c), b.max(d)))?;
+    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+    Some(((lo + hi) * 0.5, (hi - lo).length() * 0.5))
+}

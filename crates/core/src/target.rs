@@ -1,0 +1,99 @@
+//! The frame a render writes: 8-bit RGB colour and depth per pixel, plus
+//! the scratch memory the renderer reuses from frame to frame (so that a
+//! render allocates nothing once a target has seen a scene).
+
+use crate::error::{Error, Location, Result};
+use crate::limits::MAX_IMAGE_SIDE;
+use crate::raster::RasterTri;
+
+/// Per-frame working memory, kept between frames.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    /// Clip-space vertices of every model, concatenated.
+    pub verts: Vec<crate::clip::ClipVert>,
+    /// Triangles after culling and clipping, one list per geometry chunk.
+    pub chunks: Vec<Vec<RasterTri>>,
+    /// Draw order (depth sort), as (chunk, index) pairs.
+    pub order: Vec<(u32, u32)>,
+    /// Sort keys for the depth sort.
+    pub keys: Vec<(u32, u32, u32)>,
+    /// Start of each band's list in `bin`, plus one end.
+    pub bin_start: Vec<u32>,
+    /// Triangles per band, as indices into `order` or packed (chunk, index).
+    pub bin: Vec<(u32, u32)>,
+}
+
+/// An output frame.
+///
+/// # Guarantees
+/// `width` and `height` are 1 to [`MAX_IMAGE_SIDE`]; `color` and `depth`
+/// hold `width × height` values, row 0 at the top.
+pub struct Target {
+    width: u32,
+    height: u32,
+    /// 8-bit RGB, row by row from the top.
+    pub color: Vec<[u8; 3]>,
+    /// Depth z/w per pixel: 1 at the near plane, towards 0 far away, 0 where
+    /// nothing was drawn.
+    pub depth: Vec<f32>,
+    /// Hits per pixel, kept only by [`crate::render::Renderer::coverage`].
+    pub coverage: Vec<u16>,
+    pub(crate) scratch: Scratch,
+}
+
+impl Target {
+    /// A black frame of `width × height`.
+    ///
+    /// # Errors
+    /// A side of 0 or over [`MAX_IMAGE_SIDE`].
+    pub fn new(width: u32, height: u32) -> Result<Self> {
+        check_size(width, height)?;
+        let n = width as usize * height as usize;
+        Ok(Self {
+            width,
+            height,
+            color: vec![[0; 3]; n],
+            depth: vec![0.0; n],
+            coverage: Vec::new(),
+            scratch: Scratch::default(),
+        })
+    }
+
+    /// Width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The colour buffer as bytes (RGB, row 0 at the top).
+    #[must_use]
+    pub fn rgb_bytes(&self) -> &[u8] {
+        self.color.as_flattened()
+    }
+}
+
+/// Checks an output size against the limits.
+///
+/// # Errors
+/// A side of 0 or over [`MAX_IMAGE_SIDE`].
+pub fn check_size(width: u32, height: u32) -> Result<()> {
+    if width == 0 || height == 0 {
+        return Err(Error::input(
+            Location::field("size"),
+            format!("{width}×{height}: both sides must be at least 1"),
+        ));
+    }
+    if width > MAX_IMAGE_SIDE || height > MAX_IMAGE_SIDE {
+        return Err(Error::limit(
+            Location::field("size"),
+            format!("{width}×{height}: the largest side is {MAX_IMAGE_SIDE}"),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,126 @@
+//! Texture images in memory: RGB8 texels, stored bottom row first so that
+//! texel (i, k) with k counted from the bottom covers
+//! s ∈ [i/W, (i+1)/W), t ∈ [k/H, (k+1)/H) (DESIGN.md's convention: row 0 of
+//! an image file is the top, t = 1).
+
+use std::path::Path;
+
+use crate::error::{Error, Location, Result};
+use crate::limits::MAX_TEXTURE_SIDE;
+use crate::scene::TextureSource;
+
+/// An RGB8 texture.
+///
+/// # Guarantees
+/// `width` and `height` are at least 1 and at most
+/// [`MAX_TEXTURE_SIDE`]; there are `width × height` texels.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Texture {
+    width: u32,
+    height: u32,
+    /// Rows from the bottom (t = 0) up.
+    texels: Vec<[u8; 3]>,
+}
+
+impl Texture {
+    /// A texture from rows given top first, as in image files.
+    ///
+    /// # Errors
+    /// A size of 0 or over [`MAX_TEXTURE_SIDE`], or a texel count that does
+    /// not match.
+    pub fn from_top_rows(width: u32, height: u32, top_first: &[[u8; 3]]) -> Result<Self> {
+        let at = Location::field("texture");
+        if width == 0 || height == 0 || width > MAX_TEXTURE_SIDE || height > MAX_TEXTURE_SIDE {
+            return Err(Error::limit(
+                at,
+                format!("{width}×{height} texels; sides must be 1 to {MAX_TEXTURE_SIDE}"),
+            ));
+        }
+        if top_first.len() != width as usize * height as usize {
+            return Err(Error::input(at, "texel count does not match the size"));
+        }
+        let texels = top_first
+            .chunks(width as usize)
+            .rev()
+            .flatten()
+            .copied()
+            .collect();
+        Ok(Self {
+            width,
+            height,
+            texels,
+        })
+    }
+
+    /// `checker:SIZE:CHECKS` (see [`TextureSource::Checker`]).
+    #[must_use]
+    pub fn checker(size: u32, checks: u32) -> Self {
+        let size = size.clamp(1, MAX_TEXTURE_SIDE);
+        let checks = checks.clamp(1, size);
+        let cell = |k: u32| u64::from(k) * u64::from(checks) / u64::from(size);
+        let mut texels = Vec::with_capacity(size as usize * size as usize);
+        // Rows bottom first: bottom row k is image row j = size − 1 − k.
+        for k in 0..size {
+            let j = size - 1 - k;
+            for i in 0..size {
+                let white = (cell(i) + cell(j)) % 2 == 0;
+                texels.push(if white { [255; 3] } else { [0; 3] });
+            }
+        }
+        Self {
+            width: size,
+            height: size,
+            texels,
+        }
+    }
+
+    /// Reads an image file (PNG or JPEG) as RGB8.
+    ///
+    /// # Errors
+    /// I/O failure, an undecodable file, or a size beyond the limit.
+    pub fn load(path: &Path) -> Result<Self> {
+        let img = image::open(path).map_err(|e| match e {
+            image::ImageError::IoError(io) => Error::io(path, "read", io),
+            other => Error::input(
+                Location::file(path),
+                format!("cannot decode image: {other}"),
+            ),
+        })?;
+        let rgb = img.to_rgb8();
+        let texels: Vec<[u8; 3]> = rgb.pixels().map(|p| p.0).collect();
+        Self::from_top_rows(rgb.width(), rgb.height(), &texels).map_err(|e| e.in_file(path))
+    }
+
+    /// The texture a layer names.
+    ///
+    /// # Errors
+    /// As [`Texture::load`] for image files.
+    pub fn from_source(source: &TextureSource) -> Result<Self> {
+        match source {
+            TextureSource::Checker { size, checks } => Ok(Self::checker(*size, *checks)),
+            TextureSource::Image(path) => Self::load(path),
+        }
+    }
+
+    /// Width in texels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in texels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Texel `i` along s of row `k` counted from the bottom (t = 0).
+    ///
+    /// # Panics
+    /// If out of range.
+    #[inline]
+    #[must_use]
+    pub fn texel(&self, i: u32, k: u32) -> [u8; 3] {
+        self.texels[k as usize * self.width as usize + i as usize]
+    }
+}
