@@ -1,6 +1,7 @@
 //! `txtmp`: batch use of txtmp from scene files.
 
 mod mesh_cmd;
+mod render_cmd;
 
 use std::process::ExitCode;
 
@@ -17,12 +18,14 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Mesh(mesh_cmd::MeshArgs),
+    Render(render_cmd::RenderArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Mesh(args) => mesh_cmd::run(&args),
+        Command::Render(args) => render_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

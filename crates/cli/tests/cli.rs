@@ -216,3 +216,120 @@ fn every_kind_of_bad_input_exits_1_with_its_place() {
         }
     }
 }
+
+#[test]
+fn render_writes_the_frame_the_library_draws() {
+    let dir = scratch("cli_render");
+    let scene_path = workspace("examples/scenes/fig3_5_supertoroid.toml");
+    let out = dir.join("torus.png");
+    let run = txtmp(&[
+        "render",
+        scene_path.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "96x64",
+        "--threads",
+        "3",
+        "--verbose",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(String::from_utf8_lossy(&run.stderr).contains("pixels shaded"));
+    let png = image::open(&out).unwrap().to_rgb8();
+    let mut scene = Scene::from_file(&scene_path).unwrap();
+    scene.output.size = [96, 64];
+    let r = txtmp_core::Renderer::new(1);
+    let p = r.prepare(&scene).unwrap();
+    let mut t = p.new_target().unwrap();
+    r.render(&p, &mut t, &txtmp_core::Control::default())
+        .unwrap();
+    assert_eq!(png.as_raw().as_slice(), t.rgb_bytes());
+    // EXR too, with the filter overridden.
+    let exr = dir.join("torus.exr");
+    let run = txtmp(&[
+        "render",
+        scene_path.to_str().unwrap(),
+        "-o",
+        exr.to_str().unwrap(),
+        "--filter",
+        "point",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        std::fs::read(&exr)
+            .unwrap()
+            .starts_with(&[0x76, 0x2f, 0x31, 0x01]),
+        "EXR magic"
+    );
+}
+
+#[test]
+fn render_rejects_bad_requests_and_leaves_no_file() {
+    let dir = scratch("cli_render_bad");
+    let scene = workspace("examples/scenes/fig3_3_superellipsoid.toml");
+    let scene = scene.to_str().unwrap();
+    let out = dir.join("out.png");
+    let out_s = out.to_str().unwrap();
+    let missing = dir.join("no/folder/out.png");
+    let cases: [(&[&str], &str); 7] = [
+        (&["--size", "0x10"], "at least 1"),
+        (&["--size", "20000x10"], "16384"),
+        (&["--size", "12"], "WIDTHxHEIGHT"),
+        (&["--filter", "gaussian"], "unknown filter"),
+        (&["--filter", "ewa"], "not implemented yet"),
+        (&["-o", missing.to_str().unwrap()], "cannot write"),
+        (&["-o", "out.bmp"], ".png or .exr"),
+    ];
+    for (extra, words) in cases {
+        let mut args = vec!["render", scene];
+        if !extra.contains(&"-o") {
+            args.extend(["-o", out_s]);
+        }
+        args.extend(extra);
+        let run = txtmp(&args);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_ne!(run.status.code(), Some(0), "{extra:?}");
+        assert!(err.contains(words), "{extra:?}: want \"{words}\" in {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(
+            std::fs::read_dir(&dir).unwrap().count(),
+            0,
+            "{extra:?} left a file"
+        );
+    }
+}
+
+#[test]
+fn a_missing_texture_names_the_layer() {
+    let dir = scratch("cli_texture");
+    let scene = dir.join("s.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\neye = [0, -5, 2]\ntarget = [0, 0, 0]\n[[model]]\nkind = \"superellipsoid\"\n[[model.layer]]\ntexture = \"nope.png\"\n",
+    )
+    .unwrap();
+    let out = dir.join("out.png");
+    let run = txtmp(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("s.toml")
+            && err.contains("model[0].layer[0].texture")
+            && err.contains("nope.png"),
+        "{err}"
+    );
+    assert!(!out.exists());
+}

@@ -1,0 +1,102 @@
+//! `txtmp render`: draw a scene to PNG or EXR.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use txtmp_core::io::frame::{FrameFormat, write_frame};
+use txtmp_core::scene::Filter;
+use txtmp_core::{Control, Error, Location, Renderer, Scene};
+
+/// Render a scene file to an image.
+///
+/// The output format follows the extension: `.png` (8-bit RGB) or `.exr`
+/// (linear float RGB plus depth Z, the distance along the line of sight).
+/// The file is written atomically: on any error no file is left behind.
+#[derive(Args)]
+pub struct RenderArgs {
+    /// Scene file (.toml).
+    scene: PathBuf,
+    /// Output image (.png or .exr).
+    #[arg(short, long, value_name = "OUT.png")]
+    output: PathBuf,
+    /// Output size, overriding the scene's `output.size`.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<[u32; 2]>,
+    /// Texture filter, overriding the scene's `render.filter`.
+    #[arg(long, value_name = "NAME", value_parser = Filter::parse)]
+    filter: Option<Filter>,
+    /// Threads to render on (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Print timings and render statistics.
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let bad = || format!("\"{s}\": expected WIDTHxHEIGHT, e.g. 640x480");
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    Ok([
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    ])
+}
+
+pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
+    FrameFormat::of(&args.output)?;
+    let t0 = Instant::now();
+    let mut scene = Scene::from_file(&args.scene)?;
+    if let Some(size) = args.size {
+        scene.output.size = size;
+    }
+    if let Some(filter) = args.filter {
+        scene.render.filter = filter;
+    }
+    let renderer = Renderer::new(args.threads);
+    let prepared = renderer
+        .prepare(&scene)
+        .map_err(|e| in_scene(e, &args.scene))?;
+    let mut target = prepared.new_target()?;
+    let t1 = Instant::now();
+    let stats = renderer.render(&prepared, &mut target, &Control::default())?;
+    let t2 = Instant::now();
+    write_frame(&args.output, &target, prepared.view())?;
+    if args.verbose {
+        let [w, h] = scene.output.size;
+        eprintln!(
+            "{w}×{h} on {} threads: load+prepare {:.1} ms, render {:.1} ms",
+            renderer.threads(),
+            (t1 - t0).as_secs_f64() * 1e3,
+            (t2 - t1).as_secs_f64() * 1e3
+        );
+        eprintln!(
+            "triangles: {} in, {} outside, {} culled, {} clipped, {} too small, {} drawn; {} pixels shaded",
+            stats.triangles_in,
+            stats.outside,
+            stats.culled,
+            stats.clipped,
+            stats.empty,
+            stats.drawn,
+            stats.pixels_shaded
+        );
+    }
+    Ok(())
+}
+
+/// Names the scene file in errors that came without one.
+fn in_scene(e: Error, scene: &std::path::Path) -> Error {
+    match e {
+        Error::Io { .. } => e,
+        other => {
+            if other
+                .location()
+                .is_some_and(|l: &Location| l.file.is_none())
+            {
+                other.in_file(scene)
+            } else {
+                other
+            }
+        }
+    }
+}
