@@ -1,14 +1,19 @@
 //! `txtmp-gui`: the desktop app. Until the panel, canvas and paint brush of
-//! thesis Appendix A are built, it opens on the default scene and shows its
-//! models as an isometric wireframe with their sizes. `txtmp-gui SCENE.toml`
-//! opens another scene.
+//! thesis Appendix A are built, it opens on the default scene and shows it
+//! rendered, with its models' sizes. `txtmp-gui SCENE.toml` opens another
+//! scene.
 
 use eframe::egui;
-use txtmp_core::{Mesh, Scene};
+use txtmp_core::{Control, Renderer, Scene};
 
 struct App {
-    models: Vec<(String, Mesh)>,
+    /// Scene name, or why the default scene is shown instead.
     status: String,
+    /// One line per model.
+    models: Vec<String>,
+    /// The rendered frame, or the error that prevented it.
+    frame: Result<egui::ColorImage, String>,
+    texture: Option<egui::TextureHandle>,
 }
 
 impl App {
@@ -24,19 +29,29 @@ impl App {
             .models
             .iter()
             .enumerate()
-            .filter_map(|(k, m)| {
+            .map(|(k, m)| {
                 let name = m.name.clone().unwrap_or_else(|| format!("model {k}"));
-                m.model.world_mesh().ok().map(|mesh| (name, mesh))
+                format!("{name}: {}", m.model.geometry.kind())
             })
             .collect();
-        Self { models, status }
+        Self {
+            status,
+            models,
+            frame: render(&scene),
+            texture: None,
+        }
     }
 }
 
-/// Isometric view of a world point (z up), in units of the model.
-fn isometric(p: txtmp_core::glam::Vec3) -> egui::Vec2 {
-    let (c, s) = (30f32.to_radians().cos(), 30f32.to_radians().sin());
-    egui::vec2((p.x - p.y) * c, -(p.z + (p.x + p.y) * s))
+fn render(scene: &Scene) -> Result<egui::ColorImage, String> {
+    let renderer = Renderer::new(0);
+    let prepared = renderer.prepare(scene).map_err(|e| e.to_string())?;
+    let mut target = prepared.new_target().map_err(|e| e.to_string())?;
+    renderer
+        .render(&prepared, &mut target, &Control::default())
+        .map_err(|e| e.to_string())?;
+    let size = [target.width() as usize, target.height() as usize];
+    Ok(egui::ColorImage::from_rgb(size, target.rgb_bytes()))
 }
 
 impl eframe::App for App {
@@ -45,36 +60,23 @@ impl eframe::App for App {
             ui.heading("txtmp");
             ui.label(
                 "Texture mapping on geometrical models. The full app (panel, canvas, paint \
-                 brush) is under construction; this is the geometry of:",
+                 brush) is under construction; this is a render of:",
             );
             ui.label(&self.status);
-            for (name, mesh) in &self.models {
-                ui.label(format!(
-                    "{name}: {} vertices, {} triangles",
-                    mesh.vertices.len(),
-                    mesh.triangle_count()
-                ));
+            for line in &self.models {
+                ui.label(line);
             }
         });
-        egui::CentralPanel::default().show(ui, |ui| {
-            let rect = ui.available_rect_before_wrap();
-            let painter = ui.painter_at(rect);
-            // Fit the isometric bounds of every vertex into the panel.
-            let projected = self
-                .models
-                .iter()
-                .flat_map(|(_, m)| m.vertices.iter().map(|v| isometric(v.position).to_pos2()));
-            let bounds = egui::Rect::from_points(&projected.collect::<Vec<_>>());
-            let scale = 0.9 * (rect.width() / bounds.width()).min(rect.height() / bounds.height());
-            let scale = if scale.is_finite() { scale } else { 1.0 };
-            let offset = rect.center() - bounds.center().to_vec2() * scale;
-            let stroke = egui::Stroke::new(1.0, egui::Color32::from_gray(200));
-            for (_, mesh) in &self.models {
-                let at = |i: u32| offset + isometric(mesh.vertices[i as usize].position) * scale;
-                for &[a, b, c] in &mesh.triangles {
-                    painter.line_segment([at(a), at(b)], stroke);
-                    painter.line_segment([at(b), at(c)], stroke);
-                }
+        egui::CentralPanel::default().show(ui, |ui| match &self.frame {
+            Ok(image) => {
+                let texture = self.texture.get_or_insert_with(|| {
+                    ui.ctx()
+                        .load_texture("frame", image.clone(), egui::TextureOptions::NEAREST)
+                });
+                ui.image((texture.id(), texture.size_vec2()));
+            }
+            Err(e) => {
+                ui.colored_label(egui::Color32::LIGHT_RED, e);
             }
         });
     }
