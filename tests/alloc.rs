@@ -1,0 +1,71 @@
+//! `render` allocates nothing once a target has seen the scene: counted by
+//! a global allocator. One test in this binary, so nothing else allocates
+//! while it counts.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use txtmp::{Control, Renderer, Scene};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator, counting.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn render_allocates_nothing_after_the_first_frame() {
+    let base = "[output]\nsize = [200, 150]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n";
+    let torus = "[[model]]\nkind = \"supertoroid\"\nk = 2\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n";
+    let cases = [
+        format!("{base}[render]\nfilter = \"bilinear\"\n{torus}"),
+        format!(
+            "{base}[render]\nfilter = \"point\"\nhidden = \"depth-sort\"\nshading = \"none\"\n{torus}"
+        ),
+        format!("{base}[render]\nmode = \"wireframe\"\n{torus}"),
+        // The eye inside the torus: clipping on every frame.
+        format!(
+            "[output]\nsize = [200, 150]\n[camera]\neye = [2, 0, 0]\ntarget = [2, 1, 0]\n[render]\nculling = false\n{torus}"
+        ),
+    ];
+    for threads in [1, 2, 3] {
+        let renderer = Renderer::new(threads);
+        for text in &cases {
+            let scene = Scene::from_toml(text, Path::new("alloc.toml"), Path::new(".")).unwrap();
+            let prepared = renderer.prepare(&scene).unwrap();
+            let mut target = prepared.new_target().unwrap();
+            let control = Control::default();
+            let first = renderer.render(&prepared, &mut target, &control).unwrap();
+            assert!(first.pixels_shaded > 0);
+            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            for _ in 0..3 {
+                let again = renderer.render(&prepared, &mut target, &control).unwrap();
+                assert_eq!(again, first);
+            }
+            let after = ALLOCATIONS.load(Ordering::SeqCst);
+            assert_eq!(
+                after - before,
+                0,
+                "{threads} threads: {} allocations in 3 frames of\n{text}",
+                after - before
+            );
+        }
+    }
+}

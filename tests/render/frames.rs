@@ -1,0 +1,200 @@
+//! Whole frames: thread counts, statistics, cancellation, depth sort
+//! against the z-buffer, file output.
+
+use std::sync::atomic::Ordering;
+
+use txtmp::io::frame::{exr_bytes, png_bytes};
+use txtmp::{Control, Renderer};
+
+use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, render};
+
+const TORUS: &str = "kind = \"supertoroid\"\nm = 0.7\nn = 0.6\nk = 2.0\na = [0.6, 0.6, 0.6]\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:128:8\"";
+
+#[test]
+fn frames_are_bit_identical_for_any_thread_count() {
+    for (camera, render_opts) in [
+        (PERSPECTIVE, "filter = \"bilinear\""),
+        (AXONOMETRIC, "filter = \"point\"\nhidden = \"depth-sort\""),
+        (PERSPECTIVE, "mode = \"wireframe\""),
+    ] {
+        let s = one_model([203, 157], camera, render_opts, TORUS);
+        let (one, s1) = render(&s, 1);
+        for threads in [2, 7] {
+            let (many, sn) = render(&s, threads);
+            assert_eq!(one.color, many.color, "{threads} threads, {render_opts}");
+            assert_eq!(
+                one.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                many.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>()
+            );
+            assert_eq!(s1, sn);
+        }
+    }
+}
+
+#[test]
+fn statistics_show_culling_and_clipping_skip_work() {
+    let sphere = "kind = \"superellipsoid\"\nsegments = [64, 32]";
+    let (_, on) = render(
+        &one_model([128, 128], PERSPECTIVE, "culling = true", sphere),
+        2,
+    );
+    let (_, off) = render(
+        &one_model([128, 128], PERSPECTIVE, "culling = false", sphere),
+        2,
+    );
+    assert_eq!(on.triangles_in, 64 * 32 * 2 - 2 * 64);
+    // The back faces, counted independently from the world-space mesh:
+    // those whose normal points away from the eye.
+    let scene = one_model([128, 128], PERSPECTIVE, "", sphere);
+    let mesh = scene.models[0].model.world_mesh().unwrap();
+    let eye = scene.camera.eye.as_vec3();
+    let away = (0..mesh.triangle_count())
+        .filter(|&t| {
+            let c: glam::Vec3 = mesh.triangle_positions(t).iter().sum::<glam::Vec3>() / 3.0;
+            mesh.face_normal(t).dot(c - eye) >= 0.0
+        })
+        .count() as u64;
+    assert!(
+        on.culled.abs_diff(away) * 100 <= on.triangles_in,
+        "culled {} vs {away} facing away",
+        on.culled
+    );
+    assert_eq!(on.culled + on.empty + on.drawn, on.triangles_in);
+    assert_eq!(off.culled, 0);
+    assert_eq!(off.drawn + off.empty, off.triangles_in);
+    assert!(on.pixels_shaded < off.pixels_shaded);
+    // Behind the eye: everything is skipped before setup.
+    let behind = one_model(
+        [128, 128],
+        "eye = [0, -5, 0]\ntarget = [0, -10, 0]",
+        "",
+        sphere,
+    );
+    let (t, stats) = render(&behind, 2);
+    assert_eq!(stats.outside, stats.triangles_in);
+    assert_eq!((stats.drawn, stats.pixels_shaded), (0, 0));
+    assert!(t.color.iter().all(|&c| c == [20, 30, 40]));
+    // Beside the view (but within the guard band): skipped too.
+    let beside = one_model(
+        [128, 128],
+        "eye = [0, -5, 0]\ntarget = [3, -5, 0]\nfov_y_deg = 30",
+        "",
+        sphere,
+    );
+    let (_, stats) = render(&beside, 2);
+    assert_eq!(stats.outside, stats.triangles_in, "{stats:?}");
+    // The eye on a vertex of the sphere, looking in: the triangles around
+    // it cross the near plane and are clipped, the rest are not.
+    let on = one_model(
+        [128, 128],
+        "eye = [0, -1, 0]\ntarget = [0, 1, 0]",
+        "culling = false",
+        sphere,
+    );
+    let (_, stats) = render(&on, 2);
+    assert!(stats.clipped > 0 && stats.clipped <= 8, "{stats:?}");
+    assert!(
+        stats.outside > 0 && stats.pixels_shaded == 128 * 128,
+        "{stats:?}"
+    );
+}
+
+#[test]
+fn a_cancelled_frame_returns_with_the_background() {
+    let s = one_model([256, 256], PERSPECTIVE, "", TORUS);
+    let r = Renderer::new(2);
+    let p = r.prepare(&s).unwrap();
+    let mut t = p.new_target().unwrap();
+    let control = Control::default();
+    control.cancel.store(true, Ordering::Relaxed);
+    let stats = r.render(&p, &mut t, &control).unwrap();
+    assert!(stats.cancelled);
+    assert_eq!(stats.pixels_shaded, 0);
+    assert!(t.color.iter().all(|&c| c == [20, 30, 40]));
+    assert!(t.depth.iter().all(|&d| d == 0.0));
+    // The same target then renders the whole frame, and progress counts it.
+    control.cancel.store(false, Ordering::Relaxed);
+    let stats = r.render(&p, &mut t, &control).unwrap();
+    assert!(!stats.cancelled && stats.pixels_shaded > 0);
+    assert_eq!(control.bands_done.load(Ordering::Relaxed), p.bands());
+}
+
+#[test]
+fn depth_sort_agrees_with_the_z_buffer_on_scenes_without_intersections() {
+    let convex = "kind = \"superellipsoid\"\nm = 0.5\nn = 0.8\nsegments = [48, 24]\n[[model.layer]]\ntexture = \"checker:64:8\"";
+    for camera in [PERSPECTIVE, AXONOMETRIC] {
+        let (z, _) = render(
+            &one_model([160, 120], camera, "hidden = \"zbuffer\"", convex),
+            2,
+        );
+        let (d, _) = render(
+            &one_model([160, 120], camera, "hidden = \"depth-sort\"", convex),
+            2,
+        );
+        assert_eq!(z.color, d.color, "convex body");
+        // The torus is not convex: the thesis's farthest-vertex order can
+        // misplace a few triangles where the ring overlaps itself.
+        let (z, _) = render(
+            &one_model([160, 120], camera, "hidden = \"zbuffer\"", TORUS),
+            2,
+        );
+        let (d, _) = render(
+            &one_model([160, 120], camera, "hidden = \"depth-sort\"", TORUS),
+            2,
+        );
+        let differ = z.color.iter().zip(&d.color).filter(|(a, b)| a != b).count();
+        assert!(differ * 100 < z.color.len(), "{differ} pixels differ");
+    }
+}
+
+#[test]
+fn png_and_exr_hold_the_frame() {
+    let s = one_model([64, 48], PERSPECTIVE, "", TORUS);
+    let r = Renderer::new(1);
+    let p = r.prepare(&s).unwrap();
+    let mut t = p.new_target().unwrap();
+    r.render(&p, &mut t, &Control::default()).unwrap();
+    let png = image::load_from_memory(&png_bytes(&t).unwrap())
+        .unwrap()
+        .to_rgb8();
+    assert_eq!(png.as_raw().as_slice(), t.rgb_bytes());
+    use exr::prelude::ReadChannels as _;
+    use exr::prelude::ReadLayers as _;
+    let exr = exr::prelude::read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .all_layers()
+        .all_attributes()
+        .from_buffered(std::io::Cursor::new(exr_bytes(&t, p.view()).unwrap()))
+        .unwrap();
+    let layer = &exr.layer_data[0];
+    let names: Vec<String> = layer
+        .channel_data
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    assert_eq!(names, ["B", "G", "R", "Z"]);
+    let z = &layer.channel_data.list[3].sample_data;
+    let g = &layer.channel_data.list[1].sample_data;
+    for i in 0..t.color.len() {
+        let zi = z.value_by_flat_index(i).to_f32();
+        if t.depth[i] == 0.0 {
+            assert!(zi.is_infinite());
+        } else {
+            // Depth is near/distance: the distance comes back.
+            let want = p.view().near as f32 / t.depth[i];
+            assert!((zi - want).abs() <= want * 1e-6, "{zi} vs {want}");
+            assert!(zi > 3.0 && zi < 9.0, "{zi}");
+        }
+        let gi = g.value_by_flat_index(i).to_f32();
+        let srgb = f32::from(t.color[i][1]) / 255.0;
+        let lin = if srgb <= 0.04045 {
+            srgb / 12.92
+        } else {
+            ((srgb + 0.055) / 1.055).powf(2.4)
+        };
+        assert!((gi - lin).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,10 @@
+//! Integration tests of the renderer, a module per area. Reference images
+//! live in `tests/images/render/`; `TXTMP_BLESS=1 cargo test -p txtmp
+//! --test render` rewrites them, and a mismatch writes the actual image to
+//! `tests/output/` (ignored by git).
+
+mod frames;
+mod pixels;
+mod references;
+mod stress;
+mod support;

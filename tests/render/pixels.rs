@@ -1,0 +1,186 @@
+//! Where pixels land: the projection pinned by hand, exact texel lookup,
+//! and watertight scan conversion.
+
+use glam::{DVec3, Vec2};
+use txtmp::view::View;
+use txtmp::{Renderer, Target};
+
+use crate::support::{one_model, render, scene};
+
+#[test]
+fn a_vertex_projected_by_hand_lands_on_its_pixel() {
+    let s = one_model(
+        [200, 100],
+        "eye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov_y_deg = 90",
+        "",
+        "kind = \"superellipsoid\"",
+    );
+    // f = 1/tan(45°) = 1, aspect 2: (1, 0.5, 0) is 5 in front of the eye,
+    // x_ndc = 1/2·1/5 = 0.1, y_ndc = 0.5/5 = 0.1 → pixel (110, 45).
+    let v = View::new(&s.camera, [200, 100], Some((DVec3::ZERO, 1.0)));
+    let (px, depth) = v.project(DVec3::new(1.0, 0.5, 0.0)).unwrap();
+    assert!((px - Vec2::new(110.0, 45.0)).length() < 1e-4, "{px:?}");
+    // Reverse depth: near / distance.
+    assert!((f64::from(depth) - v.near / 5.0).abs() < 1e-9);
+    // Behind the eye: not in the view.
+    assert!(v.project(DVec3::new(0.0, 0.0, 6.0)).is_none());
+
+    let a = one_model(
+        [200, 100],
+        "projection = \"axonometric\"\nheight = 4\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, 1, 0]",
+        "",
+        "kind = \"superellipsoid\"",
+    );
+    // x_ndc = 1/(4·2/2) = 0.25 → 125; y_ndc = 0.5/2 = 0.25 → 37.5.
+    let v = View::new(&a.camera, [200, 100], Some((DVec3::ZERO, 1.0)));
+    let (px, _) = v.project(DVec3::new(1.0, 0.5, 0.0)).unwrap();
+    assert!((px - Vec2::new(125.0, 37.5)).length() < 1e-4, "{px:?}");
+}
+
+/// The unit square [0, 1]² at z = 0 with (u, v) = (x, y), seen from above
+/// so that pixel (x, y) of an n×n image covers texel (x, y).
+fn square(n: u32, texture: &str, filter: &str) -> txtmp::Scene {
+    scene(&format!(
+        r#"
+[output]
+size = [{n}, {n}]
+[camera]
+projection = "axonometric"
+height = 1.0
+eye = [0.5, 0.5, 5.0]
+target = [0.5, 0.5, 0.0]
+up = [0.0, 1.0, 0.0]
+[render]
+filter = "{filter}"
+shading = "none"
+[[model]]
+kind = "mesh"
+vertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+uvs = [[0, 0], [1, 0], [1, 1], [0, 1]]
+triangles = [[0, 1, 2], [0, 2, 3]]
+[[model.layer]]
+texture = "{texture}"
+"#
+    ))
+}
+
+#[test]
+fn a_checker_square_reproduces_its_texels_exactly() {
+    for (n, checks) in [(64, 8), (64, 64), (48, 5), (7, 7)] {
+        let (t, stats) = render(&square(n, &format!("checker:{n}:{checks}"), "point"), 2);
+        assert_eq!(stats.pixels_shaded, u64::from(n * n), "every pixel once");
+        for y in 0..n {
+            for x in 0..n {
+                let cell = |k: u32| k * checks / n;
+                let want = if (cell(x) + cell(y)) % 2 == 0 {
+                    [255; 3]
+                } else {
+                    [0; 3]
+                };
+                assert_eq!(
+                    t.color[(y * n + x) as usize],
+                    want,
+                    "{n}/{checks} pixel ({x}, {y})"
+                );
+            }
+        }
+    }
+    // Bilinear at texel centres is the texel itself.
+    let (t, _) = render(&square(32, "checker:32:4", "bilinear"), 1);
+    let (p, _) = render(&square(32, "checker:32:4", "point"), 1);
+    assert_eq!(t.color, p.color);
+}
+
+fn coverage(scene: &txtmp::Scene) -> Target {
+    let r = Renderer::new(2);
+    let p = r.prepare(scene).unwrap();
+    let mut t = p.new_target().unwrap();
+    r.coverage(&p, &mut t).unwrap();
+    t
+}
+
+#[test]
+fn closed_meshes_are_covered_watertight_at_many_orientations() {
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let shapes = [
+        (
+            "superellipsoid",
+            "m = 1.0\nn = 1.0\nsegments = [24, 12]",
+            true,
+        ),
+        (
+            "superellipsoid",
+            "m = 0.3\nn = 1.7\nsegments = [17, 9]",
+            true,
+        ),
+        (
+            "supertoroid",
+            "m = 0.6\nn = 1.2\nk = 2.2\nsegments = [30, 14]",
+            false,
+        ),
+        (
+            "superellipsoid",
+            "m = 3.0\nn = 2.5\nsegments = [20, 11]",
+            false,
+        ),
+    ];
+    let mut checked = 0;
+    for (kind, params, convex) in shapes {
+        for _ in 0..12 {
+            let axis = [next() - 0.5, next() - 0.5, next() - 0.5];
+            let angle = next() * 360.0;
+            let shift = [next() - 0.5, next() - 0.5, next() - 0.5];
+            let model = format!(
+                "kind = \"{kind}\"\n{params}\ntransform = [{{ rotate = {{ axis = [{}, {}, {}], angle_deg = {angle} }} }}, {{ translate = [{}, {}, {}] }}]",
+                axis[0], axis[1], axis[2], shift[0], shift[1], shift[2]
+            );
+            for culling in [false, true] {
+                let s = one_model(
+                    [97, 89],
+                    "eye = [0.3, -4.5, 0.7]\ntarget = [0, 0, 0]\nfov_y_deg = 45",
+                    &format!("culling = {culling}"),
+                    &model,
+                );
+                let t = coverage(&s);
+                let covered = t.coverage.iter().filter(|&&c| c > 0).count();
+                assert!(covered > 500, "{kind}: only {covered} pixels covered");
+                for (i, &c) in t.coverage.iter().enumerate() {
+                    let (x, y) = (i % 97, i / 97);
+                    if culling && convex {
+                        assert!(
+                            c <= 1,
+                            "{kind} {params}: pixel ({x}, {y}) hit {c} times with culling"
+                        );
+                    } else if !culling {
+                        // Every ray into a closed surface comes out again.
+                        assert!(
+                            c % 2 == 0,
+                            "{kind} {params}: pixel ({x}, {y}) hit {c} times: a crack or a double hit"
+                        );
+                    }
+                }
+                // With culling a convex body is hit once where it was hit twice.
+                if culling && convex {
+                    let without = one_model(
+                        [97, 89],
+                        "eye = [0.3, -4.5, 0.7]\ntarget = [0, 0, 0]\nfov_y_deg = 45",
+                        "culling = false",
+                        &model,
+                    );
+                    let u = coverage(&without);
+                    for (a, b) in t.coverage.iter().zip(&u.coverage) {
+                        assert_eq!(u32::from(*a) * 2, u32::from(*b));
+                    }
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 96);
+}

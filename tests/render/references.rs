@@ -1,0 +1,128 @@
+//! Reference images: every model kind, shaded and unshaded, perspective and
+//! axonometric, z-buffer and depth sort, and the thesis figures 3.1–3.5.
+
+use std::path::Path;
+
+use txtmp::{Scene, Target};
+
+use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, output_dir, render};
+
+/// Compares `t` with `tests/images/render/NAME.png`, or rewrites it when
+/// `TXTMP_BLESS` is set.
+fn check(name: &str, t: &Target) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/images/render");
+    let path = dir.join(format!("{name}.png"));
+    let png = txtmp::io::frame::png_bytes(t).unwrap();
+    if std::env::var_os("TXTMP_BLESS").is_some() {
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(&path, &png).unwrap();
+        return;
+    }
+    let want = image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (TXTMP_BLESS=1 creates it)", path.display()))
+        .to_rgb8();
+    let same_size = (want.width(), want.height()) == (t.width(), t.height());
+    let differ = if same_size {
+        want.as_raw()
+            .chunks(3)
+            .zip(&t.color)
+            .filter(|(a, b)| *a != b.as_slice())
+            .count()
+    } else {
+        t.color.len()
+    };
+    if differ > 0 {
+        let out = output_dir().join(format!("{name}.png"));
+        std::fs::write(&out, &png).unwrap();
+        panic!(
+            "{name}: {differ} pixels differ from {}; actual image in {}",
+            path.display(),
+            out.display()
+        );
+    }
+}
+
+const KINDS: [(&str, &str); 6] = [
+    (
+        "superellipsoid",
+        "kind = \"superellipsoid\"\nm = 0.5\nn = 1.5\nsegments = [40, 20]",
+    ),
+    (
+        "superhyperboloid",
+        "kind = \"superhyperboloid\"\nm = 0.8\nn = 1.0\nv_max = 1.0\nsegments = [40, 16]",
+    ),
+    (
+        "supertoroid",
+        "kind = \"supertoroid\"\nm = 0.7\nn = 0.5\nk = 2.2\na = [0.6, 0.6, 0.6]\nsegments = [48, 24]",
+    ),
+    (
+        "bezier",
+        "kind = \"bezier\"\nsegments = [12, 12]\ncontrol_points = [[[-1.5, -1.5, 0], [-0.5, -1.5, 1], [0.5, -1.5, -0.5], [1.5, -1.5, 0]], [[-1.5, -0.5, 0.5], [-0.5, -0.5, 1.5], [0.5, -0.5, 1], [1.5, -0.5, 0]], [[-1.5, 0.5, 0], [-0.5, 0.5, 0.5], [0.5, 0.5, 1.5], [1.5, 0.5, 0.5]], [[-1.5, 1.5, 0], [-0.5, 1.5, -0.5], [0.5, 1.5, 0.5], [1.5, 1.5, 0]]]",
+    ),
+    (
+        "bspline",
+        "kind = \"bspline\"\norder = [3, 3]\nsegments = [16, 16]\ncontrol_points = [[[-1.5, -1.5, 0], [-0.5, -1.5, 1], [0.5, -1.5, -0.5], [1.5, -1.5, 0]], [[-1.5, -0.5, 0.5], [-0.5, -0.5, 1.5], [0.5, -0.5, 1], [1.5, -0.5, 0]], [[-1.5, 0.5, 0], [-0.5, 0.5, 0.5], [0.5, 0.5, 1.5], [1.5, 0.5, 0.5]], [[-1.5, 1.5, 0], [-0.5, 1.5, -0.5], [0.5, 1.5, 0.5], [1.5, 1.5, 0]]]",
+    ),
+    (
+        "mesh",
+        "kind = \"mesh\"\npath = \"examples/models/tetrahedron.obj\"",
+    ),
+];
+
+#[test]
+fn every_kind_in_every_mode() {
+    // Each kind meets each value of each option at least once.
+    let variants = [
+        (
+            "persp_shaded_zbuffer",
+            PERSPECTIVE,
+            "shading = \"gouraud\"\nhidden = \"zbuffer\"",
+        ),
+        (
+            "persp_flat_depthsort",
+            PERSPECTIVE,
+            "shading = \"none\"\nhidden = \"depth-sort\"",
+        ),
+        (
+            "axo_shaded_depthsort",
+            AXONOMETRIC,
+            "shading = \"gouraud\"\nhidden = \"depth-sort\"",
+        ),
+        (
+            "axo_flat_zbuffer",
+            AXONOMETRIC,
+            "shading = \"none\"\nhidden = \"zbuffer\"",
+        ),
+    ];
+    for (kind, model) in KINDS {
+        let open = matches!(kind, "bezier" | "bspline" | "superhyperboloid");
+        for (variant, camera, opts) in variants {
+            let opts = format!("{opts}\nculling = {}", !open);
+            let layer = "\n[[model.layer]]\ntexture = \"checker:64:8\"";
+            let s = one_model([128, 96], camera, &opts, &format!("{model}{layer}"));
+            let (t, _) = render(&s, 2);
+            check(&format!("{kind}_{variant}"), &t);
+        }
+    }
+}
+
+#[test]
+fn thesis_figures() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+    for name in [
+        "fig3_1_bezier",
+        "fig3_2_bspline",
+        "fig3_3_superellipsoid",
+        "fig3_4_superhyperboloid",
+        "fig3_5_supertoroid",
+    ] {
+        let mut scene = Scene::from_file(&dir.join(format!("{name}.toml"))).unwrap();
+        scene.output.size = [192, 192];
+        let (t, _) = render(&scene, 2);
+        check(name, &t);
+    }
+    let mut scene = Scene::default_scene();
+    scene.output.size = [240, 180];
+    let (t, _) = render(&scene, 2);
+    check("default_scene", &t);
+}

@@ -1,0 +1,52 @@
+//! Building scenes and rendering them in tests.
+
+use std::path::{Path, PathBuf};
+
+use txtmp::{Control, RenderStats, Renderer, Scene, Target};
+
+/// A scene from TOML text (paths relative to the workspace).
+pub fn scene(text: &str) -> Scene {
+    Scene::from_toml(
+        text,
+        Path::new("test.toml"),
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+    )
+    .unwrap_or_else(|e| panic!("{e}\n{text}"))
+}
+
+/// A one-model scene: `model` is the body of a `[[model]]` table, `camera`
+/// of `[camera]`, `render` of `[render]`.
+pub fn one_model(size: [u32; 2], camera: &str, render: &str, model: &str) -> Scene {
+    scene(&format!(
+        "[output]\nsize = [{}, {}]\nbackground = [20, 30, 40]\n[camera]\n{camera}\n[render]\n{render}\n[[model]]\n{model}\n",
+        size[0], size[1]
+    ))
+}
+
+/// Renders `scene` on `threads` threads.
+pub fn render(scene: &Scene, threads: usize) -> (Target, RenderStats) {
+    let r = Renderer::new(threads);
+    let p = r.prepare(scene).unwrap_or_else(|e| panic!("{e}"));
+    let mut t = p.new_target().unwrap();
+    let stats = r.render(&p, &mut t, &Control::default()).unwrap();
+    (t, stats)
+}
+
+/// Where a failed comparison writes its actual image.
+pub fn output_dir() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/output");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Asserts that no buffer holds a NaN.
+pub fn assert_finite(t: &Target, what: &str) {
+    assert!(
+        t.depth.iter().all(|d| d.is_finite()),
+        "{what}: NaN or infinite depth"
+    );
+}
+
+pub const PERSPECTIVE: &str = "eye = [3.0, -4.0, 2.5]\ntarget = [0, 0, 0]\nfov_y_deg = 40";
+pub const AXONOMETRIC: &str =
+    "projection = \"axonometric\"\nheight = 3.2\neye = [3.0, -4.0, 2.5]\ntarget = [0, 0, 0]";
