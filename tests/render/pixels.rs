@@ -184,3 +184,130 @@ fn closed_meshes_are_covered_watertight_at_many_orientations() {
     }
     assert_eq!(checked, 96);
 }
+
+/// The square of `square`, with extra `[render]` keys and layers.
+fn square_with(n: u32, render_opts: &str, light: &str, layers: &str) -> txtmp::Scene {
+    scene(&format!(
+        r#"
+[output]
+size = [{n}, {n}]
+[camera]
+projection = "axonometric"
+height = 1.0
+eye = [0.5, 0.5, 5.0]
+target = [0.5, 0.5, 0.0]
+up = [0.0, 1.0, 0.0]
+[light]
+{light}
+[render]
+filter = "point"
+{render_opts}
+[[model]]
+kind = "mesh"
+vertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
+uvs = [[0, 0], [1, 0], [1, 1], [0, 1]]
+triangles = [[0, 1, 2], [0, 2, 3]]
+{layers}
+"#
+    ))
+}
+
+#[test]
+fn gouraud_intensity_is_ambient_plus_diffuse() {
+    // Light along the normal: intensity = ambient + diffuse = 0.6 on white,
+    // in 8-bit fixed point: ⌊0.6·256⌋ = 153, (255·153 + 128) >> 8 = 152.
+    let s = square_with(
+        16,
+        "shading = \"gouraud\"",
+        "direction = [0, 0, 1]\nintensity = 0.5\nambient = 0.1",
+        "",
+    );
+    let (t, _) = render(&s, 1);
+    assert!(t.color.iter().all(|&c| c == [152; 3]), "{:?}", t.color[0]);
+    // Light at 60° to the normal: 0.1 + 0.5·cos 60° = 0.35 → ⌊89.6⌋ = 89 → 89.
+    let s = square_with(
+        16,
+        "shading = \"gouraud\"",
+        "direction = [0, 0.8660254037844386, 0.5]\nintensity = 0.5\nambient = 0.1",
+        "",
+    );
+    let (t, _) = render(&s, 1);
+    assert!(
+        t.color.iter().all(|&c| c[0].abs_diff(89) <= 1),
+        "{:?}",
+        t.color[0]
+    );
+    // Shading off: the texture colour itself.
+    let s = square_with(16, "shading = \"none\"", "ambient = 0.1", "");
+    let (t, _) = render(&s, 1);
+    assert!(t.color.iter().all(|&c| c == [255; 3]));
+}
+
+#[test]
+fn layers_blend_by_transparency() {
+    // White below, a texel checker above at transparency 0.25: black
+    // texels become (255·64 + 128) >> 8 = 64, white stay 255.
+    let layers = "[[model.layer]]\ntexture = \"checker:32:1\"\n[[model.layer]]\ntexture = \"checker:32:32\"\ntransparency = 0.25";
+    let (t, _) = render(&square_with(32, "shading = \"none\"", "", layers), 1);
+    for y in 0..32usize {
+        for x in 0..32usize {
+            let want = if (x + y) % 2 == 0 { 255 } else { 64 };
+            assert_eq!(t.color[y * 32 + x], [want; 3], "({x}, {y})");
+        }
+    }
+}
+
+#[test]
+fn perspective_correct_texels_match_ray_casting_and_affine_does_not() {
+    let tilted = |interp: &str| {
+        one_model(
+            [96, 96],
+            "eye = [0.5, -0.9, 0.5]\ntarget = [0.5, 0.5, 0]\nfov_y_deg = 70",
+            &format!(
+                "interpolation = \"{interp}\"\nfilter = \"point\"\nshading = \"none\"\nculling = false"
+            ),
+            "kind = \"mesh\"\nvertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]\nuvs = [[0, 0], [1, 0], [1, 1], [0, 1]]\ntriangles = [[0, 1, 2], [0, 2, 3]]\n[[model.layer]]\ntexture = \"checker:64:8\"",
+        )
+    };
+    // The truth: cast the ray through each pixel centre onto z = 0.
+    let s = tilted("perspective");
+    let view = View::new(&s.camera, [96, 96], Some((DVec3::new(0.5, 0.5, 0.0), 0.75)));
+    let inv = view.clip_from_world.inverse();
+    let mut expected = vec![None; 96 * 96];
+    for y in 0..96 {
+        for x in 0..96 {
+            let nx = (x as f64 + 0.5) / 48.0 - 1.0;
+            let ny = 1.0 - (y as f64 + 0.5) / 48.0;
+            let a = inv * glam::DVec4::new(nx, ny, 1.0, 1.0);
+            let b = inv * glam::DVec4::new(nx, ny, 0.5, 1.0);
+            let (a, b) = (a.truncate() / a.w, b.truncate() / b.w);
+            let t = a.z / (a.z - b.z);
+            let hit = a + (b - a) * t;
+            if t > 0.0 && (0.0..1.0).contains(&hit.x) && (0.0..1.0).contains(&hit.y) {
+                let (i, k) = ((hit.x * 64.0) as u32, (hit.y * 64.0) as u32);
+                let white = (i / 8 + (63 - k) / 8) % 2 == 0;
+                expected[y * 96 + x] = Some(if white { [255u8; 3] } else { [0; 3] });
+            }
+        }
+    }
+    let wrong = |t: &Target| {
+        expected
+            .iter()
+            .zip(&t.color)
+            .filter(|(e, c)| e.is_some_and(|e| e != **c))
+            .count()
+    };
+    let inside = expected.iter().filter(|e| e.is_some()).count();
+    let (p, _) = render(&s, 1);
+    let (a, _) = render(&tilted("affine"), 1);
+    let (wp, wa) = (wrong(&p), wrong(&a));
+    // Perspective-correct: wrong only on a texel boundary, now and then.
+    assert!(
+        wp * 200 < inside,
+        "perspective: {wp} of {inside} pixels wrong"
+    );
+    assert!(
+        wa > 10 * wp.max(1) && wa * 20 > inside,
+        "affine: {wa} of {inside} wrong"
+    );
+}

@@ -308,3 +308,87 @@ impl Setup {
         self.z[0] * l[0] + self.z[1] * l[1] + self.z[2] * l[2]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec4;
+
+    /// Records the fragments a triangle produces.
+    struct Record {
+        row: usize,
+        seen: Vec<(usize, Fragment)>,
+    }
+
+    impl PixelOp for Record {
+        const NEEDS_DERIVATIVES: bool = true;
+        fn set_row(&mut self, offset: usize) {
+            self.row = offset;
+        }
+        fn pixel(&mut self, x: usize, _model: u32, frag: &Fragment) -> bool {
+            self.seen.push((self.row + x, *frag));
+            true
+        }
+    }
+
+    #[test]
+    fn footprint_derivatives_match_finite_differences() {
+        // A triangle leaning away in perspective: w grows across it.
+        let (w, h) = (64u32, 64u32);
+        let clip = [
+            (Vec4::new(-0.9, -0.9, 0.1, 1.0), Vec2::new(0.0, 0.0)),
+            (Vec4::new(3.0, -2.0, 0.1, 4.0), Vec2::new(1.0, 0.0)),
+            (Vec4::new(-1.2, 2.4, 0.1, 3.0), Vec2::new(0.0, 1.0)),
+        ];
+        let v = clip.map(|(pos, uv)| {
+            ScreenVert::project(
+                &ClipVert {
+                    pos,
+                    uv,
+                    shade: 1.0,
+                },
+                w,
+                h,
+            )
+        });
+        let t = RasterTri::new(v, 0, h).unwrap();
+        let setup = Setup::new(&t, w, true);
+        let mut rec = Record {
+            row: 0,
+            seen: Vec::new(),
+        };
+        for y in t.rows[0]..=t.rows[1] {
+            rec.set_row(y as usize * w as usize);
+            setup.row(i64::from(y), 0, &mut rec);
+        }
+        let at: std::collections::HashMap<usize, Fragment> = rec.seen.iter().copied().collect();
+        let mut checked = 0;
+        for (&i, f) in &at {
+            let (l, r, u, d) = (
+                at.get(&(i - 1)),
+                at.get(&(i + 1)),
+                at.get(&(i - w as usize)),
+                at.get(&(i + w as usize)),
+            );
+            if let (Some(l), Some(r), Some(u), Some(d)) = (l, r, u, d) {
+                let dx = (r.uv - l.uv) / 2.0;
+                let dy = (d.uv - u.uv) / 2.0;
+                let scale = f.d_dx.length().max(f.d_dy.length());
+                assert!(
+                    (dx - f.d_dx).length() < 0.02 * scale,
+                    "{:?} vs {:?}",
+                    dx,
+                    f.d_dx
+                );
+                assert!(
+                    (dy - f.d_dy).length() < 0.02 * scale,
+                    "{:?} vs {:?}",
+                    dy,
+                    f.d_dy
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 300, "{checked}");
+    }
+}
