@@ -7,7 +7,7 @@
 //! order, so two triangles sharing the edge get bit-identical points and
 //! the mesh stays watertight after clipping.
 
-use glam::{Vec2, Vec4};
+use glam::{Vec2, Vec3, Vec4};
 
 /// A vertex in clip space with the attributes interpolated across it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -18,6 +18,8 @@ pub(crate) struct ClipVert {
     pub uv: Vec2,
     /// Gouraud intensity.
     pub shade: f32,
+    /// World-space normal.
+    pub normal: Vec3,
 }
 
 impl ClipVert {
@@ -26,6 +28,7 @@ impl ClipVert {
             pos: self.pos + (other.pos - self.pos) * t,
             uv: self.uv + (other.uv - self.uv) * t,
             shade: self.shade + (other.shade - self.shade) * t,
+            normal: self.normal + (other.normal - self.normal) * t,
         }
     }
 

@@ -7,12 +7,13 @@
 //! an edge cover each pixel along it exactly once (watertight).
 //!
 //! Attributes are interpolated with barycentrics from the edge functions:
-//! depth (z/w) linearly, (u, v) and intensity either perspective-correct
-//! (through 1/w) or affinely. The footprint — (u, v) and its derivatives
+//! depth (z/w) linearly, (u, v), intensity and normal either
+//! perspective-correct (through 1/w) or affinely; the normal only for pixel
+//! operations that ask for it. The footprint — (u, v) and its derivatives
 //! along x and y — is computed here, in [`Setup::footprint`], and nowhere
 //! else.
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
 use crate::clip::ClipVert;
 
@@ -36,6 +37,8 @@ pub(crate) struct ScreenVert {
     pub uv: Vec2,
     /// Gouraud intensity.
     pub shade: f32,
+    /// World-space normal.
+    pub normal: Vec3,
 }
 
 impl ScreenVert {
@@ -53,6 +56,7 @@ impl ScreenVert {
             iw,
             uv: v.uv,
             shade: v.shade,
+            normal: v.normal,
         }
     }
 }
@@ -166,6 +170,10 @@ pub(crate) struct Fragment {
     pub d_dy: Vec2,
     /// Gouraud intensity.
     pub shade: f32,
+    /// Unit normal (zero unless asked for).
+    // Read by the tests now, and by the mapping ops that will ask for it.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub normal: Vec3,
 }
 
 /// Per-pixel work: decides (by depth) whether to take a fragment and
@@ -173,6 +181,8 @@ pub(crate) struct Fragment {
 pub(crate) trait PixelOp {
     /// Whether fragments need the (u, v) derivatives.
     const NEEDS_DERIVATIVES: bool;
+    /// Whether fragments need the interpolated normal.
+    const NEEDS_NORMAL: bool = false;
     /// Moves to the row whose first pixel is at `offset` in the op's
     /// buffers.
     fn set_row(&mut self, offset: usize);
@@ -192,6 +202,7 @@ pub(crate) struct Setup {
     uq: [f32; 3],
     vq: [f32; 3],
     sq: [f32; 3],
+    nq: [Vec3; 3],
     /// Derivatives of the barycentrics per pixel step in x and y.
     dl_dx: [f32; 3],
     dl_dy: [f32; 3],
@@ -220,6 +231,7 @@ impl Setup {
             uq: [0, 1, 2].map(|k| t.v[k].uv.x * q[k]),
             vq: [0, 1, 2].map(|k| t.v[k].uv.y * q[k]),
             sq: [0, 1, 2].map(|k| t.v[k].shade * q[k]),
+            nq: [0, 1, 2].map(|k| t.v[k].normal * q[k]),
             dl_dx: e.map(|e| (e.a * ONE) as f32 * inv_area),
             dl_dy: e.map(|e| (e.b * ONE) as f32 * inv_area),
             x_range: [
@@ -232,7 +244,7 @@ impl Setup {
 
     /// The fragment at barycentrics `l`.
     #[inline]
-    fn fragment(&self, l: [f32; 3], derivatives: bool) -> Fragment {
+    fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool) -> Fragment {
         let dot = |a: &[f32; 3], w: &[f32; 3]| a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
         let z = dot(&self.z, &l);
         let qq = dot(&self.q, &l);
@@ -246,12 +258,18 @@ impl Setup {
         } else {
             (Vec2::ZERO, Vec2::ZERO)
         };
+        let normal = if normal {
+            (self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2]).normalize_or_zero()
+        } else {
+            Vec3::ZERO
+        };
         Fragment {
             z,
             uv,
             d_dx,
             d_dy,
             shade,
+            normal,
         }
     }
 
@@ -288,7 +306,7 @@ impl Setup {
         for x in x0..=x1 {
             if (ev[0] + bias[0]) | (ev[1] + bias[1]) | (ev[2] + bias[2]) >= 0 {
                 let l = ev.map(|e| e as f32 * self.inv_area);
-                let frag = self.fragment(l, P::NEEDS_DERIVATIVES);
+                let frag = self.fragment(l, P::NEEDS_DERIVATIVES, P::NEEDS_NORMAL);
                 shaded += u64::from(op.pixel(x as usize, model, &frag));
             }
             for k in 0..3 {
@@ -322,6 +340,7 @@ mod tests {
 
     impl PixelOp for Record {
         const NEEDS_DERIVATIVES: bool = true;
+        const NEEDS_NORMAL: bool = true;
         fn set_row(&mut self, offset: usize) {
             self.row = offset;
         }
@@ -340,12 +359,16 @@ mod tests {
             (Vec4::new(3.0, -2.0, 0.1, 4.0), Vec2::new(1.0, 0.0)),
             (Vec4::new(-1.2, 2.4, 0.1, 3.0), Vec2::new(0.0, 1.0)),
         ];
-        let v = clip.map(|(pos, uv)| {
+        let normals = [Vec3::X, Vec3::Y, Vec3::Z];
+        let v = [0, 1, 2].map(|k| {
+            let (pos, uv) = clip[k];
+            let normal = normals[k];
             ScreenVert::project(
                 &ClipVert {
                     pos,
                     uv,
                     shade: 1.0,
+                    normal,
                 },
                 w,
                 h,
@@ -390,5 +413,17 @@ mod tests {
             }
         }
         assert!(checked > 300, "{checked}");
+        // The normal is the perspective-correct blend of the vertex normals
+        // with the same weights as (u, v): (1 − u − v, u, v), normalised.
+        for f in at.values() {
+            let want =
+                (normals[0] * (1.0 - f.uv.x - f.uv.y) + normals[1] * f.uv.x + normals[2] * f.uv.y)
+                    .normalize();
+            assert!(
+                (f.normal - want).length() < 1e-4,
+                "{:?} vs {want:?}",
+                f.normal
+            );
+        }
     }
 }

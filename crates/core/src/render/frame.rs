@@ -105,6 +105,7 @@ fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) {
                 pos: clip_from_world * v.position.extend(1.0),
                 uv: v.uv,
                 shade,
+                normal: v.normal,
             };
         }
     });
