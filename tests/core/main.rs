@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod files;
+mod filters;
 mod hand_mesh;
 mod patches;
 mod scenes;

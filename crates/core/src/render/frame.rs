@@ -12,7 +12,7 @@ use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
 use crate::pool::{Pool, Shards};
 use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
-use crate::sample::{Bilinear, Point, Sampler};
+use crate::sample::{Bilinear, Point, Sampler, Sat, Trilinear};
 use crate::scene::{Filter, Hidden, Mode, Shading};
 use crate::target::Target;
 
@@ -303,6 +303,8 @@ fn draw_bands(
             ),
             Pass::Shade => match p.filter {
                 Filter::Point => shade_band(p, Point, tris(), y0, y1, &mut rows),
+                Filter::Trilinear => shade_band(p, Trilinear, tris(), y0, y1, &mut rows),
+                Filter::RepeatedIntegration(1) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
                 _ => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
             },
         };

@@ -21,6 +21,7 @@ use glam::{DVec3, Vec3};
 use crate::error::{Error, Location, Result};
 use crate::mesh::Mesh;
 use crate::pool::Pool;
+use crate::sample::Tables;
 use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, TextureSource, Wrap};
 use crate::target::Target;
 use crate::texture::Texture;
@@ -83,7 +84,7 @@ pub(crate) struct PreparedModel {
 pub struct Prepared {
     pub(crate) view: View,
     pub(crate) models: Vec<PreparedModel>,
-    pub(crate) textures: Vec<Texture>,
+    pub(crate) textures: Vec<Tables>,
     pub(crate) background: [u8; 3],
     pub(crate) filter: Filter,
     pub(crate) shading: Shading,
@@ -120,10 +121,10 @@ impl Prepared {
         self.view.size[1].div_ceil(BAND_ROWS) as usize
     }
 
-    /// Textures built for the scene.
+    /// Textures built for the scene, with the tables their filter needs.
     #[must_use]
-    pub fn texture_count(&self) -> usize {
-        self.textures.len()
+    pub fn textures(&self) -> &[Tables] {
+        &self.textures
     }
 }
 
@@ -156,17 +157,21 @@ impl Renderer {
     ///
     /// # Errors
     /// A size out of range, a texture that cannot be loaded, or an option
-    /// this release does not implement yet (filters other than `point` and
-    /// `bilinear`, mappings other than `uv`, the colormap).
+    /// this release does not implement yet (filters other than `point`,
+    /// `bilinear`, `trilinear` and `sat`, mappings other than `uv`, the
+    /// colormap).
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         crate::target::check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
         let opts = &scene.render;
-        if !matches!(opts.filter, Filter::Point | Filter::Bilinear) {
+        if !matches!(
+            opts.filter,
+            Filter::Point | Filter::Bilinear | Filter::Trilinear | Filter::RepeatedIntegration(1)
+        ) {
             return Err(Error::unsupported(
                 Location::field("render.filter"),
                 format!(
-                    "filter {} is not implemented yet; use point or bilinear",
+                    "filter {} is not implemented yet; use point, bilinear, trilinear or sat",
                     opts.filter
                 ),
             ));
@@ -197,15 +202,15 @@ impl Renderer {
                     Some(i) => i,
                     None => {
                         let field = format!("model[{k}].layer[{l}].texture");
-                        textures.push(Texture::from_source(&layer.texture).map_err(
-                            |e| match e {
+                        let texture =
+                            Texture::from_source(&layer.texture).map_err(|e| match e {
                                 Error::Io { path, source, .. } => Error::input(
                                     Location::field(field),
                                     format!("cannot read {}: {source}", path.display()),
                                 ),
                                 other => other,
-                            },
-                        )?);
+                            })?;
+                        textures.push(Tables::for_filter(texture, opts.filter));
                         sources.push(&layer.texture);
                         textures.len() - 1
                     }

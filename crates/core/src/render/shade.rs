@@ -80,7 +80,7 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
         let mut c = BASE;
         for layer in &self.p.models[model as usize].layers {
             let tex = &self.p.textures[layer.texture];
-            let fp = footprint(layer, tex.width(), tex.height(), frag);
+            let fp = footprint(layer, tex.texture.width(), tex.texture.height(), frag);
             let texel = self.sampler.sample(tex, layer.wrap, &fp);
             c = if layer.keep == 0 {
                 texel

@@ -1,0 +1,107 @@
+//! Per-sample cost of each texture filter by footprint size and shape, and
+//! the cost of building the tables, on seeded random RGB8 textures.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use txtmp::sample::{
+    Bilinear, Footprint, MipPyramid, Point, Sampler, Sat, SumTable, Tables, Trilinear,
+};
+use txtmp::scene::{Filter, Wrap};
+use txtmp::texture::Texture;
+
+/// xorshift64, seeded: the same inputs on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+fn texture(n: u32) -> Texture {
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let texels: Vec<[u8; 3]> = (0..n * n)
+        .map(|_| [0; 3].map(|_: u8| (rng.next() * 256.0) as u8))
+        .collect();
+    Texture::from_top_rows(n, n, &texels).unwrap()
+}
+
+/// 4096 footprints `width` texels across, `aspect` : 1, at random
+/// positions and orientations.
+fn footprints(width: f32, aspect: f32) -> Vec<Footprint> {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    (0..4096)
+        .map(|_| {
+            let angle = rng.next() * std::f32::consts::TAU;
+            let (c, s) = (angle.cos(), angle.sin());
+            Footprint {
+                s: rng.next() * 1024.0,
+                t: rng.next() * 1024.0,
+                d_dx: [width * c, width * s],
+                d_dy: [-width / aspect * s, width / aspect * c],
+            }
+        })
+        .collect()
+}
+
+fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) -> u32 {
+    fps.iter()
+        .map(|fp| u32::from(sampler.sample(t, Wrap::Repeat, fp)[0]))
+        .sum()
+}
+
+fn per_sample(c: &mut Criterion) {
+    let base = texture(1024);
+    let point = Tables::for_filter(base.clone(), Filter::Point);
+    let tri = Tables::for_filter(base.clone(), Filter::Trilinear);
+    let sat = Tables::for_filter(base, Filter::RepeatedIntegration(1));
+    let shapes: Vec<(String, f32, f32)> = [1.0, 4.0, 16.0, 64.0, 256.0]
+        .iter()
+        .map(|&w| (format!("w{w}"), w, 1.0))
+        .chain([
+            ("w64_aniso4".to_owned(), 64.0, 4.0),
+            ("w64_aniso16".to_owned(), 64.0, 16.0),
+        ])
+        .collect();
+    let mut group = c.benchmark_group("sample");
+    group.throughput(Throughput::Elements(4096));
+    for (name, width, aspect) in &shapes {
+        let fps = footprints(*width, *aspect);
+        group.bench_with_input(BenchmarkId::new("point", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Point, &point, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("bilinear", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Bilinear, &point, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("trilinear", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Trilinear, &tri, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("sat", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Sat, &sat, f)))
+        });
+    }
+    group.finish();
+}
+
+fn tables(c: &mut Criterion) {
+    let mut group = c.benchmark_group("build");
+    group.sample_size(10);
+    for n in [512u32, 2048, 8192] {
+        let t = texture(n);
+        group.throughput(Throughput::Elements(u64::from(n) * u64::from(n)));
+        group.bench_with_input(BenchmarkId::new("sat", n), &t, |b, t| {
+            b.iter(|| black_box(SumTable::new(t)))
+        });
+        group.bench_with_input(BenchmarkId::new("mips", n), &t, |b, t| {
+            b.iter(|| black_box(MipPyramid::new(t)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, per_sample, tables);
+criterion_main!(benches);

@@ -1,0 +1,117 @@
+//! Williams's mipmap pyramid (thesis §5.2) and trilinear filtering.
+//!
+//! Level l + 1 halves level l (sides floored, at least 1); each of its
+//! texels is the rounded mean of the 2×2 texels below it, the last row or
+//! column repeated for odd sides. The level of detail is log2 of the
+//! footprint's width in base texels; the two nearest levels are sampled
+//! bilinearly and blended with an 8-bit weight.
+
+use super::{Footprint, Sampler, Tables, bilinear};
+use crate::scene::Wrap;
+use crate::texture::Texture;
+
+/// Levels 1, 2, … of a texture (level 0 is the texture itself).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MipPyramid {
+    levels: Vec<Texture>,
+}
+
+/// One level down: the rounded mean of each 2×2 block.
+fn half(t: &Texture) -> Texture {
+    let (w, h) = ((t.width() / 2).max(1), (t.height() / 2).max(1));
+    let mut top_rows = vec![[0u8; 3]; w as usize * h as usize];
+    for j in 0..h {
+        // Rows are stored bottom first; build top-first rows for the constructor.
+        let k = h - 1 - j;
+        for i in 0..w {
+            let (i0, k0) = (2 * i, 2 * k);
+            let (i1, k1) = ((i0 + 1).min(t.width() - 1), (k0 + 1).min(t.height() - 1));
+            let c = [0, 1, 2].map(|ch| {
+                let sum: u32 = [(i0, k0), (i1, k0), (i0, k1), (i1, k1)]
+                    .iter()
+                    .map(|&(a, b)| u32::from(t.texel(a, b)[ch]))
+                    .sum();
+                ((sum + 2) / 4) as u8
+            });
+            top_rows[(j * w + i) as usize] = c;
+        }
+    }
+    Texture::from_top_rows(w, h, &top_rows).unwrap_or_else(|_| t.clone())
+}
+
+impl MipPyramid {
+    /// Builds every level down to 1×1.
+    #[must_use]
+    pub fn new(base: &Texture) -> Self {
+        let mut levels: Vec<Texture> = Vec::new();
+        loop {
+            let last = levels.last().unwrap_or(base);
+            if last.width() == 1 && last.height() == 1 {
+                break;
+            }
+            let next = half(last);
+            levels.push(next);
+        }
+        Self { levels }
+    }
+
+    /// Level `l` (0 is `base`), clamped to the coarsest.
+    #[must_use]
+    pub fn level<'a>(&'a self, base: &'a Texture, l: usize) -> &'a Texture {
+        match l {
+            0 => base,
+            _ => &self.levels[(l - 1).min(self.levels.len().saturating_sub(1))],
+        }
+    }
+
+    /// Number of levels, the base included.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.levels.len() + 1
+    }
+
+    /// Always false: a pyramid has its base.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+/// Bilinear at level `l`, with base-texel coordinates (s, t).
+fn at_level(tables: &Tables, mips: &MipPyramid, wrap: Wrap, l: usize, s: f32, t: f32) -> [u8; 3] {
+    let base = &tables.texture;
+    let tex = mips.level(base, l);
+    let (sx, sy) = (
+        tex.width() as f32 / base.width() as f32,
+        tex.height() as f32 / base.height() as f32,
+    );
+    bilinear(tex, wrap, s * sx, t * sy)
+}
+
+/// Trilinear mipmapping (Williams).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Trilinear;
+
+impl Sampler for Trilinear {
+    const NEEDS_DERIVATIVES: bool = true;
+
+    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        let width = fp.width();
+        let Some(mips) = tables.mips.as_ref().filter(|_| width > 1.0) else {
+            return bilinear(&tables.texture, wrap, fp.s, fp.t);
+        };
+        let lod = width.log2().min((mips.len() - 1) as f32);
+        let l0 = lod.floor() as usize;
+        let f = ((lod - l0 as f32) * 256.0).round() as u32;
+        let a = at_level(tables, mips, wrap, l0, fp.s, fp.t);
+        if f == 0 || l0 + 1 >= mips.len() {
+            return a;
+        }
+        let b = at_level(tables, mips, wrap, l0 + 1, fp.s, fp.t);
+        let mut out = [0u8; 3];
+        for c in 0..3 {
+            out[c] = ((u32::from(a[c]) * (256 - f) + u32::from(b[c]) * f + 128) >> 8) as u8;
+        }
+        out
+    }
+}

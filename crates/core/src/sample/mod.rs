@@ -1,0 +1,197 @@
+//! Texture filters (thesis §5) behind one interface: a [`Sampler`] takes the
+//! pixel's [`Footprint`] and the texture with its prefiltered tables
+//! ([`Tables`]) and returns a colour.
+//!
+//! Footprints are in texel units of the layer (s·W, t·H after repeat and
+//! flip); texel centres are at half-integers. Colour arithmetic is fixed
+//! point where it can be: bilinear weights are 8-bit fractions (x/256),
+//! products are summed in u32 and rounded once, so a constant texture comes
+//! back exactly. Table filters sum integers exactly and divide once.
+//!
+//! Degenerate footprints: non-finite derivatives count as zero (the pixel
+//! is treated as magnified) and derivatives are clamped to
+//! [`MAX_FOOTPRINT`] texels, so every filter returns a finite colour within
+//! the texture's range for any input. At magnification (a footprint under
+//! one texel) every filter reconstructs bilinearly.
+
+mod mip;
+mod pieces;
+mod sat;
+
+pub use mip::{MipPyramid, Trilinear};
+pub use sat::{Sat, SumTable};
+
+use crate::scene::{Filter, Wrap};
+use crate::texture::Texture;
+
+/// Largest footprint side considered, in texels; larger derivatives are
+/// clamped to it (a footprint this wide averages any texture to its mean).
+pub const MAX_FOOTPRINT: f32 = 1.0e6;
+
+/// A texture and the prefiltered tables its filters need; `prepare`
+/// builds only the tables the scene's filter reads.
+#[derive(Clone, Debug)]
+pub struct Tables {
+    /// The texels.
+    pub texture: Texture,
+    /// Williams's pyramid, for `trilinear`.
+    pub mips: Option<MipPyramid>,
+    /// Crow's summed-area table, for `sat`.
+    pub sat: Option<SumTable>,
+}
+
+impl Tables {
+    /// The texture with the tables `filter` needs.
+    #[must_use]
+    pub fn for_filter(texture: Texture, filter: Filter) -> Self {
+        let mips = matches!(filter, Filter::Trilinear).then(|| MipPyramid::new(&texture));
+        let sat = matches!(filter, Filter::RepeatedIntegration(1)).then(|| SumTable::new(&texture));
+        Self { texture, mips, sat }
+    }
+}
+
+impl Footprint {
+    /// The longer of the two screen-axis derivative lengths, in texels,
+    /// with non-finite values taken as 0 and the result clamped to
+    /// [`MAX_FOOTPRINT`].
+    #[must_use]
+    pub fn width(&self) -> f32 {
+        let len = |d: [f32; 2]| {
+            let l = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            if l.is_finite() {
+                l.min(MAX_FOOTPRINT)
+            } else {
+                0.0
+            }
+        };
+        len(self.d_dx).max(len(self.d_dy))
+    }
+
+    /// Half-extents of the footprint's axis-aligned bounding box, in texels
+    /// (the parallelogram spanned by the derivatives), clamped as
+    /// [`Footprint::width`].
+    #[must_use]
+    pub fn half_box(&self) -> [f32; 2] {
+        let clean = |v: f32| {
+            if v.is_finite() {
+                v.abs().min(MAX_FOOTPRINT)
+            } else {
+                0.0
+            }
+        };
+        [
+            0.5 * (clean(self.d_dx[0]) + clean(self.d_dy[0])),
+            0.5 * (clean(self.d_dx[1]) + clean(self.d_dy[1])),
+        ]
+    }
+}
+
+/// Where a pixel looks in a texture: the position of its centre and the
+/// derivatives of (s, t) along the screen axes, all in texels.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Footprint {
+    /// Texel-space position of the pixel centre.
+    pub s: f32,
+    /// Texel-space position of the pixel centre (bottom-up).
+    pub t: f32,
+    /// ∂(s, t)/∂x, texels per pixel.
+    pub d_dx: [f32; 2],
+    /// ∂(s, t)/∂y, texels per pixel.
+    pub d_dy: [f32; 2],
+}
+
+/// A texture filter.
+pub trait Sampler: Sync {
+    /// Whether the filter reads the derivatives; if not, the rasterizer
+    /// does not compute them.
+    const NEEDS_DERIVATIVES: bool;
+
+    /// The filtered colour of `tex` over `fp`.
+    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3];
+}
+
+/// Maps a texel index into `0..n` by the wrap mode.
+#[inline]
+#[must_use]
+pub fn wrap_index(i: i32, n: u32, wrap: Wrap) -> u32 {
+    let n = n as i32;
+    let k = match wrap {
+        Wrap::Repeat => i.rem_euclid(n),
+        Wrap::Clamp => i.clamp(0, n - 1),
+        Wrap::Mirror => {
+            let m = i.rem_euclid(2 * n);
+            if m < n { m } else { 2 * n - 1 - m }
+        }
+    };
+    k as u32
+}
+
+/// A texel coordinate as an index, saturating for huge or non-finite
+/// values (NaN goes to 0), so that wrapping is always defined.
+#[inline]
+pub(crate) fn floor_index(x: f32) -> i32 {
+    // `as` saturates and maps NaN to 0; keep far from i32 overflow in the
+    // +1 of bilinear and the 2n of mirror.
+    (x.floor() as i32).clamp(-(1 << 28), 1 << 28)
+}
+
+/// Nearest texel.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Point;
+
+impl Sampler for Point {
+    const NEEDS_DERIVATIVES: bool = false;
+
+    #[inline]
+    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        let tex = &tex.texture;
+        let i = wrap_index(floor_index(fp.s), tex.width(), wrap);
+        let k = wrap_index(floor_index(fp.t), tex.height(), wrap);
+        tex.texel(i, k)
+    }
+}
+
+/// Bilinear interpolation of the four texels around the position.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Bilinear;
+
+impl Sampler for Bilinear {
+    const NEEDS_DERIVATIVES: bool = false;
+
+    #[inline]
+    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        bilinear(&tex.texture, wrap, fp.s, fp.t)
+    }
+}
+
+/// Bilinear reconstruction of `tex` at texel-space (s, t).
+#[inline]
+pub(crate) fn bilinear(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> [u8; 3] {
+    let (u, v) = (s - 0.5, t - 0.5);
+    let (i0, k0) = (floor_index(u), floor_index(v));
+    // 8-bit fractions; NaN positions were sent to index 0, weight 0.
+    let fu = (((u - i0 as f32) * 256.0).round() as u32).min(256);
+    let fv = (((v - k0 as f32) * 256.0).round() as u32).min(256);
+    let (w, h) = (tex.width(), tex.height());
+    let (ia, ib) = (
+        wrap_index(i0, w, wrap),
+        wrap_index(i0.saturating_add(1), w, wrap),
+    );
+    let (ka, kb) = (
+        wrap_index(k0, h, wrap),
+        wrap_index(k0.saturating_add(1), h, wrap),
+    );
+    let (c00, c10, c01, c11) = (
+        tex.texel(ia, ka),
+        tex.texel(ib, ka),
+        tex.texel(ia, kb),
+        tex.texel(ib, kb),
+    );
+    let mut out = [0u8; 3];
+    for ch in 0..3 {
+        let lo = u32::from(c00[ch]) * (256 - fu) + u32::from(c10[ch]) * fu;
+        let hi = u32::from(c01[ch]) * (256 - fu) + u32::from(c11[ch]) * fu;
+        out[ch] = ((lo * (256 - fv) + hi * fv + (1 << 15)) >> 16) as u8;
+    }
+    out
+}

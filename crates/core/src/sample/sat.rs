@@ -1,0 +1,216 @@
+//! Crow's summed-area table (thesis §5.2, fig. 5.2) and the `sat` filter.
+//!
+//! Entry (i, k) holds the sum of texels [0, i) × [0, k) per channel, in u32
+//! with wrapping arithmetic: the four-corner difference of any box is then
+//! its sum modulo 2³². Sums of boxes over 2³² (8-bit boxes of more than
+//! 2²⁴ texels) get their high bits from a second, coarse table of exact u64
+//! sums over 64×64 blocks: the block-aligned interior is exact and the
+//! rest of the box is bounded, which pins the multiple of 2³² — so every
+//! box sum is exact, bit for bit, for textures up to 8192² (and far beyond).
+//!
+//! The filter averages the footprint's bounding rectangle (at least one
+//! texel each way) with fractional, sub-texel edges: the exact area
+//! integral of the piecewise-constant texture over the rectangle, from
+//! integer box sums and the texels at its corners, divided once.
+
+use super::pieces::{MAX_PIECES, pieces};
+use super::{Footprint, Sampler, Tables, bilinear};
+use crate::scene::Wrap;
+use crate::texture::Texture;
+
+/// Block side of the coarse table.
+const BLOCK: u32 = 64;
+
+/// A summed-area table of an RGB8 texture.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SumTable {
+    width: u32,
+    height: u32,
+    /// (width + 1) × (height + 1) entries, row k = sums over rows [0, k).
+    sums: Vec<[u32; 3]>,
+    /// Exact sums over whole blocks: (bw + 1) × (bh + 1) entries.
+    coarse: Vec<[u64; 3]>,
+    coarse_width: u32,
+}
+
+impl SumTable {
+    /// Builds the table of `tex`.
+    #[must_use]
+    pub fn new(tex: &Texture) -> Self {
+        let (w, h) = (tex.width(), tex.height());
+        let stride = w as usize + 1;
+        let mut sums = vec![[0u32; 3]; stride * (h as usize + 1)];
+        for k in 0..h as usize {
+            let mut row = [0u32; 3];
+            for i in 0..w as usize {
+                let t = tex.texel(i as u32, k as u32);
+                for c in 0..3 {
+                    row[c] = row[c].wrapping_add(u32::from(t[c]));
+                    let above = sums[k * stride + i + 1][c];
+                    sums[(k + 1) * stride + i + 1][c] = above.wrapping_add(row[c]);
+                }
+            }
+        }
+        let (bw, bh) = (w / BLOCK, h / BLOCK);
+        let cstride = bw as usize + 1;
+        let mut coarse = vec![[0u64; 3]; cstride * (bh as usize + 1)];
+        for bk in 0..bh as usize {
+            let mut row = [0u64; 3];
+            for bi in 0..bw as usize {
+                let mut block = [0u64; 3];
+                for k in bk * BLOCK as usize..(bk + 1) * BLOCK as usize {
+                    for i in bi * BLOCK as usize..(bi + 1) * BLOCK as usize {
+                        let t = tex.texel(i as u32, k as u32);
+                        for c in 0..3 {
+                            block[c] += u64::from(t[c]);
+                        }
+                    }
+                }
+                for c in 0..3 {
+                    row[c] += block[c];
+                    coarse[(bk + 1) * cstride + bi + 1][c] =
+                        coarse[bk * cstride + bi + 1][c] + row[c];
+                }
+            }
+        }
+        Self {
+            width: w,
+            height: h,
+            sums,
+            coarse,
+            coarse_width: bw,
+        }
+    }
+
+    #[inline]
+    fn at(&self, i: u32, k: u32) -> [u32; 3] {
+        self.sums[k as usize * (self.width as usize + 1) + i as usize]
+    }
+
+    /// The exact sum of texels [x0, x1) × [y0, y1) (rows from the bottom)
+    /// per channel. Needs x0 ≤ x1 ≤ width and y0 ≤ y1 ≤ height.
+    ///
+    /// # Panics
+    /// If the box is outside the table.
+    #[must_use]
+    pub fn box_sum(&self, x0: u32, y0: u32, x1: u32, y1: u32) -> [u64; 3] {
+        assert!(
+            x0 <= x1 && x1 <= self.width && y0 <= y1 && y1 <= self.height,
+            "box outside the table"
+        );
+        let (a, b, c, d) = (
+            self.at(x1, y1),
+            self.at(x0, y1),
+            self.at(x1, y0),
+            self.at(x0, y0),
+        );
+        let modular = [0, 1, 2].map(|ch| {
+            a[ch]
+                .wrapping_sub(b[ch])
+                .wrapping_sub(c[ch])
+                .wrapping_add(d[ch])
+        });
+        let area = u64::from(x1 - x0) * u64::from(y1 - y0);
+        if area * 255 < 1 << 32 {
+            return modular.map(u64::from);
+        }
+        // The exact block-aligned interior, and half the most the rest can
+        // add: an estimate within 2³¹ of the truth (the rest is a border
+        // under 64 texels wide, at most 2·64·(w + h)·255 < 2³¹ for sides
+        // up to 2¹⁶).
+        let (bx0, by0) = (x0.div_ceil(BLOCK), y0.div_ceil(BLOCK));
+        let (bx1, by1) = (x1 / BLOCK, y1 / BLOCK);
+        let (inner, inner_area) = if bx0 < bx1 && by0 < by1 {
+            let cs = self.coarse_width as usize + 1;
+            let at = |i: u32, k: u32| self.coarse[k as usize * cs + i as usize];
+            let (a, b, c, d) = (at(bx1, by1), at(bx0, by1), at(bx1, by0), at(bx0, by0));
+            let area = u64::from((bx1 - bx0) * BLOCK) * u64::from((by1 - by0) * BLOCK);
+            ([0, 1, 2].map(|ch| a[ch] - b[ch] - c[ch] + d[ch]), area)
+        } else {
+            ([0; 3], 0)
+        };
+        let rest = (area - inner_area) as f64;
+        [0, 1, 2].map(|ch| {
+            let estimate = inner[ch] as f64 + rest * 127.5;
+            let low = f64::from(modular[ch]);
+            let wraps = ((estimate - low) / 4_294_967_296.0).round().max(0.0) as u64;
+            u64::from(modular[ch]) + (wraps << 32)
+        })
+    }
+
+    /// ∫∫ of the texture over [x0, x1] × [y0, y1] ⊂ [0, W] × [0, H], real
+    /// bounds, per channel: exact box sums weighted by the fractional
+    /// coverage of the edge rows, columns and corners.
+    fn integral(&self, tex: &Texture, x0: f64, x1: f64, y0: f64, y1: f64) -> [f64; 3] {
+        let (w, h) = (self.width, self.height);
+        let cell = |v: f64, n: u32| (v.floor().max(0.0) as u32).min(n - 1);
+        let (i0, i1) = (cell(x0, w), cell(x1.max(x0), w));
+        let (k0, k1) = (cell(y0, h), cell(y1.max(y0), h));
+        // Coverage cut off at the start of the first and the end of the
+        // last cell, along each axis.
+        let (cut_x0, cut_x1) = (x0 - f64::from(i0), f64::from(i1 + 1) - x1);
+        let (cut_y0, cut_y1) = (y0 - f64::from(k0), f64::from(k1 + 1) - y1);
+        let full = self.box_sum(i0, k0, i1 + 1, k1 + 1);
+        let col0 = self.box_sum(i0, k0, i0 + 1, k1 + 1);
+        let col1 = self.box_sum(i1, k0, i1 + 1, k1 + 1);
+        let row0 = self.box_sum(i0, k0, i1 + 1, k0 + 1);
+        let row1 = self.box_sum(i0, k1, i1 + 1, k1 + 1);
+        let t = |i, k| tex.texel(i, k).map(f64::from);
+        let (c00, c10, c01, c11) = (t(i0, k0), t(i1, k0), t(i0, k1), t(i1, k1));
+        [0, 1, 2].map(|c| {
+            full[c] as f64
+                - cut_x0 * col0[c] as f64
+                - cut_x1 * col1[c] as f64
+                - cut_y0 * row0[c] as f64
+                - cut_y1 * row1[c] as f64
+                + cut_x0 * cut_y0 * c00[c]
+                + cut_x1 * cut_y0 * c10[c]
+                + cut_x0 * cut_y1 * c01[c]
+                + cut_x1 * cut_y1 * c11[c]
+        })
+    }
+
+    /// The mean of the wrapped texture over [x0, x1] × [y0, y1] (texel
+    /// coordinates, rows from the bottom, any real bounds with x0 < x1,
+    /// y0 < y1), per channel.
+    #[must_use]
+    pub fn mean(&self, tex: &Texture, wrap: Wrap, x0: f64, x1: f64, y0: f64, y1: f64) -> [f64; 3] {
+        let mut px = [(0.0, 0.0, 0.0); MAX_PIECES];
+        let mut py = [(0.0, 0.0, 0.0); MAX_PIECES];
+        let nx = pieces(x0, x1, self.width, wrap, &mut px);
+        let ny = pieces(y0, y1, self.height, wrap, &mut py);
+        let mut sum = [0.0f64; 3];
+        for &(ax, bx, wx) in &px[..nx] {
+            for &(ay, by, wy) in &py[..ny] {
+                let part = self.integral(tex, ax, bx, ay, by);
+                for c in 0..3 {
+                    sum[c] += wx * wy * part[c];
+                }
+            }
+        }
+        let area = (x1 - x0) * (y1 - y0);
+        sum.map(|s| s / area)
+    }
+}
+
+/// Crow's summed-area-table filter over the footprint's bounding box.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Sat;
+
+impl Sampler for Sat {
+    const NEEDS_DERIVATIVES: bool = true;
+
+    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        let tex = &tables.texture;
+        let Some(table) = tables.sat.as_ref().filter(|_| fp.width() > 1.0) else {
+            return bilinear(tex, wrap, fp.s, fp.t);
+        };
+        let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
+        let (s, t) = (f64::from(fp.s), f64::from(fp.t));
+        if !(s.is_finite() && t.is_finite()) {
+            return bilinear(tex, wrap, fp.s, fp.t);
+        }
+        let m = table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy);
+        m.map(|v| v.round().clamp(0.0, 255.0) as u8)
+    }
+}

@@ -1,0 +1,368 @@
+//! Texture filters against independent truths: brute-force box sums and
+//! area integrals, constant textures, independent pyramid levels.
+
+use txtmp::sample::{Bilinear, Footprint, Point, Sampler, Sat, SumTable, Tables, Trilinear};
+use txtmp::scene::{Filter, Wrap};
+use txtmp::texture::Texture;
+
+use crate::support::Rng;
+
+const WRAPS: [Wrap; 3] = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
+
+fn random_texture(rng: &mut Rng, w: u32, h: u32) -> Texture {
+    let texels: Vec<[u8; 3]> = (0..w * h)
+        .map(|_| [0; 3].map(|_: u8| (rng.next_f64() * 256.0) as u8))
+        .collect();
+    Texture::from_top_rows(w, h, &texels).unwrap()
+}
+
+/// Sum of texels [x0, x1) × [y0, y1) by direct addition.
+fn brute_box(t: &Texture, x0: u32, y0: u32, x1: u32, y1: u32) -> [u64; 3] {
+    let mut s = [0u64; 3];
+    for k in y0..y1 {
+        for i in x0..x1 {
+            let c = t.texel(i, k);
+            for ch in 0..3 {
+                s[ch] += u64::from(c[ch]);
+            }
+        }
+    }
+    s
+}
+
+#[test]
+fn box_sums_are_exact_for_every_box_of_small_textures() {
+    let mut rng = Rng::new(17);
+    for (w, h) in [(1, 1), (1, 7), (9, 1), (23, 17), (70, 66)] {
+        let t = random_texture(&mut rng, w, h);
+        let table = SumTable::new(&t);
+        // Independent prefix sums in u64, row by row.
+        let stride = w as usize + 1;
+        let mut p = vec![[0u64; 3]; stride * (h as usize + 1)];
+        for k in 0..h as usize {
+            for i in 0..w as usize {
+                let c = t.texel(i as u32, k as u32);
+                for ch in 0..3 {
+                    p[(k + 1) * stride + i + 1][ch] =
+                        u64::from(c[ch]) + p[k * stride + i + 1][ch] + p[(k + 1) * stride + i][ch]
+                            - p[k * stride + i][ch];
+                }
+            }
+        }
+        for y0 in 0..=h {
+            for y1 in y0..=h {
+                for x0 in 0..=w {
+                    for x1 in x0..=w {
+                        let at = |i: u32, k: u32| p[k as usize * stride + i as usize];
+                        let want = [0, 1, 2]
+                            .map(|c| at(x1, y1)[c] + at(x0, y0)[c] - at(x0, y1)[c] - at(x1, y0)[c]);
+                        assert_eq!(
+                            table.box_sum(x0, y0, x1, y1),
+                            want,
+                            "{w}×{h} box ({x0},{y0})-({x1},{y1})"
+                        );
+                    }
+                }
+            }
+        }
+        assert_eq!(table.box_sum(0, 0, w, h), brute_box(&t, 0, 0, w, h));
+    }
+}
+
+/// Boxes at the far corner of every power-of-two size and a few others.
+fn far_corner_boxes(n: u32) -> Vec<(u32, u32)> {
+    let mut sizes: Vec<u32> = (0..=13).map(|b| 1 << b).filter(|&s| s <= n).collect();
+    sizes.extend([3, 1000, n - 1, n]);
+    let mut out = Vec::new();
+    for &a in &sizes {
+        for &b in &sizes {
+            out.push((a, b));
+        }
+    }
+    out
+}
+
+#[test]
+fn box_sums_are_exact_up_to_8192_squared() {
+    let n = 8192;
+    // All 255: the sum of any box is 255 × its area, far past 2³².
+    let white = Texture::from_top_rows(n, n, &vec![[255; 3]; (n * n) as usize]).unwrap();
+    let table = SumTable::new(&white);
+    for (a, b) in far_corner_boxes(n) {
+        let want = 255 * u64::from(a) * u64::from(b);
+        assert_eq!(table.box_sum(n - a, n - b, n, n), [want; 3], "{a}×{b}");
+    }
+    drop((white, table));
+    let mut rng = Rng::new(5);
+    let t = random_texture(&mut rng, n, n);
+    let table = SumTable::new(&t);
+    for (a, b) in far_corner_boxes(n)
+        .into_iter()
+        .filter(|&(a, b)| a.max(b) <= 4096 || a == b)
+    {
+        assert_eq!(
+            table.box_sum(n - a, n - b, n, n),
+            brute_box(&t, n - a, n - b, n, n),
+            "{a}×{b}"
+        );
+    }
+    // Off the corner too.
+    assert_eq!(
+        table.box_sum(1, 2, n - 3, n - 4),
+        brute_box(&t, 1, 2, n - 3, n - 4)
+    );
+}
+
+/// The texel at integer cell (i, k) of the wrapped, infinite texture.
+fn wrapped(t: &Texture, wrap: Wrap, i: i64, k: i64) -> [u8; 3] {
+    let map = |x: i64, n: u32| {
+        let n = i64::from(n);
+        match wrap {
+            Wrap::Repeat => x.rem_euclid(n),
+            Wrap::Clamp => x.clamp(0, n - 1),
+            Wrap::Mirror => {
+                let m = x.rem_euclid(2 * n);
+                if m < n { m } else { 2 * n - 1 - m }
+            }
+        }
+    };
+    t.texel(map(i, t.width()) as u32, map(k, t.height()) as u32)
+}
+
+/// The mean over a real rectangle by summing every cell's overlap.
+fn brute_mean(t: &Texture, wrap: Wrap, x0: f64, x1: f64, y0: f64, y1: f64) -> [f64; 3] {
+    let mut s = [0.0; 3];
+    for k in y0.floor() as i64..y1.ceil() as i64 {
+        let oy = (y1.min(k as f64 + 1.0) - y0.max(k as f64)).max(0.0);
+        for i in x0.floor() as i64..x1.ceil() as i64 {
+            let ox = (x1.min(i as f64 + 1.0) - x0.max(i as f64)).max(0.0);
+            let c = wrapped(t, wrap, i, k);
+            for ch in 0..3 {
+                s[ch] += ox * oy * f64::from(c[ch]);
+            }
+        }
+    }
+    let area = (x1 - x0) * (y1 - y0);
+    s.map(|v| v / area)
+}
+
+#[test]
+fn sat_means_are_area_integrals_across_seams_in_every_wrap_mode() {
+    let mut rng = Rng::new(23);
+    let t = random_texture(&mut rng, 23, 17);
+    let table = SumTable::new(&t);
+    for wrap in WRAPS {
+        for _ in 0..3000 {
+            let (cx, cy) = (rng.range(-60.0, 80.0), rng.range(-50.0, 70.0));
+            let (hx, hy) = (rng.range(0.05, 40.0), rng.range(0.05, 30.0));
+            let (x0, x1, y0, y1) = (cx - hx, cx + hx, cy - hy, cy + hy);
+            let got = table.mean(&t, wrap, x0, x1, y0, y1);
+            let want = brute_mean(&t, wrap, x0, x1, y0, y1);
+            for c in 0..3 {
+                assert!(
+                    (got[c] - want[c]).abs() < 1e-7,
+                    "{wrap:?} [{x0}, {x1}]×[{y0}, {y1}]: {got:?} vs {want:?}"
+                );
+            }
+        }
+    }
+}
+
+fn tables(t: Texture) -> [Tables; 2] {
+    [
+        Tables::for_filter(t.clone(), Filter::Trilinear),
+        Tables::for_filter(t, Filter::RepeatedIntegration(1)),
+    ]
+}
+
+fn footprints(rng: &mut Rng) -> Vec<Footprint> {
+    let mut out: Vec<Footprint> = (0..400)
+        .map(|_| {
+            let size = 2f64.powf(rng.range(-3.0, 10.0)) as f32;
+            let angle = rng.range(0.0, 6.3) as f32;
+            let aniso = rng.range(1.0, 16.0) as f32;
+            Footprint {
+                s: rng.range(-100.0, 100.0) as f32,
+                t: rng.range(-100.0, 100.0) as f32,
+                d_dx: [size * angle.cos(), size * angle.sin()],
+                d_dy: [-size * angle.sin() / aniso, size * angle.cos() / aniso],
+            }
+        })
+        .collect();
+    // Degenerate ones: zero, a line, huge, non-finite.
+    for d in [
+        [0.0, 0.0],
+        [5.0, 0.0],
+        [1e30, 1e30],
+        [f32::NAN, 1.0],
+        [f32::INFINITY, f32::NEG_INFINITY],
+    ] {
+        for (s, t) in [(3.5, 2.5), (1e9, -1e9), (f32::NAN, 0.0)] {
+            out.push(Footprint {
+                s,
+                t,
+                d_dx: d,
+                d_dy: [0.0, 0.0],
+            });
+            out.push(Footprint {
+                s,
+                t,
+                d_dx: d,
+                d_dy: d,
+            });
+        }
+    }
+    out
+}
+
+/// A filter as a function, to loop over filters of different types.
+type FilterFn<'a> = &'a dyn Fn(&Tables, Wrap, &Footprint) -> [u8; 3];
+
+fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
+    f("point", &|t, w, fp| Point.sample(t, w, fp));
+    f("bilinear", &|t, w, fp| Bilinear.sample(t, w, fp));
+    f("trilinear", &|t, w, fp| Trilinear.sample(t, w, fp));
+    f("sat", &|t, w, fp| Sat.sample(t, w, fp));
+}
+
+#[test]
+fn every_filter_keeps_a_constant_texture_and_stays_in_range() {
+    let mut rng = Rng::new(31);
+    let fps = footprints(&mut rng);
+    let constant = Texture::from_top_rows(17, 9, &vec![[37, 200, 255]; 17 * 9]).unwrap();
+    let random = random_texture(&mut rng, 33, 20);
+    let (lo, hi) = (0..20).flat_map(|k| (0..33).map(move |i| (i, k))).fold(
+        ([255u8; 3], [0u8; 3]),
+        |(lo, hi), (i, k)| {
+            let c = random.texel(i, k);
+            (
+                [0, 1, 2].map(|ch| lo[ch].min(c[ch])),
+                [0, 1, 2].map(|ch| hi[ch].max(c[ch])),
+            )
+        },
+    );
+    for tabs in [tables(constant), tables(random)] {
+        each_filter(&mut |name, filter| {
+            for t in &tabs {
+                for wrap in WRAPS {
+                    for fp in &fps {
+                        let c = filter(t, wrap, fp);
+                        if t.texture.width() == 17 {
+                            assert_eq!(c, [37, 200, 255], "{name} {wrap:?} {fp:?}");
+                        } else {
+                            for ch in 0..3 {
+                                assert!(c[ch] >= lo[ch] && c[ch] <= hi[ch], "{name} {fp:?}: {c:?}");
+                            }
+                        }
+                    }
+                }
+            }
+        });
+    }
+}
+
+#[test]
+fn magnified_pixels_reconstruct_bilinearly() {
+    let mut rng = Rng::new(37);
+    let tabs = tables(random_texture(&mut rng, 40, 30));
+    for _ in 0..500 {
+        let d = rng.range(0.0, 0.7) as f32;
+        let fp = Footprint {
+            s: rng.range(-50.0, 90.0) as f32,
+            t: rng.range(-50.0, 90.0) as f32,
+            d_dx: [d, 0.0],
+            d_dy: [0.0, d],
+        };
+        for t in &tabs {
+            for wrap in WRAPS {
+                let b = Bilinear.sample(t, wrap, &fp);
+                assert_eq!(Trilinear.sample(t, wrap, &fp), b);
+                assert_eq!(Sat.sample(t, wrap, &fp), b);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_sat_filter_is_the_rounded_mean_of_the_footprints_box() {
+    let mut rng = Rng::new(41);
+    let tex = random_texture(&mut rng, 31, 29);
+    let t = Tables::for_filter(tex.clone(), Filter::RepeatedIntegration(1));
+    for wrap in WRAPS {
+        for _ in 0..2000 {
+            let (a, b) = (rng.range(1.5, 60.0) as f32, rng.range(0.0, 20.0) as f32);
+            let fp = Footprint {
+                s: rng.range(-40.0, 70.0) as f32,
+                t: rng.range(-40.0, 70.0) as f32,
+                d_dx: [a, b * 0.3],
+                d_dy: [-b, a * 0.2],
+            };
+            let (hx, hy) = (
+                0.5 * (a.abs() + b.abs()),
+                0.5 * (b.abs() * 0.3 + a.abs() * 0.2),
+            );
+            let (hx, hy) = (f64::from(hx.max(0.5)), f64::from(hy.max(0.5)));
+            let (s, tt) = (f64::from(fp.s), f64::from(fp.t));
+            let want = brute_mean(&tex, wrap, s - hx, s + hx, tt - hy, tt + hy);
+            let got = Sat.sample(&t, wrap, &fp);
+            for c in 0..3 {
+                assert!(
+                    (f64::from(got[c]) - want[c]).abs() <= 0.5 + 1e-6,
+                    "{wrap:?} {fp:?}: {got:?} vs {want:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
+    let mut rng = Rng::new(43);
+    let base = random_texture(&mut rng, 64, 32);
+    let t = Tables::for_filter(base.clone(), Filter::Trilinear);
+    let mips = t.mips.as_ref().unwrap();
+    assert_eq!(mips.len(), 7, "64×32 down to 1×1");
+    // Level 2 by hand: the rounded mean of 4×4 blocks is not it (rounding
+    // twice), but the mean of 2×2 means is.
+    let mut level = base.clone();
+    for _ in 0..2 {
+        let (w, h) = (level.width() / 2, level.height() / 2);
+        let mut rows = Vec::new();
+        for j in 0..h {
+            let k = h - 1 - j;
+            for i in 0..w {
+                let c = [0, 1, 2].map(|ch| {
+                    let s: u32 = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                        .iter()
+                        .map(|&(a, b)| u32::from(level.texel(2 * i + a, 2 * k + b)[ch]))
+                        .sum();
+                    ((s + 2) / 4) as u8
+                });
+                rows.push(c);
+            }
+        }
+        level = Texture::from_top_rows(w, h, &rows).unwrap();
+    }
+    assert_eq!(mips.level(&base, 2), &level);
+    let bilinear_on_level = Tables::for_filter(level, Filter::Bilinear);
+    for _ in 0..500 {
+        let (s, tt) = (rng.range(-30.0, 90.0) as f32, rng.range(-30.0, 60.0) as f32);
+        let fp = Footprint {
+            s,
+            t: tt,
+            d_dx: [4.0, 0.0],
+            d_dy: [0.0, 4.0],
+        };
+        let on_level = Footprint {
+            s: s / 4.0,
+            t: tt / 4.0,
+            ..fp
+        };
+        for wrap in WRAPS {
+            assert_eq!(
+                Trilinear.sample(&t, wrap, &fp),
+                Bilinear.sample(&bilinear_on_level, wrap, &on_level)
+            );
+        }
+    }
+}
