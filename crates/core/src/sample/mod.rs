@@ -114,6 +114,10 @@ pub trait Sampler: Sync {
 #[inline]
 #[must_use]
 pub fn wrap_index(i: i32, n: u32, wrap: Wrap) -> u32 {
+    // Inside the texture every mode is the identity: no division.
+    if (i as u32) < n {
+        return i as u32;
+    }
     let n = n as i32;
     let k = match wrap {
         Wrap::Repeat => i.rem_euclid(n),
