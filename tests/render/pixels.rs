@@ -38,30 +38,14 @@ fn a_vertex_projected_by_hand_lands_on_its_pixel() {
 }
 
 /// The unit square [0, 1]² at z = 0 with (u, v) = (x, y), seen from above
-/// so that pixel (x, y) of an n×n image covers texel (x, y).
+/// so that pixel (x, y) of an n×n image covers texel (x, y), unshaded.
 fn square(n: u32, texture: &str, filter: &str) -> txtmp::Scene {
-    scene(&format!(
-        r#"
-[output]
-size = [{n}, {n}]
-[camera]
-projection = "axonometric"
-height = 1.0
-eye = [0.5, 0.5, 5.0]
-target = [0.5, 0.5, 0.0]
-up = [0.0, 1.0, 0.0]
-[render]
-filter = "{filter}"
-shading = "none"
-[[model]]
-kind = "mesh"
-vertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]
-uvs = [[0, 0], [1, 0], [1, 1], [0, 1]]
-triangles = [[0, 1, 2], [0, 2, 3]]
-[[model.layer]]
-texture = "{texture}"
-"#
-    ))
+    square_with(
+        n,
+        &format!("filter = \"{filter}\"\nshading = \"none\""),
+        "",
+        &format!("[[model.layer]]\ntexture = \"{texture}\""),
+    )
 }
 
 #[test]
@@ -185,7 +169,8 @@ fn closed_meshes_are_covered_watertight_at_many_orientations() {
     assert_eq!(checked, 96);
 }
 
-/// The square of `square`, with extra `[render]` keys and layers.
+/// The square of `square`, with `[render]` and `[light]` keys and layers
+/// (point sampling unless `render_opts` says otherwise).
 fn square_with(n: u32, render_opts: &str, light: &str, layers: &str) -> txtmp::Scene {
     scene(&format!(
         r#"
@@ -200,7 +185,6 @@ up = [0.0, 1.0, 0.0]
 [light]
 {light}
 [render]
-filter = "point"
 {render_opts}
 [[model]]
 kind = "mesh"
@@ -238,7 +222,12 @@ fn gouraud_intensity_is_ambient_plus_diffuse() {
         t.color[0]
     );
     // Shading off: the texture colour itself.
-    let s = square_with(16, "shading = \"none\"", "ambient = 0.1", "");
+    let s = square_with(
+        16,
+        "filter = \"point\"\nshading = \"none\"",
+        "ambient = 0.1",
+        "",
+    );
     let (t, _) = render(&s, 1);
     assert!(t.color.iter().all(|&c| c == [255; 3]));
 }
@@ -248,7 +237,10 @@ fn layers_blend_by_transparency() {
     // White below, a texel checker above at transparency 0.25: black
     // texels become (255·64 + 128) >> 8 = 64, white stay 255.
     let layers = "[[model.layer]]\ntexture = \"checker:32:1\"\n[[model.layer]]\ntexture = \"checker:32:32\"\ntransparency = 0.25";
-    let (t, _) = render(&square_with(32, "shading = \"none\"", "", layers), 1);
+    let (t, _) = render(
+        &square_with(32, "filter = \"point\"\nshading = \"none\"", "", layers),
+        1,
+    );
     for y in 0..32usize {
         for x in 0..32usize {
             let want = if (x + y) % 2 == 0 { 255 } else { 64 };
