@@ -1,7 +1,9 @@
 //! Texture filters against independent truths: brute-force box sums and
 //! area integrals, constant textures, independent pyramid levels.
 
-use txtmp::sample::{Bilinear, Footprint, Point, Sampler, Sat, SumTable, Tables, Trilinear};
+use txtmp::sample::{
+    Bilinear, Ewa, Footprint, Jitter, Point, Sampler, Sat, SumTable, Super, Tables, Trilinear,
+};
 use txtmp::scene::{Filter, Wrap};
 use txtmp::texture::Texture;
 
@@ -223,6 +225,9 @@ fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
     f("bilinear", &|t, w, fp| Bilinear.sample(t, w, fp));
     f("trilinear", &|t, w, fp| Trilinear.sample(t, w, fp));
     f("sat", &|t, w, fp| Sat.sample(t, w, fp));
+    f("ewa", &|t, w, fp| Ewa.sample(t, w, fp));
+    f("super:3", &|t, w, fp| Super { n: 3 }.sample(t, w, fp));
+    f("jitter:4", &|t, w, fp| Jitter { n: 4 }.sample(t, w, fp));
 }
 
 #[test]
@@ -278,6 +283,9 @@ fn magnified_pixels_reconstruct_bilinearly() {
                 let b = Bilinear.sample(t, wrap, &fp);
                 assert_eq!(Trilinear.sample(t, wrap, &fp), b);
                 assert_eq!(Sat.sample(t, wrap, &fp), b);
+                assert_eq!(Ewa.sample(t, wrap, &fp), b);
+                assert_eq!(Super { n: 4 }.sample(t, wrap, &fp), b);
+                assert_eq!(Jitter { n: 4 }.sample(t, wrap, &fp), b);
             }
         }
     }
@@ -364,5 +372,170 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
                 Bilinear.sample(&bilinear_on_level, wrap, &on_level)
             );
         }
+    }
+}
+
+/// A smooth texture: low-frequency waves, so that a pyramid level and the
+/// base agree on any footprint's mean.
+fn smooth_texture(w: u32, h: u32) -> Texture {
+    let texels: Vec<[u8; 3]> = (0..h)
+        .flat_map(|j| {
+            (0..w).map(move |i| {
+                let (x, y) = (i as f64 / w as f64, j as f64 / h as f64);
+                let tau = std::f64::consts::TAU;
+                let v = |a: f64, b: f64, p: f64| {
+                    (127.5 + 120.0 * (tau * (a * x + b * y) + p).sin()) as u8
+                };
+                [v(1.0, 0.0, 0.0), v(0.0, 1.0, 1.0), v(1.0, 1.0, 2.0)]
+            })
+        })
+        .collect();
+    Texture::from_top_rows(w, h, &texels).unwrap()
+}
+
+/// EWA written out: Gaussian weights e^(−2r²) − e^(−2) over the base
+/// texels inside the ellipse of (dx, dy) widened by one texel.
+fn brute_ewa(tex: &Texture, wrap: Wrap, fp: &Footprint) -> [f64; 3] {
+    let (dx, dy) = (fp.d_dx.map(f64::from), fp.d_dy.map(f64::from));
+    let a = dx[1] * dx[1] + dy[1] * dy[1] + 1.0;
+    let b = -2.0 * (dx[0] * dx[1] + dy[0] * dy[1]);
+    let c = dx[0] * dx[0] + dy[0] * dy[0] + 1.0;
+    let f = a * c - b * b / 4.0;
+    let (s, t) = (f64::from(fp.s) - 0.5, f64::from(fp.t) - 0.5);
+    let reach = 2.0 + dx[0].abs().max(dx[1].abs()) + dy[0].abs().max(dy[1].abs());
+    let (mut sum, mut total) = ([0.0; 3], 0.0);
+    for k in (t - reach).floor() as i64..=(t + reach).ceil() as i64 {
+        for i in (s - reach).floor() as i64..=(s + reach).ceil() as i64 {
+            let (u, v) = (i as f64 - s, k as f64 - t);
+            let r2 = (a * u * u + b * u * v + c * v * v) / f;
+            if r2 < 1.0 {
+                let w = (-2.0 * r2).exp() - (-2.0f64).exp();
+                let texel = wrapped(tex, wrap, i, k);
+                for ch in 0..3 {
+                    sum[ch] += w * f64::from(texel[ch]);
+                }
+                total += w;
+            }
+        }
+    }
+    sum.map(|v| v / total)
+}
+
+/// A footprint with major axis `major` along `angle` and minor `minor`.
+fn elliptic(rng: &mut Rng, major: f32, minor: f32) -> Footprint {
+    let angle = rng.range(0.0, std::f64::consts::TAU) as f32;
+    let (c, s) = (angle.cos(), angle.sin());
+    Footprint {
+        s: rng.range(-20.0, 80.0) as f32,
+        t: rng.range(-20.0, 80.0) as f32,
+        d_dx: [major * c, major * s],
+        d_dy: [-minor * s, minor * c],
+    }
+}
+
+#[test]
+fn ewa_matches_the_weighted_sum_written_out() {
+    let mut rng = Rng::new(47);
+    let random = random_texture(&mut rng, 37, 41);
+    let t = Tables::for_filter(random.clone(), Filter::Ewa);
+    let mut worst = 0.0f64;
+    // Minor axis under a texel: EWA works on the base level itself.
+    for wrap in WRAPS {
+        for _ in 0..1500 {
+            // Within the anisotropy cap, so nothing is widened.
+            let major = rng.range(1.2, 15.0) as f32;
+            let minor = rng.range(f64::from(major) / 15.9, 0.99) as f32;
+            let fp = elliptic(&mut rng, major, minor);
+            let got = Ewa.sample(&t, wrap, &fp);
+            let want = brute_ewa(&random, wrap, &fp);
+            for c in 0..3 {
+                let e = (f64::from(got[c]) - want[c]).abs();
+                worst = worst.max(e);
+                // The weight table has 128 steps in r².
+                assert!(e <= 2.0, "{wrap:?} {fp:?}: {got:?} vs {want:?}");
+            }
+        }
+    }
+    // Wide footprints filter a pyramid level: on a smooth texture they
+    // agree with the weighted sum over the base.
+    // (The pyramid adds a reconstruction texel of the level, 2^l base
+    // texels wide; waves of one cycle across 256 texels hardly notice.)
+    let smooth = smooth_texture(256, 256);
+    let t = Tables::for_filter(smooth.clone(), Filter::Ewa);
+    for _ in 0..300 {
+        let major = rng.range(4.0, 24.0) as f32;
+        let minor = major / rng.range(1.0, 4.0) as f32;
+        let fp = elliptic(&mut rng, major, minor);
+        let got = Ewa.sample(&t, Wrap::Repeat, &fp);
+        let want = brute_ewa(&smooth, Wrap::Repeat, &fp);
+        for c in 0..3 {
+            assert!(
+                (f64::from(got[c]) - want[c]).abs() <= 8.0,
+                "{fp:?}: {got:?} vs {want:?}"
+            );
+        }
+    }
+    println!("worst EWA error on the base level: {worst:.3}");
+}
+
+#[test]
+fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
+    let mut rng = Rng::new(53);
+    let tex = random_texture(&mut rng, 29, 31);
+    let t = Tables::for_filter(tex, Filter::Bilinear);
+    let smooth = Tables::for_filter(smooth_texture(64, 64), Filter::Bilinear);
+    let grid_mean =
+        |t: &Tables, fp: &Footprint, n: u32, jitter: &dyn Fn(u32, u32) -> (f32, f32)| {
+            let mut acc = [0u32; 3];
+            for j in 0..n {
+                for i in 0..n {
+                    let (a, b) = jitter(i, j);
+                    let (fx, fy) = (
+                        (i as f32 + a) / n as f32 - 0.5,
+                        (j as f32 + b) / n as f32 - 0.5,
+                    );
+                    let p = Footprint {
+                        s: fp.s + fx * fp.d_dx[0] + fy * fp.d_dy[0],
+                        t: fp.t + fx * fp.d_dx[1] + fy * fp.d_dy[1],
+                        ..*fp
+                    };
+                    let c = Bilinear.sample(t, Wrap::Repeat, &p);
+                    for ch in 0..3 {
+                        acc[ch] += u32::from(c[ch]);
+                    }
+                }
+            }
+            acc.map(|v| (v + n * n / 2) / (n * n))
+        };
+    for _ in 0..300 {
+        let (major, minor) = (rng.range(1.5, 40.0) as f32, rng.range(0.2, 10.0) as f32);
+        let fp = elliptic(&mut rng, major, minor);
+        // super:N is exactly the rounded mean of its N×N grid.
+        for n in [2u8, 5] {
+            let want = grid_mean(&t, &fp, u32::from(n), &|_, _| (0.5, 0.5));
+            assert_eq!(
+                Super { n }.sample(&t, Wrap::Repeat, &fp).map(u32::from),
+                want
+            );
+        }
+        // Both converge to the mean over the footprint (64² samples) of a
+        // texture they can resolve.
+        let reference = grid_mean(&smooth, &fp, 64, &|_, _| (0.5, 0.5));
+        for got in [
+            Super { n: 16 }.sample(&smooth, Wrap::Repeat, &fp),
+            Jitter { n: 16 }.sample(&smooth, Wrap::Repeat, &fp),
+        ] {
+            for c in 0..3 {
+                assert!(
+                    u32::from(got[c]).abs_diff(reference[c]) <= 3,
+                    "{fp:?}: {got:?} vs {reference:?}"
+                );
+            }
+        }
+        // Jitter is deterministic.
+        assert_eq!(
+            Jitter { n: 3 }.sample(&t, Wrap::Repeat, &fp),
+            Jitter { n: 3 }.sample(&t, Wrap::Repeat, &fp)
+        );
     }
 }

@@ -131,11 +131,19 @@ fn thesis_figures() {
 fn grazing_checker_with_every_filter() {
     // Thesis fig. 5.5 in spirit: a checker plane running to the horizon,
     // where filters differ most.
-    for filter in ["point", "bilinear", "trilinear", "sat"] {
+    for filter in [
+        "point",
+        "bilinear",
+        "trilinear",
+        "sat",
+        "ewa",
+        "super:4",
+        "jitter:4",
+    ] {
         let text = format!(
             "[output]\nsize = [192, 120]\nbackground = [40, 40, 60]\n[camera]\neye = [0.0, -1.0, 0.6]\ntarget = [0.0, 6.0, 0.0]\nfov_y_deg = 50\n[render]\nfilter = \"{filter}\"\nshading = \"none\"\nculling = false\n[[model]]\nkind = \"mesh\"\nvertices = [[-20, -2, 0], [20, -2, 0], [20, 60, 0], [-20, 60, 0]]\nuvs = [[0, 0], [1, 0], [1, 1], [0, 1]]\ntriangles = [[0, 1, 2], [0, 2, 3]]\n[[model.layer]]\ntexture = \"checker:256:8\"\nrepeat = [20, 31]\n"
         );
         let (t, _) = render(&crate::support::scene(&text), 2);
-        check(&format!("grazing_checker_{filter}"), &t);
+        check(&format!("grazing_checker_{}", filter.replace(':', "")), &t);
     }
 }

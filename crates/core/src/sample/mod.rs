@@ -14,12 +14,16 @@
 //! the texture's range for any input. At magnification (a footprint under
 //! one texel) every filter reconstructs bilinearly.
 
+mod ewa;
 mod mip;
 mod pieces;
 mod sat;
+mod supersample;
 
+pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
 pub use sat::{Sat, SumTable};
+pub use supersample::{Jitter, Super};
 
 use crate::scene::{Filter, Wrap};
 use crate::texture::Texture;
@@ -34,7 +38,7 @@ pub const MAX_FOOTPRINT: f32 = 1.0e6;
 pub struct Tables {
     /// The texels.
     pub texture: Texture,
-    /// Williams's pyramid, for `trilinear`.
+    /// Williams's pyramid, for `trilinear` and `ewa`.
     pub mips: Option<MipPyramid>,
     /// Crow's summed-area table, for `sat`.
     pub sat: Option<SumTable>,
@@ -44,10 +48,24 @@ impl Tables {
     /// The texture with the tables `filter` needs.
     #[must_use]
     pub fn for_filter(texture: Texture, filter: Filter) -> Self {
-        let mips = matches!(filter, Filter::Trilinear).then(|| MipPyramid::new(&texture));
+        let mips =
+            matches!(filter, Filter::Trilinear | Filter::Ewa).then(|| MipPyramid::new(&texture));
         let sat = matches!(filter, Filter::RepeatedIntegration(1)).then(|| SumTable::new(&texture));
         Self { texture, mips, sat }
     }
+}
+
+/// A derivative with non-finite components as 0 and each component
+/// clamped to ±[`MAX_FOOTPRINT`].
+#[inline]
+pub(crate) fn clean(d: [f32; 2]) -> [f32; 2] {
+    d.map(|v| {
+        if v.is_finite() {
+            v.clamp(-MAX_FOOTPRINT, MAX_FOOTPRINT)
+        } else {
+            0.0
+        }
+    })
 }
 
 impl Footprint {

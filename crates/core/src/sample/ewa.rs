@@ -1,0 +1,118 @@
+//! Elliptical weighted average (Greene & Heckbert, thesis §5.2) over the
+//! mip pyramid.
+//!
+//! The footprint's derivatives define an ellipse (taken as its axes, as
+//! PBRT does); a unit texel is added to both (the reconstruction filter),
+//! eccentricity is capped at [`MAX_ANISOTROPY`] by lengthening the shorter
+//! axis, and the level is chosen
+//! so that the minor axis spans about one texel there — so a sample costs
+//! about `2·MAX_ANISOTROPY` texels at most. Texels inside the ellipse are
+//! weighted by a Gaussian `e^(−α r²) − e^(−α)` (α = 2) from a lookup
+//! table of [`WEIGHTS`] entries indexed by r².
+
+use std::sync::OnceLock;
+
+use super::{Footprint, Sampler, Tables, bilinear, clean, floor_index, wrap_index};
+use crate::scene::Wrap;
+
+/// Largest major/minor axis ratio filtered as is.
+pub const MAX_ANISOTROPY: f32 = 16.0;
+
+/// Entries of the Gaussian weight table.
+pub const WEIGHTS: usize = 128;
+
+/// Falloff of the Gaussian.
+const ALPHA: f32 = 2.0;
+
+fn weights() -> &'static [f32; WEIGHTS] {
+    static TABLE: OnceLock<[f32; WEIGHTS]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let r2 = i as f32 / (WEIGHTS - 1) as f32;
+            (-ALPHA * r2).exp() - (-ALPHA).exp()
+        })
+    })
+}
+
+/// The EWA filter.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Ewa;
+
+/// The ellipse of derivatives `dx`, `dy` (texels at some level) after the
+/// reconstruction texel is added: coefficients (A, B, C) of
+/// `A u² + B u v + C v² < 1`.
+pub(crate) fn ellipse(dx: [f32; 2], dy: [f32; 2]) -> (f32, f32, f32) {
+    let a = dx[1] * dx[1] + dy[1] * dy[1] + 1.0;
+    let b = -2.0 * (dx[0] * dx[1] + dy[0] * dy[1]);
+    let c = dx[0] * dx[0] + dy[0] * dy[0] + 1.0;
+    let inv_f = 1.0 / (a * c - 0.25 * b * b);
+    (a * inv_f, b * inv_f, c * inv_f)
+}
+
+impl Sampler for Ewa {
+    const NEEDS_DERIVATIVES: bool = true;
+
+    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        let base = &tables.texture;
+        let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
+        let Some(mips) = tables
+            .mips
+            .as_ref()
+            .filter(|_| fp.width() > 1.0 && fp.s.is_finite() && fp.t.is_finite())
+        else {
+            return bilinear(base, wrap, fp.s, fp.t);
+        };
+        // The derivatives as the ellipse's axes, longer first (PBRT's
+        // convention); cap the eccentricity by lengthening the shorter.
+        let len = |d: [f32; 2]| (d[0] * d[0] + d[1] * d[1]).sqrt();
+        if len(dx) < len(dy) {
+            std::mem::swap(&mut dx, &mut dy);
+        }
+        let (major, mut minor) = (len(dx), len(dy));
+        if minor * MAX_ANISOTROPY < major {
+            let want = major / MAX_ANISOTROPY;
+            dy = if minor > 0.0 {
+                dy.map(|v| v * want / minor)
+            } else {
+                [-dx[1] / MAX_ANISOTROPY, dx[0] / MAX_ANISOTROPY]
+            };
+            minor = want;
+        }
+        let lod = minor.max(1.0).log2().min((mips.len() - 1) as f32).max(0.0);
+        let level = lod.floor() as usize;
+        let tex = mips.level(base, level);
+        let (sx, sy) = (
+            tex.width() as f32 / base.width() as f32,
+            tex.height() as f32 / base.height() as f32,
+        );
+        let (dx, dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
+        let (s, t) = (fp.s * sx - 0.5, fp.t * sy - 0.5);
+        let (a, b, c) = ellipse(dx, dy);
+        let det = 4.0 * a * c - b * b;
+        let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
+        let (i0, i1) = (floor_index(s - du) + 1, floor_index(s + du));
+        let (k0, k1) = (floor_index(t - dv) + 1, floor_index(t + dv));
+        let table = weights();
+        let (mut sum, mut total) = ([0f32; 3], 0f32);
+        for k in k0..=k1 {
+            let v = k as f32 - t;
+            let kk = wrap_index(k, tex.height(), wrap);
+            for i in i0..=i1 {
+                let u = i as f32 - s;
+                let r2 = a * u * u + b * u * v + c * v * v;
+                if r2 < 1.0 {
+                    let w = table[((r2 * (WEIGHTS - 1) as f32) as usize).min(WEIGHTS - 1)];
+                    let texel = tex.texel(wrap_index(i, tex.width(), wrap), kk);
+                    for ch in 0..3 {
+                        sum[ch] += w * f32::from(texel[ch]);
+                    }
+                    total += w;
+                }
+            }
+        }
+        if total <= 0.0 {
+            return bilinear(tex, wrap, s + 0.5, t + 0.5);
+        }
+        sum.map(|v| (v / total).round().clamp(0.0, 255.0) as u8)
+    }
+}

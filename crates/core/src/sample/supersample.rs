@@ -1,0 +1,86 @@
+//! Supersampling (thesis §5.1): N×N bilinear samples spread over the
+//! pixel's footprint parallelogram, averaged — on a regular grid
+//! (`super:N`) or stratified with a random offset in each cell
+//! (`jitter:N`). The jitter is a hash of the pixel's texture position and
+//! the sample's index, so frames stay deterministic and identical for any
+//! thread count.
+
+use super::{Footprint, Sampler, Tables, bilinear, clean};
+use crate::scene::Wrap;
+
+/// Regular N×N supersampling.
+#[derive(Clone, Copy, Debug)]
+pub struct Super {
+    /// Samples per side, 1 to 16.
+    pub n: u8,
+}
+
+/// Stratified (jittered) N×N supersampling.
+#[derive(Clone, Copy, Debug)]
+pub struct Jitter {
+    /// Samples per side, 1 to 16.
+    pub n: u8,
+}
+
+/// SplitMix64: a well-mixed 64-bit hash.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Averages `n × n` bilinear samples at cell offsets `offset(i, j)` in
+/// [0, 1)² of the footprint parallelogram.
+fn average(
+    tables: &Tables,
+    wrap: Wrap,
+    fp: &Footprint,
+    n: u8,
+    offset: impl Fn(u32, u32) -> (f32, f32),
+) -> [u8; 3] {
+    if fp.width() <= 1.0 || !(fp.s.is_finite() && fp.t.is_finite()) {
+        return bilinear(&tables.texture, wrap, fp.s, fp.t);
+    }
+    let (dx, dy) = (clean(fp.d_dx), clean(fp.d_dy));
+    let n = u32::from(n.max(1));
+    let mut acc = [0u32; 3];
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b) = offset(i, j);
+            let (fx, fy) = (
+                (i as f32 + a) / n as f32 - 0.5,
+                (j as f32 + b) / n as f32 - 0.5,
+            );
+            let s = fp.s + fx * dx[0] + fy * dy[0];
+            let t = fp.t + fx * dx[1] + fy * dy[1];
+            let c = bilinear(&tables.texture, wrap, s, t);
+            for ch in 0..3 {
+                acc[ch] += u32::from(c[ch]);
+            }
+        }
+    }
+    let count = n * n;
+    acc.map(|v| ((v + count / 2) / count) as u8)
+}
+
+impl Sampler for Super {
+    const NEEDS_DERIVATIVES: bool = true;
+
+    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        average(tables, wrap, fp, self.n, |_, _| (0.5, 0.5))
+    }
+}
+
+impl Sampler for Jitter {
+    const NEEDS_DERIVATIVES: bool = true;
+
+    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        let seed = mix((u64::from(fp.s.to_bits()) << 32) | u64::from(fp.t.to_bits()));
+        average(tables, wrap, fp, self.n, |i, j| {
+            let h = mix(seed ^ (u64::from(j) << 16 | u64::from(i)));
+            let unit = |bits: u64| (bits & 0xff_ffff) as f32 / (1 << 24) as f32;
+            (unit(h), unit(h >> 24))
+        })
+    }
+}
