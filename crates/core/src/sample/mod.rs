@@ -152,9 +152,13 @@ pub fn wrap_index(i: i32, n: u32, wrap: Wrap) -> u32 {
 /// values (NaN goes to 0), so that wrapping is always defined.
 #[inline]
 pub(crate) fn floor_index(x: f32) -> i32 {
-    // `as` saturates and maps NaN to 0; keep far from i32 overflow in the
-    // +1 of bilinear and the 2n of mirror.
-    (x.floor() as i32).clamp(-(1 << 28), 1 << 28)
+    // `as` truncates, saturates and maps NaN to 0; one step down for
+    // negative non-integers makes it floor, without a libm call (x86-64's
+    // baseline has no rounding instruction). Clamped far from i32 overflow
+    // in the +1 of bilinear and the 2n of mirror.
+    let x = x.clamp(-(1 << 28) as f32, (1 << 28) as f32);
+    let i = x as i32;
+    i - i32::from((i as f32) > x)
 }
 
 /// Nearest texel.
@@ -189,11 +193,12 @@ impl Sampler for Bilinear {
 /// Bilinear reconstruction of `tex` at texel-space (s, t).
 #[inline]
 pub(crate) fn bilinear(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> [u8; 3] {
+    // Texel index and an 8-bit fraction, both floored (the fraction is in
+    // [0, 1), so `as` truncation floors it; NaN goes to texel 0, weight 0).
     let (u, v) = (s - 0.5, t - 0.5);
     let (i0, k0) = (floor_index(u), floor_index(v));
-    // 8-bit fractions; NaN positions were sent to index 0, weight 0.
-    let fu = (((u - i0 as f32) * 256.0).round() as u32).min(256);
-    let fv = (((v - k0 as f32) * 256.0).round() as u32).min(256);
+    let fu = (((u - i0 as f32) * 256.0) as u32).min(255);
+    let fv = (((v - k0 as f32) * 256.0) as u32).min(255);
     let (w, h) = (tex.width(), tex.height());
     let (ia, ib) = (
         wrap_index(i0, w, wrap),
