@@ -539,3 +539,16 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
         );
     }
 }
+
+#[test]
+fn wrap_pairs_are_the_wrapped_index_and_its_neighbour() {
+    use txtmp::sample::{wrap_index, wrap_pair};
+    for n in [1u32, 2, 3, 7, 8, 64] {
+        for wrap in WRAPS {
+            for i in -300..300 {
+                let want = (wrap_index(i, n, wrap), wrap_index(i + 1, n, wrap));
+                assert_eq!(wrap_pair(i, n, wrap), want, "{wrap:?} n={n} i={i}");
+            }
+        }
+    }
+}

@@ -148,6 +148,30 @@ pub fn wrap_index(i: i32, n: u32, wrap: Wrap) -> u32 {
     k as u32
 }
 
+/// The wrapped indices of texel `i` and its right (or upper) neighbour
+/// `i + 1`, with at most one division.
+#[inline]
+#[must_use]
+pub fn wrap_pair(i: i32, n: u32, wrap: Wrap) -> (u32, u32) {
+    if (i as u32) < n.saturating_sub(1) {
+        return (i as u32, i as u32 + 1);
+    }
+    match wrap {
+        Wrap::Repeat => {
+            let a = if n.is_power_of_two() {
+                (i as u32) & (n - 1)
+            } else {
+                i.rem_euclid(n as i32) as u32
+            };
+            (a, if a + 1 == n { 0 } else { a + 1 })
+        }
+        Wrap::Clamp | Wrap::Mirror => (
+            wrap_index(i, n, wrap),
+            wrap_index(i.saturating_add(1), n, wrap),
+        ),
+    }
+}
+
 /// A texel coordinate as an index, saturating for huge or non-finite
 /// values (NaN goes to 0), so that wrapping is always defined.
 #[inline]
@@ -200,14 +224,8 @@ pub(crate) fn bilinear(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> [u8; 3] {
     let fu = (((u - i0 as f32) * 256.0) as u32).min(255);
     let fv = (((v - k0 as f32) * 256.0) as u32).min(255);
     let (w, h) = (tex.width(), tex.height());
-    let (ia, ib) = (
-        wrap_index(i0, w, wrap),
-        wrap_index(i0.saturating_add(1), w, wrap),
-    );
-    let (ka, kb) = (
-        wrap_index(k0, h, wrap),
-        wrap_index(k0.saturating_add(1), h, wrap),
-    );
+    let (ia, ib) = wrap_pair(i0, w, wrap);
+    let (ka, kb) = wrap_pair(k0, h, wrap);
     let (c00, c10, c01, c11) = (
         tex.texel(ia, ka),
         tex.texel(ib, ka),
