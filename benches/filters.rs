@@ -5,7 +5,8 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use txtmp::sample::{
-    Bilinear, Ewa, Footprint, MipPyramid, Point, Sampler, Sat, SumTable, Super, Tables, Trilinear,
+    Bilinear, Ewa, Footprint, MipPyramid, Point, Sampler, Sat, SatAdaptive, SumTable, Super,
+    Tables, Trilinear,
 };
 use txtmp::scene::{Filter, Wrap};
 use txtmp::texture::Texture;
@@ -82,6 +83,9 @@ fn per_sample(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("sat", name), &fps, |b, f| {
             b.iter(|| black_box(run(&Sat, &sat, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("sat-adaptive", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&SatAdaptive, &sat, f)))
         });
         group.bench_with_input(BenchmarkId::new("ewa", name), &fps, |b, f| {
             b.iter(|| black_box(run(&Ewa, &tri, f)))

@@ -225,6 +225,9 @@ fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
     f("bilinear", &|t, w, fp| Bilinear.sample(t, w, fp));
     f("trilinear", &|t, w, fp| Trilinear.sample(t, w, fp));
     f("sat", &|t, w, fp| Sat.sample(t, w, fp));
+    f("sat-adaptive", &|t, w, fp| {
+        txtmp::sample::SatAdaptive.sample(t, w, fp)
+    });
     f("ewa", &|t, w, fp| Ewa.sample(t, w, fp));
     f("super:3", &|t, w, fp| Super { n: 3 }.sample(t, w, fp));
     f("jitter:4", &|t, w, fp| Jitter { n: 4 }.sample(t, w, fp));
@@ -283,6 +286,7 @@ fn magnified_pixels_reconstruct_bilinearly() {
                 let b = Bilinear.sample(t, wrap, &fp);
                 assert_eq!(Trilinear.sample(t, wrap, &fp), b);
                 assert_eq!(Sat.sample(t, wrap, &fp), b);
+                assert_eq!(txtmp::sample::SatAdaptive.sample(t, wrap, &fp), b);
                 assert_eq!(Ewa.sample(t, wrap, &fp), b);
                 assert_eq!(Super { n: 4 }.sample(t, wrap, &fp), b);
                 assert_eq!(Jitter { n: 4 }.sample(t, wrap, &fp), b);
@@ -551,4 +555,115 @@ fn wrap_pairs_are_the_wrapped_index_and_its_neighbour() {
             }
         }
     }
+}
+
+/// Area of the convex polygon `p` inside the unit cell at (i, k): the
+/// polygon clipped by the cell's four sides (Sutherland–Hodgman), then the
+/// shoelace formula.
+fn overlap(p: &[[f64; 2]], i: f64, k: f64) -> f64 {
+    let mut poly: Vec<[f64; 2]> = p.to_vec();
+    let sides: [(usize, f64, f64); 4] = [
+        (0, i, 1.0),
+        (0, i + 1.0, -1.0),
+        (1, k, 1.0),
+        (1, k + 1.0, -1.0),
+    ];
+    for (axis, at, dir) in sides {
+        let inside = |q: &[f64; 2]| (q[axis] - at) * dir >= 0.0;
+        let mut out = Vec::new();
+        for j in 0..poly.len() {
+            let (a, b) = (poly[j], poly[(j + 1) % poly.len()]);
+            if inside(&a) {
+                out.push(a);
+            }
+            if inside(&a) != inside(&b) {
+                let t = (at - a[axis]) / (b[axis] - a[axis]);
+                out.push([a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]);
+            }
+        }
+        poly = out;
+        if poly.is_empty() {
+            return 0.0;
+        }
+    }
+    0.5 * (0..poly.len())
+        .map(|j| {
+            let (a, b) = (poly[j], poly[(j + 1) % poly.len()]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        .abs()
+}
+
+/// The exact mean of the wrapped texture over the footprint parallelogram.
+fn parallelogram_mean(tex: &Texture, wrap: Wrap, fp: &Footprint) -> [f64; 3] {
+    let (s, t) = (f64::from(fp.s), f64::from(fp.t));
+    let (dx, dy) = (fp.d_dx.map(f64::from), fp.d_dy.map(f64::from));
+    let c = |a: f64, b: f64| [s + a * dx[0] + b * dy[0], t + a * dx[1] + b * dy[1]];
+    let p = [c(-0.5, -0.5), c(0.5, -0.5), c(0.5, 0.5), c(-0.5, 0.5)];
+    let (x0, x1) = (
+        p.iter().map(|q| q[0]).fold(f64::INFINITY, f64::min),
+        p.iter().map(|q| q[0]).fold(f64::NEG_INFINITY, f64::max),
+    );
+    let (y0, y1) = (
+        p.iter().map(|q| q[1]).fold(f64::INFINITY, f64::min),
+        p.iter().map(|q| q[1]).fold(f64::NEG_INFINITY, f64::max),
+    );
+    let (mut sum, mut area) = ([0.0; 3], 0.0);
+    for k in y0.floor() as i64..y1.ceil() as i64 {
+        for i in x0.floor() as i64..x1.ceil() as i64 {
+            let a = overlap(&p, i as f64, k as f64);
+            if a > 0.0 {
+                let texel = wrapped(tex, wrap, i, k);
+                for ch in 0..3 {
+                    sum[ch] += a * f64::from(texel[ch]);
+                }
+                area += a;
+            }
+        }
+    }
+    sum.map(|v| v / area)
+}
+
+#[test]
+fn adaptive_sat_approximates_the_parallelogram_better_than_its_box() {
+    use txtmp::sample::{SatAdaptive, TOLERANCE};
+    let mut rng = Rng::new(59);
+    let tex = random_texture(&mut rng, 27, 23);
+    let t = Tables::for_filter(tex.clone(), Filter::SatAdaptive);
+    let (mut err_adaptive, mut err_box, mut n) = (0.0, 0.0, 0);
+    for wrap in WRAPS {
+        for _ in 0..400 {
+            // Skewed, rotated parallelograms at least two texels across:
+            // adding a multiple of one side to the other keeps the area.
+            let (major, minor) = (rng.range(2.0, 40.0) as f32, rng.range(2.0, 12.0) as f32);
+            let mut fp = elliptic(&mut rng, major, minor);
+            let skew = rng.range(-0.5, 0.5) as f32;
+            fp.d_dy = [
+                fp.d_dy[0] + skew * fp.d_dx[0],
+                fp.d_dy[1] + skew * fp.d_dx[1],
+            ];
+            let truth = parallelogram_mean(&tex, wrap, &fp);
+            let got = SatAdaptive.sample(&t, wrap, &fp);
+            let boxed = Sat.sample(&t, wrap, &fp);
+            for c in 0..3 {
+                let e = (f64::from(got[c]) - truth[c]).abs();
+                // A share TOLERANCE of the area misplaced, at full contrast,
+                // moves the mean by at most 2·TOLERANCE·255; plus rounding.
+                assert!(
+                    e <= 2.0 * TOLERANCE * 255.0 + 0.5,
+                    "{wrap:?} {fp:?}: {got:?} vs {truth:?}"
+                );
+                err_adaptive += e;
+                err_box += (f64::from(boxed[c]) - truth[c]).abs();
+                n += 1;
+            }
+        }
+    }
+    let (ea, eb) = (err_adaptive / f64::from(n), err_box / f64::from(n));
+    assert!(
+        ea * 2.0 < eb,
+        "mean error: adaptive {ea:.2}, bounding box {eb:.2}"
+    );
+    println!("mean absolute error against the exact parallelogram: adaptive {ea:.2}, box {eb:.2}");
 }

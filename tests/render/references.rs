@@ -136,6 +136,7 @@ fn grazing_checker_with_every_filter() {
         "bilinear",
         "trilinear",
         "sat",
+        "sat-adaptive",
         "ewa",
         "super:4",
         "jitter:4",

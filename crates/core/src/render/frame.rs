@@ -12,7 +12,7 @@ use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
 use crate::pool::{Pool, Shards};
 use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
-use crate::sample::{Bilinear, Ewa, Jitter, Point, Sampler, Sat, Super, Trilinear};
+use crate::sample::{Bilinear, Ewa, Jitter, Point, Sampler, Sat, SatAdaptive, Super, Trilinear};
 use crate::scene::{Filter, Hidden, Mode, Shading};
 use crate::target::Target;
 
@@ -305,6 +305,7 @@ fn draw_bands(
                 Filter::Point => shade_band(p, Point, tris(), y0, y1, &mut rows),
                 Filter::Trilinear => shade_band(p, Trilinear, tris(), y0, y1, &mut rows),
                 Filter::RepeatedIntegration(1) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
+                Filter::SatAdaptive => shade_band(p, SatAdaptive, tris(), y0, y1, &mut rows),
                 Filter::Ewa => shade_band(p, Ewa, tris(), y0, y1, &mut rows),
                 Filter::Super(n) => shade_band(p, Super { n }, tris(), y0, y1, &mut rows),
                 Filter::Jitter(n) => shade_band(p, Jitter { n }, tris(), y0, y1, &mut rows),

@@ -157,19 +157,17 @@ impl Renderer {
     ///
     /// # Errors
     /// A size out of range, a texture that cannot be loaded, or an option
-    /// this release does not implement yet (`sat-adaptive`, `ri2`–`ri4`,
-    /// mappings other than `uv`, the colormap).
+    /// this release does not implement yet (`ri2`–`ri4`, mappings other
+    /// than `uv`, the colormap).
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         crate::target::check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
         let opts = &scene.render;
-        if matches!(opts.filter, Filter::SatAdaptive)
-            || matches!(opts.filter, Filter::RepeatedIntegration(n) if n > 1)
-        {
+        if matches!(opts.filter, Filter::RepeatedIntegration(n) if n > 1) {
             return Err(Error::unsupported(
                 Location::field("render.filter"),
                 format!(
-                    "filter {} is not implemented yet; use point, bilinear, trilinear, sat, ewa, super:N or jitter:N",
+                    "filter {} is not implemented yet; use point, bilinear, trilinear, sat, sat-adaptive, ewa, super:N or jitter:N",
                     opts.filter
                 ),
             ));

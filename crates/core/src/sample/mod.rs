@@ -14,12 +14,14 @@
 //! the texture's range for any input. At magnification (a footprint under
 //! one texel) every filter reconstructs bilinearly.
 
+mod adaptive;
 mod ewa;
 mod mip;
 mod pieces;
 mod sat;
 mod supersample;
 
+pub use adaptive::{MAX_STRIPS, SatAdaptive, TOLERANCE};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
 pub use sat::{Sat, SumTable};
@@ -40,7 +42,7 @@ pub struct Tables {
     pub texture: Texture,
     /// Williams's pyramid, for `trilinear` and `ewa`.
     pub mips: Option<MipPyramid>,
-    /// Crow's summed-area table, for `sat`.
+    /// Crow's summed-area table, for `sat` and `sat-adaptive`.
     pub sat: Option<SumTable>,
 }
 
@@ -50,7 +52,8 @@ impl Tables {
     pub fn for_filter(texture: Texture, filter: Filter) -> Self {
         let mips =
             matches!(filter, Filter::Trilinear | Filter::Ewa).then(|| MipPyramid::new(&texture));
-        let sat = matches!(filter, Filter::RepeatedIntegration(1)).then(|| SumTable::new(&texture));
+        let sat = matches!(filter, Filter::RepeatedIntegration(1) | Filter::SatAdaptive)
+            .then(|| SumTable::new(&texture));
         Self { texture, mips, sat }
     }
 }
