@@ -198,3 +198,33 @@ fn png_and_exr_hold_the_frame() {
         assert!((gi - lin).abs() < 1e-6);
     }
 }
+
+#[test]
+fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
+    // Two layers on two models share one texture: built once.
+    let text = |filter: &str| {
+        format!(
+            "[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[render]\nfilter = \"{filter}\"\n[[model]]\nkind = \"superellipsoid\"\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model]]\nkind = \"supertoroid\"\nk = 2\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n"
+        )
+    };
+    let r = Renderer::new(1);
+    for (filter, mips, sat) in [
+        ("point", false, false),
+        ("bilinear", false, false),
+        ("super:3", false, false),
+        ("trilinear", true, false),
+        ("ewa", true, false),
+        ("sat", false, true),
+        ("sat-adaptive", false, true),
+    ] {
+        let p = r.prepare(&crate::support::scene(&text(filter))).unwrap();
+        assert_eq!(
+            p.textures().len(),
+            2,
+            "{filter}: one texture per distinct source"
+        );
+        for t in p.textures() {
+            assert_eq!((t.mips.is_some(), t.sat.is_some()), (mips, sat), "{filter}");
+        }
+    }
+}
