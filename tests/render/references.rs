@@ -34,8 +34,24 @@ fn check(name: &str, t: &Target) {
     if differ > 0 {
         let out = output_dir().join(format!("{name}.png"));
         std::fs::write(&out, &png).unwrap();
+        let mut note = String::new();
+        if same_size {
+            // The difference: differing pixels in red over a dimmed copy.
+            let mut diff = image::RgbImage::new(t.width(), t.height());
+            for (i, (w, c)) in want.as_raw().chunks(3).zip(&t.color).enumerate() {
+                let p = if w == c.as_slice() {
+                    c.map(|v| v / 4)
+                } else {
+                    [255, 0, 0]
+                };
+                diff.put_pixel(i as u32 % t.width(), i as u32 / t.width(), image::Rgb(p));
+            }
+            let diff_path = output_dir().join(format!("{name}.diff.png"));
+            diff.save(&diff_path).unwrap();
+            note = format!(", difference in {}", diff_path.display());
+        }
         panic!(
-            "{name}: {differ} pixels differ from {}; actual image in {}",
+            "{name}: {differ} pixels differ from {}; actual image in {}{note}",
             path.display(),
             out.display()
         );
