@@ -85,7 +85,17 @@ impl Sampler for Ewa {
             tex.width() as f32 / base.width() as f32,
             tex.height() as f32 / base.height() as f32,
         );
-        let (dx, dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
+        let (mut dx, mut dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
+        // Past the coarsest level a footprint covers the texture more than
+        // twice over: shrink it to that, keeping its shape, so the cost stays
+        // bounded (a 1×1 level averages everything anyway).
+        let limit = 2.0 * tex.width().max(tex.height()) as f32;
+        let long = len(dx).max(len(dy));
+        if long > limit {
+            let k = limit / long;
+            dx = dx.map(|v| v * k);
+            dy = dy.map(|v| v * k);
+        }
         let (s, t) = (fp.s * sx - 0.5, fp.t * sy - 0.5);
         let (a, b, c) = ellipse(dx, dy);
         let det = 4.0 * a * c - b * b;
@@ -114,5 +124,29 @@ impl Sampler for Ewa {
             return bilinear(tex, wrap, s + 0.5, t + 0.5);
         }
         sum.map(|v| (v / total).round().clamp(0.0, 255.0) as u8)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Footprints far wider than the texture (which once cost a 10⁵-texel
+    /// square walk at the coarsest level) average to the mean, at once.
+    #[test]
+    fn huge_footprints_give_the_mean() {
+        let t = crate::texture::Texture::checker(16, 4);
+        let tables = Tables::for_filter(t, crate::scene::Filter::Ewa);
+        for d in [[1e6f32, 1e6], [1e6, 0.0], [3e5, 2e5]] {
+            for dy in [[0.0f32, 0.0], d, [-d[1], d[0]]] {
+                let fp = Footprint {
+                    s: 3.0,
+                    t: 4.0,
+                    d_dx: d,
+                    d_dy: dy,
+                };
+                assert_eq!(Ewa.sample(&tables, Wrap::Repeat, &fp), [128; 3], "{fp:?}");
+            }
+        }
     }
 }
