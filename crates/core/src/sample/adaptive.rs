@@ -70,11 +70,7 @@ impl Sampler for SatAdaptive {
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let tex = &tables.texture;
-        let Some(table) = tables
-            .sat
-            .as_ref()
-            .filter(|_| fp.width() > 1.0 && fp.s.is_finite() && fp.t.is_finite())
-        else {
+        let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(tex, wrap, fp.s, fp.t);
         };
         let (dx, dy) = (clean(fp.d_dx).map(f64::from), clean(fp.d_dy).map(f64::from));

@@ -55,11 +55,7 @@ impl Sampler for Ewa {
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let base = &tables.texture;
         let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
-        let Some(mips) = tables
-            .mips
-            .as_ref()
-            .filter(|_| fp.width() > 1.0 && fp.s.is_finite() && fp.t.is_finite())
-        else {
+        let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(base, wrap, fp.s, fp.t);
         };
         // The derivatives as the ellipse's axes, longer first (PBRT's

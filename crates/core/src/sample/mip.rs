@@ -97,7 +97,7 @@ impl Sampler for Trilinear {
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let width = fp.width();
-        let Some(mips) = tables.mips.as_ref().filter(|_| width > 1.0) else {
+        let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(&tables.texture, wrap, fp.s, fp.t);
         };
         let lod = width.log2().min((mips.len() - 1) as f32);

@@ -88,6 +88,13 @@ impl Footprint {
         len(self.d_dx).max(len(self.d_dy))
     }
 
+    /// Whether the footprint is wider than a texel at a finite position:
+    /// the case filters filter; otherwise they reconstruct bilinearly.
+    #[must_use]
+    pub fn is_minified(&self) -> bool {
+        self.width() > 1.0 && self.s.is_finite() && self.t.is_finite()
+    }
+
     /// Half-extents of the footprint's axis-aligned bounding box, in texels
     /// (the parallelogram spanned by the derivatives), clamped as
     /// [`Footprint::width`].

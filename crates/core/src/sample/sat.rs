@@ -202,14 +202,11 @@ impl Sampler for Sat {
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let tex = &tables.texture;
-        let Some(table) = tables.sat.as_ref().filter(|_| fp.width() > 1.0) else {
+        let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(tex, wrap, fp.s, fp.t);
         };
         let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
         let (s, t) = (f64::from(fp.s), f64::from(fp.t));
-        if !(s.is_finite() && t.is_finite()) {
-            return bilinear(tex, wrap, fp.s, fp.t);
-        }
         let m = table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy);
         m.map(|v| v.round().clamp(0.0, 255.0) as u8)
     }

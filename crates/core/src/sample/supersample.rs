@@ -39,7 +39,7 @@ fn average(
     n: u8,
     offset: impl Fn(u32, u32) -> (f32, f32),
 ) -> [u8; 3] {
-    if fp.width() <= 1.0 || !(fp.s.is_finite() && fp.t.is_finite()) {
+    if !fp.is_minified() {
         return bilinear(&tables.texture, wrap, fp.s, fp.t);
     }
     let (dx, dy) = (clean(fp.d_dx), clean(fp.d_dy));
