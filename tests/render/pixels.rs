@@ -303,3 +303,44 @@ fn perspective_correct_texels_match_ray_casting_and_affine_does_not() {
         "affine: {wa} of {inside} wrong"
     );
 }
+
+#[test]
+fn an_image_texture_appears_upright() {
+    // A 2×2 PNG: red, green on the top row; blue, white below.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("upright");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("quad.png");
+    let img = image::RgbImage::from_raw(2, 2, vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255])
+        .unwrap();
+    img.save(&path).unwrap();
+    let tex = txtmp::texture::Texture::load(&path).unwrap();
+    // Rows are stored from the bottom (t = 0): texel (0, 0) is bottom-left.
+    assert_eq!(tex.texel(0, 0), [0, 0, 255]);
+    assert_eq!(tex.texel(1, 1), [0, 255, 0]);
+    // On the square seen from above, the picture is upright: its top-left
+    // texel fills the image's top-left quarter.
+    let (t, _) = render(&square(8, path.to_str().unwrap(), "point"), 1);
+    let at = |x: usize, y: usize| t.color[y * 8 + x];
+    assert_eq!(
+        (at(1, 1), at(6, 1), at(1, 6), at(6, 6)),
+        ([255, 0, 0], [0, 255, 0], [0, 0, 255], [255; 3])
+    );
+    // A layer with flip_v turns it over.
+    let flipped = scene(&format!(
+        "[output]\nsize = [8, 8]\n[camera]\nprojection = \"axonometric\"\nheight = 1.0\neye = [0.5, 0.5, 5.0]\ntarget = [0.5, 0.5, 0.0]\nup = [0.0, 1.0, 0.0]\n[render]\nfilter = \"point\"\nshading = \"none\"\n[[model]]\nkind = \"mesh\"\nvertices = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]]\nuvs = [[0, 0], [1, 0], [1, 1], [0, 1]]\ntriangles = [[0, 1, 2], [0, 2, 3]]\n[[model.layer]]\ntexture = \"{}\"\nflip_v = true\n",
+        path.display()
+    ));
+    let (f, _) = render(&flipped, 1);
+    assert_eq!(f.color[8 + 1], [0, 0, 255]);
+    // A file that is no image: a clear error naming it, at prepare.
+    let junk = dir.join("junk.png");
+    std::fs::write(&junk, b"not a png at all").unwrap();
+    let err = Renderer::new(1)
+        .prepare(&square(8, junk.to_str().unwrap(), "point"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("junk.png") && err.contains("cannot decode"),
+        "{err}"
+    );
+}
