@@ -49,6 +49,19 @@ fn footprints(width: f32, aspect: f32) -> Vec<Footprint> {
         .collect()
 }
 
+/// 4096 footprints `width` texels across along a scanline: neighbouring
+/// samples one pixel apart, as a rasterizer asks for them.
+fn scanline(width: f32) -> Vec<Footprint> {
+    (0..4096)
+        .map(|i| Footprint {
+            s: 17.25 + (i % 512) as f32 * width,
+            t: 40.5 + (i / 512) as f32 * width,
+            d_dx: [width, 0.0],
+            d_dy: [0.0, width],
+        })
+        .collect()
+}
+
 fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) -> u32 {
     fps.iter()
         .map(|fp| u32::from(sampler.sample(t, Wrap::Repeat, fp)[0]))
@@ -92,6 +105,20 @@ fn per_sample(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("super4", name), &fps, |b, f| {
             b.iter(|| black_box(run(&Super { n: 4 }, &point, f)))
+        });
+    }
+    // The same filters on coherent, scanline-ordered footprints.
+    for width in [1.0f32, 4.0] {
+        let fps = scanline(width);
+        let name = format!("scanline_w{width}");
+        group.bench_with_input(BenchmarkId::new("bilinear", &name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Bilinear, &point, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("trilinear", &name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Trilinear, &tri, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("sat", &name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Sat, &sat, f)))
         });
     }
     group.finish();
