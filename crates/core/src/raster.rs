@@ -191,6 +191,12 @@ pub(crate) trait PixelOp {
     fn pixel(&mut self, x: usize, model: u32, frag: &Fragment) -> bool;
 }
 
+/// Σ a_k·w_k over a triangle's three vertices.
+#[inline]
+fn dot(a: &[f32; 3], w: &[f32; 3]) -> f32 {
+    a[0] * w[0] + a[1] * w[1] + a[2] * w[2]
+}
+
 /// A triangle's edge functions and attribute planes.
 pub(crate) struct Setup {
     e: [Edge; 3],
@@ -245,7 +251,6 @@ impl Setup {
     /// The fragment at barycentrics `l`.
     #[inline]
     fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool) -> Fragment {
-        let dot = |a: &[f32; 3], w: &[f32; 3]| a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
         let z = dot(&self.z, &l);
         let qq = dot(&self.q, &l);
         let inv = 1.0 / qq;
@@ -278,7 +283,6 @@ impl Setup {
     /// Jacobian of the screen-to-texture map at the pixel centre.
     #[inline]
     fn footprint(&self, nu: f32, nv: f32, qq: f32) -> (Vec2, Vec2) {
-        let dot = |a: &[f32; 3], w: &[f32; 3]| a[0] * w[0] + a[1] * w[1] + a[2] * w[2];
         let inv2 = 1.0 / (qq * qq);
         let d = |dl: &[f32; 3]| {
             let qx = dot(&self.q, dl);
@@ -323,7 +327,7 @@ impl Setup {
         let l = self.e.map(|e| {
             ((e.a as f64 * cx + e.b as f64 * cy + e.c as f64) * f64::from(self.inv_area)) as f32
         });
-        self.z[0] * l[0] + self.z[1] * l[1] + self.z[2] * l[2]
+        dot(&self.z, &l)
     }
 }
 

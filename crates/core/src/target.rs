@@ -13,13 +13,14 @@ pub(crate) struct Scratch {
     pub verts: Vec<crate::clip::ClipVert>,
     /// Triangles after culling and clipping, one list per geometry chunk.
     pub chunks: Vec<Vec<RasterTri>>,
-    /// Draw order (depth sort), as (chunk, index) pairs.
+    /// Draw order as (chunk, index) pairs: chunk order, or painter's
+    /// order for the depth sort.
     pub order: Vec<(u32, u32)>,
     /// Sort keys for the depth sort.
     pub keys: Vec<(u32, u32, u32)>,
     /// Start of each band's list in `bin`, plus one end.
     pub bin_start: Vec<u32>,
-    /// Triangles per band, as indices into `order` or packed (chunk, index).
+    /// Each band's triangles in draw order, as (chunk, index) pairs.
     pub bin: Vec<(u32, u32)>,
 }
 

@@ -101,7 +101,8 @@ impl Model {
     /// # Errors
     /// As [`Model::validate`].
     pub fn world_mesh(&self) -> Result<Mesh, ParamError> {
-        self.validate()?;
+        // The geometry checks itself as it tessellates.
+        self.transform.iter().try_for_each(Transform::validate)?;
         let mesh = self.geometry.to_mesh()?;
         Ok(if self.transform.is_empty() {
             mesh

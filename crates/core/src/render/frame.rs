@@ -34,6 +34,19 @@ fn guard_band(w: u32, h: u32) -> f32 {
     (65_536.0 / w.max(h) as f32 - 1.0).max(1.0)
 }
 
+/// The model whose range `starts[m]..starts[m + 1]` holds item `index`.
+fn model_of(starts: &[usize], index: usize) -> usize {
+    starts.partition_point(|&s| s <= index) - 1
+}
+
+/// Moves `m` forward to the model holding `index` (items visited in order).
+#[inline]
+fn advance(starts: &[usize], m: &mut usize, index: usize) {
+    while starts[*m + 1] <= index {
+        *m += 1;
+    }
+}
+
 pub(super) fn render(
     pool: &Pool,
     p: &Prepared,
@@ -89,12 +102,10 @@ fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) {
         let end = (start + VERTEX_CHUNK).min(total);
         // SAFETY: chunk c alone writes start..end.
         let out = unsafe { out.range(start, end) };
-        let mut m = p.vertex_start.partition_point(|&s| s <= start) - 1;
+        let mut m = model_of(&p.vertex_start, start);
         for (k, o) in out.iter_mut().enumerate() {
             let g = start + k;
-            while p.vertex_start[m + 1] <= g {
-                m += 1;
-            }
+            advance(&p.vertex_start, &mut m, g);
             let v = &p.models[m].mesh.vertices[g - p.vertex_start[m]];
             let shade = if lit {
                 ambient + diffuse * v.normal.dot(light).max(0.0)
@@ -136,13 +147,11 @@ fn build_triangles(
         list.clear();
         let start = c * TRIANGLE_CHUNK;
         let end = (start + TRIANGLE_CHUNK).min(total);
-        let mut m = p.triangle_start.partition_point(|&s| s <= start) - 1;
+        let mut m = model_of(&p.triangle_start, start);
         let mut local = [0u64; 5];
         let mut poly = [ClipVert::default(); MAX_CLIPPED];
         for t in start..end {
-            while p.triangle_start[m + 1] <= t {
-                m += 1;
-            }
+            advance(&p.triangle_start, &mut m, t);
             let base = p.vertex_start[m];
             let tri = p.models[m].mesh.triangles[t - p.triangle_start[m]];
             let cv = tri.map(|i| verts[base + i as usize]);
@@ -165,7 +174,10 @@ fn build_triangles(
                 continue;
             }
             let before = list.len();
-            let sv: [ScreenVert; MAX_CLIPPED] = poly.map(|v| ScreenVert::project(&v, w, h));
+            let mut sv = [ScreenVert::default(); MAX_CLIPPED];
+            for (s, v) in sv.iter_mut().zip(&poly[..n]) {
+                *s = ScreenVert::project(v, w, h);
+            }
             let mut back = false;
             for k in 1..n - 1 {
                 let v = [sv[0], sv[k], sv[k + 1]];
@@ -309,7 +321,10 @@ fn draw_bands(
                 Filter::Ewa => shade_band(p, Ewa, tris(), y0, y1, &mut rows),
                 Filter::Super(n) => shade_band(p, Super { n }, tris(), y0, y1, &mut rows),
                 Filter::Jitter(n) => shade_band(p, Jitter { n }, tris(), y0, y1, &mut rows),
-                _ => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
+                // prepare rejects ri2–ri4; they never get here.
+                Filter::Bilinear | Filter::RepeatedIntegration(_) => {
+                    shade_band(p, Bilinear, tris(), y0, y1, &mut rows)
+                }
             },
         };
         shaded.fetch_add(n, Ordering::Relaxed);

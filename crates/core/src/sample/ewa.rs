@@ -76,11 +76,7 @@ impl Sampler for Ewa {
         }
         let lod = minor.max(1.0).log2().min((mips.len() - 1) as f32).max(0.0);
         let level = lod.floor() as usize;
-        let tex = mips.level(base, level);
-        let (sx, sy) = (
-            tex.width() as f32 / base.width() as f32,
-            tex.height() as f32 / base.height() as f32,
-        );
+        let (tex, [sx, sy]) = mips.scaled_level(base, level);
         let (mut dx, mut dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
         // Past the coarsest level a footprint covers the texture more than
         // twice over: shrink it to that, keeping its shape, so the cost stays

@@ -64,6 +64,18 @@ impl MipPyramid {
         }
     }
 
+    /// Level `l` (0 is `base`) and the factors that take base-texel
+    /// coordinates to its texels.
+    #[must_use]
+    pub fn scaled_level<'a>(&'a self, base: &'a Texture, l: usize) -> (&'a Texture, [f32; 2]) {
+        let tex = self.level(base, l);
+        let scale = [
+            tex.width() as f32 / base.width() as f32,
+            tex.height() as f32 / base.height() as f32,
+        ];
+        (tex, scale)
+    }
+
     /// Number of levels, the base included.
     #[must_use]
     pub fn len(&self) -> usize {
@@ -79,12 +91,7 @@ impl MipPyramid {
 
 /// Bilinear at level `l`, with base-texel coordinates (s, t).
 fn at_level(tables: &Tables, mips: &MipPyramid, wrap: Wrap, l: usize, s: f32, t: f32) -> [u8; 3] {
-    let base = &tables.texture;
-    let tex = mips.level(base, l);
-    let (sx, sy) = (
-        tex.width() as f32 / base.width() as f32,
-        tex.height() as f32 / base.height() as f32,
-    );
+    let (tex, [sx, sy]) = mips.scaled_level(&tables.texture, l);
     bilinear(tex, wrap, s * sx, t * sy)
 }
 

@@ -100,16 +100,10 @@ impl Footprint {
     /// [`Footprint::width`].
     #[must_use]
     pub fn half_box(&self) -> [f32; 2] {
-        let clean = |v: f32| {
-            if v.is_finite() {
-                v.abs().min(MAX_FOOTPRINT)
-            } else {
-                0.0
-            }
-        };
+        let (dx, dy) = (clean(self.d_dx), clean(self.d_dy));
         [
-            0.5 * (clean(self.d_dx[0]) + clean(self.d_dy[0])),
-            0.5 * (clean(self.d_dx[1]) + clean(self.d_dy[1])),
+            0.5 * (dx[0].abs() + dy[0].abs()),
+            0.5 * (dx[1].abs() + dy[1].abs()),
         ]
     }
 }
