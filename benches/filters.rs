@@ -64,7 +64,10 @@ fn scanline(width: f32) -> Vec<Footprint> {
 
 fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) -> u32 {
     fps.iter()
-        .map(|fp| u32::from(sampler.sample(t, Wrap::Repeat, fp)[0]))
+        .map(|fp| {
+            let [r, g, b] = sampler.sample(t, Wrap::Repeat, fp);
+            u32::from(r) + u32::from(g) + u32::from(b)
+        })
         .sum()
 }
 

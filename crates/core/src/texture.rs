@@ -1,7 +1,8 @@
 //! Texture images in memory: RGB8 texels, stored bottom row first so that
 //! texel (i, k) with k counted from the bottom covers
 //! s ∈ [i/W, (i+1)/W), t ∈ [k/H, (k+1)/H) (DESIGN.md's convention: row 0 of
-//! an image file is the top, t = 1).
+//! an image file is the top, t = 1). Each texel is one `u32` word,
+//! `0x00BBGGRR`, so that a filter loads a texel with one read.
 
 use std::path::Path;
 
@@ -18,8 +19,8 @@ use crate::scene::TextureSource;
 pub struct Texture {
     width: u32,
     height: u32,
-    /// Rows from the bottom (t = 0) up.
-    texels: Vec<[u8; 3]>,
+    /// Rows from the bottom (t = 0) up, one [`pack`]ed word a texel.
+    texels: Vec<u32>,
 }
 
 impl Texture {
@@ -43,7 +44,7 @@ impl Texture {
             .chunks(width as usize)
             .rev()
             .flatten()
-            .copied()
+            .map(|&c| pack(c))
             .collect();
         Ok(Self {
             width,
@@ -64,7 +65,7 @@ impl Texture {
             let j = size - 1 - k;
             for i in 0..size {
                 let white = (cell(i) + cell(j)) % 2 == 0;
-                texels.push(if white { [255; 3] } else { [0; 3] });
+                texels.push(if white { pack([255; 3]) } else { 0 });
             }
         }
         Self {
@@ -121,6 +122,38 @@ impl Texture {
     #[inline]
     #[must_use]
     pub fn texel(&self, i: u32, k: u32) -> [u8; 3] {
+        unpack(self.word(i, k))
+    }
+
+    /// Texel `i` of row `k` as its packed word (see [`pack`]).
+    ///
+    /// # Panics
+    /// If out of range.
+    #[inline]
+    #[must_use]
+    pub fn word(&self, i: u32, k: u32) -> u32 {
         self.texels[k as usize * self.width as usize + i as usize]
     }
+
+    /// All texels as packed words, rows from the bottom up.
+    #[inline]
+    #[must_use]
+    pub fn words(&self) -> &[u32] {
+        &self.texels
+    }
+}
+
+/// An RGB8 colour as the word `0x00BBGGRR`.
+#[inline]
+#[must_use]
+pub fn pack(c: [u8; 3]) -> u32 {
+    u32::from_le_bytes([c[0], c[1], c[2], 0])
+}
+
+/// The RGB8 colour of a [`pack`]ed word.
+#[inline]
+#[must_use]
+pub fn unpack(w: u32) -> [u8; 3] {
+    let [r, g, b, _] = w.to_le_bytes();
+    [r, g, b]
 }

@@ -15,6 +15,7 @@
 //! one texel) every filter reconstructs bilinearly.
 
 mod adaptive;
+mod bilinear;
 mod ewa;
 mod mip;
 mod pieces;
@@ -22,6 +23,8 @@ mod sat;
 mod supersample;
 
 pub use adaptive::{MAX_STRIPS, SatAdaptive, TOLERANCE};
+pub use bilinear::Bilinear;
+pub(crate) use bilinear::bilinear;
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
 pub use sat::{Sat, SumTable};
@@ -203,44 +206,4 @@ impl Sampler for Point {
         let k = wrap_index(floor_index(fp.t), tex.height(), wrap);
         tex.texel(i, k)
     }
-}
-
-/// Bilinear interpolation of the four texels around the position.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Bilinear;
-
-impl Sampler for Bilinear {
-    const NEEDS_DERIVATIVES: bool = false;
-
-    #[inline]
-    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        bilinear(&tex.texture, wrap, fp.s, fp.t)
-    }
-}
-
-/// Bilinear reconstruction of `tex` at texel-space (s, t).
-#[inline]
-pub(crate) fn bilinear(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> [u8; 3] {
-    // Texel index and an 8-bit fraction, both floored (the fraction is in
-    // [0, 1), so `as` truncation floors it; NaN goes to texel 0, weight 0).
-    let (u, v) = (s - 0.5, t - 0.5);
-    let (i0, k0) = (floor_index(u), floor_index(v));
-    let fu = (((u - i0 as f32) * 256.0) as u32).min(255);
-    let fv = (((v - k0 as f32) * 256.0) as u32).min(255);
-    let (w, h) = (tex.width(), tex.height());
-    let (ia, ib) = wrap_pair(i0, w, wrap);
-    let (ka, kb) = wrap_pair(k0, h, wrap);
-    let (c00, c10, c01, c11) = (
-        tex.texel(ia, ka),
-        tex.texel(ib, ka),
-        tex.texel(ia, kb),
-        tex.texel(ib, kb),
-    );
-    let mut out = [0u8; 3];
-    for ch in 0..3 {
-        let lo = u32::from(c00[ch]) * (256 - fu) + u32::from(c10[ch]) * fu;
-        let hi = u32::from(c01[ch]) * (256 - fu) + u32::from(c11[ch]) * fu;
-        out[ch] = ((lo * (256 - fv) + hi * fv + (1 << 15)) >> 16) as u8;
-    }
-    out
 }
