@@ -327,6 +327,34 @@ fn the_sat_filter_is_the_rounded_mean_of_the_footprints_box() {
     }
 }
 
+/// Boxes inside the texture take the one-pass f32 path: it must agree
+/// with the brute-force mean to within rounding plus 10⁻³ of a level.
+#[test]
+fn the_sat_filter_inside_the_texture_is_the_rounded_mean_too() {
+    let mut rng = Rng::new(47);
+    let tex = random_texture(&mut rng, 300, 220);
+    let t = Tables::for_filter(tex.clone(), Filter::RepeatedIntegration(1));
+    for _ in 0..3000 {
+        let (a, b) = (rng.range(1.01, 90.0) as f32, rng.range(0.0, 40.0) as f32);
+        let fp = Footprint {
+            s: rng.range(60.0, 240.0) as f32,
+            t: rng.range(50.0, 170.0) as f32,
+            d_dx: [a, b],
+            d_dy: [-b * 0.1, a * 0.5],
+        };
+        let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
+        let (s, tt) = (f64::from(fp.s), f64::from(fp.t));
+        let want = brute_mean(&tex, Wrap::Repeat, s - hx, s + hx, tt - hy, tt + hy);
+        let got = Sat.sample(&t, Wrap::Repeat, &fp);
+        for c in 0..3 {
+            assert!(
+                (f64::from(got[c]) - want[c]).abs() <= 0.5 + 1e-3,
+                "{fp:?}: {got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
     let mut rng = Rng::new(43);
