@@ -5,8 +5,8 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use txtmp::sample::{
-    Bilinear, Ewa, Footprint, MipPyramid, Point, Sampler, Sat, SatAdaptive, SumTable, Super,
-    Tables, Trilinear,
+    Bilinear, Ewa, Footprint, MipPyramid, Point, Repeated, RepeatedTable, Sampler, Sat,
+    SatAdaptive, SumTable, Super, Tables, Trilinear,
 };
 use txtmp::scene::{Filter, Wrap};
 use txtmp::texture::Texture;
@@ -75,7 +75,9 @@ fn per_sample(c: &mut Criterion) {
     let base = texture(1024);
     let point = Tables::for_filter(base.clone(), Filter::Point);
     let tri = Tables::for_filter(base.clone(), Filter::Trilinear);
-    let sat = Tables::for_filter(base, Filter::RepeatedIntegration(1));
+    let sat = Tables::for_filter(base.clone(), Filter::RepeatedIntegration(1));
+    let ri2 = Tables::for_filter(base.clone(), Filter::RepeatedIntegration(2));
+    let ri4 = Tables::for_filter(base, Filter::RepeatedIntegration(4));
     let shapes: Vec<(String, f32, f32)> = [1.0, 4.0, 16.0, 64.0, 256.0]
         .iter()
         .map(|&w| (format!("w{w}"), w, 1.0))
@@ -102,6 +104,12 @@ fn per_sample(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("sat-adaptive", name), &fps, |b, f| {
             b.iter(|| black_box(run(&SatAdaptive, &sat, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("ri2", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Repeated, &ri2, f)))
+        });
+        group.bench_with_input(BenchmarkId::new("ri4", name), &fps, |b, f| {
+            b.iter(|| black_box(run(&Repeated, &ri4, f)))
         });
         group.bench_with_input(BenchmarkId::new("ewa", name), &fps, |b, f| {
             b.iter(|| black_box(run(&Ewa, &tri, f)))
@@ -139,6 +147,14 @@ fn tables(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("mips", n), &t, |b, t| {
             b.iter(|| black_box(MipPyramid::new(t)))
         });
+        // Order 4 on top of a built pyramid; skipped at 8192² (about 1.5
+        // GB of tables, beyond what a shared bench machine should hold).
+        if n <= 2048 {
+            let mips = MipPyramid::new(&t);
+            group.bench_with_input(BenchmarkId::new("ri4", n), &t, |b, t| {
+                b.iter(|| black_box(RepeatedTable::new(t, &mips, 4, Wrap::Repeat)))
+            });
+        }
     }
     group.finish();
 }

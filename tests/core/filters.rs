@@ -2,16 +2,17 @@
 //! area integrals, constant textures, independent pyramid levels.
 
 use txtmp::sample::{
-    Bilinear, Ewa, Footprint, Jitter, Point, Sampler, Sat, SumTable, Super, Tables, Trilinear,
+    Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SumTable, Super, Tables,
+    Trilinear,
 };
 use txtmp::scene::{Filter, Wrap};
 use txtmp::texture::Texture;
 
 use crate::support::Rng;
 
-const WRAPS: [Wrap; 3] = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
+pub(crate) const WRAPS: [Wrap; 3] = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
 
-fn random_texture(rng: &mut Rng, w: u32, h: u32) -> Texture {
+pub(crate) fn random_texture(rng: &mut Rng, w: u32, h: u32) -> Texture {
     let texels: Vec<[u8; 3]> = (0..w * h)
         .map(|_| [0; 3].map(|_: u8| (rng.next_f64() * 256.0) as u8))
         .collect();
@@ -170,10 +171,14 @@ fn sat_means_are_area_integrals_across_seams_in_every_wrap_mode() {
     }
 }
 
-fn tables(t: Texture) -> [Tables; 2] {
+fn tables(t: Texture) -> [Tables; 5] {
+    let ri = |n| Tables::for_layers(t.clone(), Filter::RepeatedIntegration(n), &WRAPS);
     [
         Tables::for_filter(t.clone(), Filter::Trilinear),
-        Tables::for_filter(t, Filter::RepeatedIntegration(1)),
+        Tables::for_filter(t.clone(), Filter::RepeatedIntegration(1)),
+        ri(2),
+        ri(3),
+        ri(4),
     ]
 }
 
@@ -229,6 +234,7 @@ fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
         txtmp::sample::SatAdaptive.sample(t, w, fp)
     });
     f("ewa", &|t, w, fp| Ewa.sample(t, w, fp));
+    f("ri2-4", &|t, w, fp| Repeated.sample(t, w, fp));
     f("super:3", &|t, w, fp| Super { n: 3 }.sample(t, w, fp));
     f("jitter:4", &|t, w, fp| Jitter { n: 4 }.sample(t, w, fp));
 }
@@ -288,6 +294,7 @@ fn magnified_pixels_reconstruct_bilinearly() {
                 assert_eq!(Sat.sample(t, wrap, &fp), b);
                 assert_eq!(txtmp::sample::SatAdaptive.sample(t, wrap, &fp), b);
                 assert_eq!(Ewa.sample(t, wrap, &fp), b);
+                assert_eq!(Repeated.sample(t, wrap, &fp), b);
                 assert_eq!(Super { n: 4 }.sample(t, wrap, &fp), b);
                 assert_eq!(Jitter { n: 4 }.sample(t, wrap, &fp), b);
             }

@@ -5,6 +5,7 @@ mod files;
 mod filters;
 mod hand_mesh;
 mod patches;
+mod repeated;
 mod scenes;
 mod stability;
 mod superquadric;

@@ -216,6 +216,7 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
         ("ewa", true, false),
         ("sat", false, true),
         ("sat-adaptive", false, true),
+        ("ri3", true, false),
     ] {
         let p = r.prepare(&crate::support::scene(&text(filter))).unwrap();
         assert_eq!(
@@ -225,6 +226,13 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
         );
         for t in p.textures() {
             assert_eq!((t.mips.is_some(), t.sat.is_some()), (mips, sat), "{filter}");
+            let ri: Vec<_> = t.repeated.iter().map(|r| (r.order(), r.wrap())).collect();
+            let want = if filter == "ri3" {
+                vec![(3, txtmp::scene::Wrap::Repeat)]
+            } else {
+                vec![]
+            };
+            assert_eq!(ri, want, "{filter}: repeated-integration tables");
         }
     }
 }

@@ -284,7 +284,7 @@ fn render_rejects_bad_requests_and_leaves_no_file() {
         (&["--size", "20000x10"], "16384"),
         (&["--size", "12"], "WIDTHxHEIGHT"),
         (&["--filter", "gaussian"], "unknown filter"),
-        (&["--filter", "ri3"], "not implemented yet"),
+        (&["--filter", "ri5"], "unknown filter"),
         (&["-o", missing.to_str().unwrap()], "cannot write"),
         (&["-o", "out.bmp"], ".png or .exr"),
     ];

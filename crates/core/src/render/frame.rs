@@ -12,7 +12,9 @@ use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
 use crate::pool::{Pool, Shards};
 use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
-use crate::sample::{Bilinear, Ewa, Jitter, Point, Sampler, Sat, SatAdaptive, Super, Trilinear};
+use crate::sample::{
+    Bilinear, Ewa, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Trilinear,
+};
 use crate::scene::{Filter, Hidden, Mode, Shading};
 use crate::target::Target;
 
@@ -321,10 +323,10 @@ fn draw_bands(
                 Filter::Ewa => shade_band(p, Ewa, tris(), y0, y1, &mut rows),
                 Filter::Super(n) => shade_band(p, Super { n }, tris(), y0, y1, &mut rows),
                 Filter::Jitter(n) => shade_band(p, Jitter { n }, tris(), y0, y1, &mut rows),
-                // prepare rejects ri2–ri4; they never get here.
-                Filter::Bilinear | Filter::RepeatedIntegration(_) => {
-                    shade_band(p, Bilinear, tris(), y0, y1, &mut rows)
+                Filter::RepeatedIntegration(_) => {
+                    shade_band(p, Repeated, tris(), y0, y1, &mut rows)
                 }
+                Filter::Bilinear => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
             },
         };
         shaded.fetch_add(n, Ordering::Relaxed);

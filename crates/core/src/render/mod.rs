@@ -157,21 +157,12 @@ impl Renderer {
     ///
     /// # Errors
     /// A size out of range, a texture that cannot be loaded, or an option
-    /// this release does not implement yet (`ri2`–`ri4`, mappings other
-    /// than `uv`, the colormap).
+    /// this release does not implement yet (mappings other than `uv`, the
+    /// colormap).
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         crate::target::check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
         let opts = &scene.render;
-        if matches!(opts.filter, Filter::RepeatedIntegration(n) if n > 1) {
-            return Err(Error::unsupported(
-                Location::field("render.filter"),
-                format!(
-                    "filter {} is not implemented yet; use point, bilinear, trilinear, sat, sat-adaptive, ewa, super:N or jitter:N",
-                    opts.filter
-                ),
-            ));
-        }
         if opts.colormap != crate::scene::Colormap::None {
             return Err(Error::unsupported(
                 Location::field("render.colormap"),
@@ -179,7 +170,7 @@ impl Renderer {
             ));
         }
         let mut sources: Vec<&TextureSource> = Vec::new();
-        let mut textures = Vec::new();
+        let mut textures: Vec<Tables> = Vec::new();
         let mut models = Vec::with_capacity(scene.models.len());
         for (k, m) in scene.models.iter().enumerate() {
             let mesh = m.model.world_mesh().map_err(|e| {
@@ -195,7 +186,10 @@ impl Renderer {
                     ));
                 }
                 let texture = match sources.iter().position(|s| **s == layer.texture) {
-                    Some(i) => i,
+                    Some(i) => {
+                        textures[i].add_wrap(opts.filter, layer.wrap);
+                        i
+                    }
                     None => {
                         let field = format!("model[{k}].layer[{l}].texture");
                         let texture =
@@ -206,7 +200,7 @@ impl Renderer {
                                 ),
                                 other => other,
                             })?;
-                        textures.push(Tables::for_filter(texture, opts.filter));
+                        textures.push(Tables::for_layers(texture, opts.filter, &[layer.wrap]));
                         sources.push(&layer.texture);
                         textures.len() - 1
                     }

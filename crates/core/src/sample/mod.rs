@@ -19,6 +19,7 @@ mod bilinear;
 mod ewa;
 mod mip;
 mod pieces;
+mod repeated;
 mod sat;
 mod supersample;
 
@@ -27,6 +28,7 @@ pub use bilinear::Bilinear;
 pub(crate) use bilinear::bilinear;
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
+pub use repeated::{MAX_WIDTH, Repeated, RepeatedTable, pad};
 pub use sat::{Sat, SumTable};
 pub use supersample::{Jitter, Super};
 
@@ -47,17 +49,56 @@ pub struct Tables {
     pub mips: Option<MipPyramid>,
     /// Crow's summed-area table, for `sat` and `sat-adaptive`.
     pub sat: Option<SumTable>,
+    /// Heckbert's n-fold integrated tables for `ri2`–`ri4`, one per wrap
+    /// mode asked for.
+    pub repeated: Vec<RepeatedTable>,
 }
 
 impl Tables {
-    /// The texture with the tables `filter` needs.
+    /// The texture with the tables `filter` needs, for layers that wrap
+    /// by repeat.
     #[must_use]
     pub fn for_filter(texture: Texture, filter: Filter) -> Self {
-        let mips =
-            matches!(filter, Filter::Trilinear | Filter::Ewa).then(|| MipPyramid::new(&texture));
+        Self::for_layers(texture, filter, &[Wrap::Repeat])
+    }
+
+    /// The texture with the tables `filter` needs for layers wrapping by
+    /// each of `wraps` (only repeated integration depends on the mode).
+    #[must_use]
+    pub fn for_layers(texture: Texture, filter: Filter, wraps: &[Wrap]) -> Self {
+        let needs_mips = matches!(
+            filter,
+            Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..)
+        );
+        let mips = needs_mips.then(|| MipPyramid::new(&texture));
         let sat = matches!(filter, Filter::RepeatedIntegration(1) | Filter::SatAdaptive)
             .then(|| SumTable::new(&texture));
-        Self { texture, mips, sat }
+        let mut tables = Self {
+            texture,
+            mips,
+            sat,
+            repeated: Vec::new(),
+        };
+        for &w in wraps {
+            tables.add_wrap(filter, w);
+        }
+        tables
+    }
+
+    /// Adds what `filter` needs for a layer wrapping by `wrap`, if missing:
+    /// the repeated-integration table padded for that mode.
+    pub fn add_wrap(&mut self, filter: Filter, wrap: Wrap) {
+        let Filter::RepeatedIntegration(n @ 2..) = filter else {
+            return;
+        };
+        if self.repeated.iter().any(|t| t.wrap() == wrap) {
+            return;
+        }
+        let mips = self
+            .mips
+            .get_or_insert_with(|| MipPyramid::new(&self.texture));
+        let table = RepeatedTable::new(&self.texture, mips, u32::from(n), wrap);
+        self.repeated.push(table);
     }
 }
 

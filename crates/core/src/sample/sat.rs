@@ -110,7 +110,9 @@ impl SumTable {
         } else {
             (x0, x1, y0, y1)
         };
-        if !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w && y1 <= h) {
+        // Inside, and wide enough that f32 still separates the edges
+        // (far from the origin it may not).
+        if !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w && y1 <= h && x1 > x0 && y1 > y0) {
             return None;
         }
         // In range, so `as` floors; the last cell holds an edge at W.
