@@ -62,13 +62,26 @@ fn scanline(width: f32) -> Vec<Footprint> {
         .collect()
 }
 
-fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) -> u32 {
-    fps.iter()
-        .map(|fp| {
-            let [r, g, b] = sampler.sample(t, Wrap::Repeat, fp);
-            u32::from(r) + u32::from(g) + u32::from(b)
-        })
-        .sum()
+fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) {
+    // Through the batch entry point, as the renderer calls it, in runs of
+    // 64 (a row segment); each run's colours are stored and handed to
+    // black_box, so none can be skipped.
+    let mut out = [[0u8; 3]; 64];
+    for f in fps.chunks(64) {
+        sampler.sample_batch(t, Wrap::Repeat, f, &mut out);
+        black_box(&out);
+    }
+}
+
+/// No filter at all: what the loop, the stores and black_box cost, to
+/// subtract from the others.
+struct Harness;
+
+impl Sampler for Harness {
+    const NEEDS_DERIVATIVES: bool = false;
+    fn sample(&self, _: &Tables, _: Wrap, fp: &Footprint) -> [u8; 3] {
+        [fp.s as u8, 0, 0]
+    }
 }
 
 fn per_sample(c: &mut Criterion) {
@@ -90,32 +103,35 @@ fn per_sample(c: &mut Criterion) {
     group.throughput(Throughput::Elements(4096));
     for (name, width, aspect) in &shapes {
         let fps = footprints(*width, *aspect);
+        group.bench_with_input(BenchmarkId::new("harness", name), &fps, |b, f| {
+            b.iter(|| run(&Harness, &point, f))
+        });
         group.bench_with_input(BenchmarkId::new("point", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Point, &point, f)))
+            b.iter(|| run(&Point, &point, f))
         });
         group.bench_with_input(BenchmarkId::new("bilinear", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Bilinear, &point, f)))
+            b.iter(|| run(&Bilinear, &point, f))
         });
         group.bench_with_input(BenchmarkId::new("trilinear", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Trilinear, &tri, f)))
+            b.iter(|| run(&Trilinear, &tri, f))
         });
         group.bench_with_input(BenchmarkId::new("sat", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Sat, &sat, f)))
+            b.iter(|| run(&Sat, &sat, f))
         });
         group.bench_with_input(BenchmarkId::new("sat-adaptive", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&SatAdaptive, &sat, f)))
+            b.iter(|| run(&SatAdaptive, &sat, f))
         });
         group.bench_with_input(BenchmarkId::new("ri2", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Repeated, &ri2, f)))
+            b.iter(|| run(&Repeated, &ri2, f))
         });
         group.bench_with_input(BenchmarkId::new("ri4", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Repeated, &ri4, f)))
+            b.iter(|| run(&Repeated, &ri4, f))
         });
         group.bench_with_input(BenchmarkId::new("ewa", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Ewa, &tri, f)))
+            b.iter(|| run(&Ewa, &tri, f))
         });
         group.bench_with_input(BenchmarkId::new("super4", name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Super { n: 4 }, &point, f)))
+            b.iter(|| run(&Super { n: 4 }, &point, f))
         });
     }
     // The same filters on coherent, scanline-ordered footprints.
@@ -123,13 +139,13 @@ fn per_sample(c: &mut Criterion) {
         let fps = scanline(width);
         let name = format!("scanline_w{width}");
         group.bench_with_input(BenchmarkId::new("bilinear", &name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Bilinear, &point, f)))
+            b.iter(|| run(&Bilinear, &point, f))
         });
         group.bench_with_input(BenchmarkId::new("trilinear", &name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Trilinear, &tri, f)))
+            b.iter(|| run(&Trilinear, &tri, f))
         });
         group.bench_with_input(BenchmarkId::new("sat", &name), &fps, |b, f| {
-            b.iter(|| black_box(run(&Sat, &sat, f)))
+            b.iter(|| run(&Sat, &sat, f))
         });
     }
     group.finish();

@@ -702,3 +702,56 @@ fn adaptive_sat_approximates_the_parallelogram_better_than_its_box() {
     );
     println!("mean absolute error against the exact parallelogram: adaptive {ea:.2}, box {eb:.2}");
 }
+
+/// The batch entry point (vector code where the CPU has it) gives what
+/// one-at-a-time sampling gives, bit for bit, inside, across seams and for
+/// degenerate positions, for batch lengths that are not multiples of 8.
+#[test]
+fn batches_equal_single_samples() {
+    let mut rng = Rng::new(71);
+    let tex = random_texture(&mut rng, 64, 48);
+    let tabs = Tables::for_filter(tex, Filter::Bilinear);
+    let mut fps: Vec<Footprint> = (0..5000)
+        .map(|_| {
+            let wide = rng.next_f64() < 0.1;
+            let (lo, hi) = if wide { (-100.0, 200.0) } else { (0.0, 64.0) };
+            Footprint {
+                s: rng.range(lo, hi) as f32,
+                t: rng.range(lo * 0.75, hi * 0.75) as f32,
+                d_dx: [0.5, 0.0],
+                d_dy: [0.0, 0.5],
+            }
+        })
+        .collect();
+    let odd = [
+        f32::NAN,
+        f32::INFINITY,
+        -1e30,
+        0.5,
+        63.5,
+        64.0,
+        4.2e6,
+        -4.2e6,
+        -1.0e7,
+    ];
+    for (k, v) in odd.iter().enumerate() {
+        fps[k * 11].s = *v;
+        fps[k * 13 + 1].t = *v;
+    }
+    // Every quarter texel over five periods, both axes, for the seams.
+    fps.extend((0..1280).map(|k| Footprint {
+        s: -128.0 + k as f32 * 0.25,
+        t: 100.0 - k as f32 * 0.2,
+        d_dx: [0.5, 0.0],
+        d_dy: [0.0, 0.5],
+    }));
+    for wrap in WRAPS {
+        for len in [fps.len(), 7, 8, 9, 23] {
+            let mut out = vec![[0u8; 3]; len];
+            Bilinear.sample_batch(&tabs, wrap, &fps[..len], &mut out);
+            for (fp, got) in fps[..len].iter().zip(&out) {
+                assert_eq!(*got, Bilinear.sample(&tabs, wrap, fp), "{wrap:?} {fp:?}");
+            }
+        }
+    }
+}

@@ -158,7 +158,7 @@ impl Edge {
 }
 
 /// What the rasterizer hands a pixel: interpolated values at its centre.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Fragment {
     /// Depth z/w.
     pub z: f32,

@@ -6,7 +6,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::shade::{BandRows, Coverage, Shade};
+use super::shade::{BandRows, Coverage, Pending, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
 use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
@@ -351,8 +351,10 @@ fn shade_band<'t, S: Sampler>(
         rows,
         depth_test: wire || p.hidden == Hidden::ZBuffer,
         depth_only: wire,
+        pending: Pending::new(),
     };
     let n = band(tris.clone(), y0, y1, w, p.perspective, &mut op);
+    op.flush();
     if wire {
         let ink = if p.background.iter().map(|&c| u32::from(c)).sum::<u32>() > 3 * 127 {
             [0; 3]

@@ -2,6 +2,11 @@
 //! (sampled through the filter, blended by transparency), Gouraud
 //! intensity — all in fixed point: blend weights and intensities are
 //! 8-bit fractions (x/256), rounded once per step.
+//!
+//! The depth test runs at once; colours wait in a fixed batch of up to
+//! [`BATCH`] pixels of one model, so that filters sample many footprints
+//! per call (vector code), and are written in arrival order when the batch
+//! fills, the model changes or the band ends ([`Shade::flush`]).
 
 use super::{Prepared, PreparedLayer};
 use crate::raster::{Fragment, PixelOp};
@@ -22,6 +27,29 @@ pub(super) struct BandRows<'a> {
     pub row: usize,
 }
 
+/// Pixels whose colour waits for one batch of sampling.
+pub(super) const BATCH: usize = 64;
+
+/// The fragments of the waiting pixels, all of one model.
+pub(super) struct Pending {
+    n: usize,
+    model: u32,
+    /// Pixel index within the band.
+    index: [usize; BATCH],
+    frag: [Fragment; BATCH],
+}
+
+impl Pending {
+    pub(super) fn new() -> Self {
+        Self {
+            n: 0,
+            model: 0,
+            index: [0; BATCH],
+            frag: [Fragment::default(); BATCH],
+        }
+    }
+}
+
 /// Shading with sampler `S`.
 pub(super) struct Shade<'a, 'b, S> {
     pub p: &'a Prepared,
@@ -31,6 +59,7 @@ pub(super) struct Shade<'a, 'b, S> {
     pub depth_test: bool,
     /// Only write depth (the first pass of the wireframe).
     pub depth_only: bool,
+    pub pending: Pending,
 }
 
 /// Blends `new` over `below`, keeping `keep`/256 of what lies below.
@@ -60,6 +89,45 @@ fn footprint(layer: &PreparedLayer, w: u32, h: u32, frag: &Fragment) -> Footprin
     }
 }
 
+impl<S: Sampler> Shade<'_, '_, S> {
+    /// Samples, blends, shades and writes the waiting pixels.
+    pub(super) fn flush(&mut self) {
+        let n = std::mem::take(&mut self.pending.n);
+        if n == 0 {
+            return;
+        }
+        let pending = &self.pending;
+        let frags = &pending.frag[..n];
+        let mut color = [BASE; BATCH];
+        let mut texel = [[0u8; 3]; BATCH];
+        let mut fps = [Footprint::default(); BATCH];
+        for layer in &self.p.models[pending.model as usize].layers {
+            let tex = &self.p.textures[layer.texture];
+            let (w, h) = (tex.texture.width(), tex.texture.height());
+            for (fp, frag) in fps.iter_mut().zip(frags) {
+                *fp = footprint(layer, w, h, frag);
+            }
+            self.sampler
+                .sample_batch(tex, layer.wrap, &fps[..n], &mut texel[..n]);
+            for (c, &t) in color.iter_mut().zip(&texel[..n]) {
+                *c = if layer.keep == 0 {
+                    t
+                } else {
+                    blend(*c, t, layer.keep)
+                };
+            }
+        }
+        let gouraud = self.p.shading == crate::scene::Shading::Gouraud;
+        for ((&i, frag), mut c) in pending.index[..n].iter().zip(frags).zip(color) {
+            if gouraud {
+                let k = (frag.shade.clamp(0.0, MAX_INTENSITY) * 256.0) as u32;
+                c = c.map(|v| ((u32::from(v) * k + 128) >> 8).min(255) as u8);
+            }
+            self.rows.color[i] = c;
+        }
+    }
+}
+
 impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
     const NEEDS_DERIVATIVES: bool = S::NEEDS_DERIVATIVES;
 
@@ -77,22 +145,14 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
         if self.depth_only {
             return true;
         }
-        let mut c = BASE;
-        for layer in &self.p.models[model as usize].layers {
-            let tex = &self.p.textures[layer.texture];
-            let fp = footprint(layer, tex.texture.width(), tex.texture.height(), frag);
-            let texel = self.sampler.sample(tex, layer.wrap, &fp);
-            c = if layer.keep == 0 {
-                texel
-            } else {
-                blend(c, texel, layer.keep)
-            };
+        if self.pending.n == BATCH || (self.pending.n > 0 && self.pending.model != model) {
+            self.flush();
         }
-        if self.p.shading == crate::scene::Shading::Gouraud {
-            let k = (frag.shade.clamp(0.0, MAX_INTENSITY) * 256.0) as u32;
-            c = c.map(|v| ((u32::from(v) * k + 128) >> 8).min(255) as u8);
-        }
-        self.rows.color[i] = c;
+        let q = &mut self.pending;
+        q.model = model;
+        q.index[q.n] = i;
+        q.frag[q.n] = *frag;
+        q.n += 1;
         true
     }
 }

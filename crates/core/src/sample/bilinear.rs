@@ -22,6 +22,20 @@ impl Sampler for Bilinear {
     fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         bilinear(&tex.texture, wrap, fp.s, fp.t)
     }
+
+    fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+        let n = fps.len().min(out.len());
+        let (fps, out) = (&fps[..n], &mut out[..n]);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just now).
+            unsafe { super::bilinear8::bilinear_batch(&tex.texture, wrap, fps, out) };
+            return;
+        }
+        for (o, fp) in out.iter_mut().zip(fps) {
+            *o = bilinear(&tex.texture, wrap, fp.s, fp.t);
+        }
+    }
 }
 
 /// Bilinear reconstruction of `tex` at texel-space (s, t).

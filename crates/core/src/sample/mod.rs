@@ -16,6 +16,8 @@
 
 mod adaptive;
 mod bilinear;
+#[cfg(target_arch = "x86_64")]
+mod bilinear8;
 mod ewa;
 mod mip;
 mod pieces;
@@ -153,8 +155,10 @@ impl Footprint {
 }
 
 /// Where a pixel looks in a texture: the position of its centre and the
-/// derivatives of (s, t) along the screen axes, all in texels.
+/// derivatives of (s, t) along the screen axes, all in texels. (`repr(C)`:
+/// vector code reads s and t of several footprints at fixed offsets.)
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Footprint {
     /// Texel-space position of the pixel centre.
     pub s: f32,
@@ -174,6 +178,16 @@ pub trait Sampler: Sync {
 
     /// The filtered colour of `tex` over `fp`.
     fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3];
+
+    /// `out[i] = self.sample(tex, wrap, &fps[i])` for every i (up to the
+    /// shorter length): filters with a vector path override this, with
+    /// the same results.
+    #[inline]
+    fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+        for (fp, o) in fps.iter().zip(out) {
+            *o = self.sample(tex, wrap, fp);
+        }
+    }
 }
 
 /// Maps a texel index into `0..n` by the wrap mode.
