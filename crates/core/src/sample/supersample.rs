@@ -1,11 +1,11 @@
 //! Supersampling (thesis §5.1): N×N bilinear samples spread over the
-//! pixel's footprint parallelogram, averaged — on a regular grid
-//! (`super:N`) or stratified with a random offset in each cell
-//! (`jitter:N`). The jitter is a hash of the pixel's texture position and
+//! pixel's footprint parallelogram (taken as one batch), averaged — on a
+//! regular grid (`super:N`) or stratified with a random offset in each
+//! cell (`jitter:N`). The jitter is a hash of the pixel's texture position and
 //! the sample's index, so frames stay deterministic and identical for any
 //! thread count.
 
-use super::{Footprint, Sampler, Tables, bilinear, clean};
+use super::{Bilinear, Footprint, Sampler, Tables, bilinear, clean};
 use crate::scene::Wrap;
 
 /// Regular N×N supersampling.
@@ -43,24 +43,34 @@ fn average(
         return bilinear(&tables.texture, wrap, fp.s, fp.t);
     }
     let (dx, dy) = (clean(fp.d_dx), clean(fp.d_dy));
-    let n = u32::from(n.max(1));
+    let n = u32::from(n.clamp(1, 16));
+    // Sub-sample positions sixteen at a time, each group one bilinear
+    // batch.
+    const GROUP: usize = 16;
+    let count = n * n;
+    let mut subs = [Footprint::default(); GROUP];
+    let mut colors = [[0u8; 3]; GROUP];
     let mut acc = [0u32; 3];
-    for j in 0..n {
-        for i in 0..n {
+    for first in (0..count).step_by(GROUP) {
+        let m = (count - first).min(GROUP as u32) as usize;
+        for (k, sub) in subs[..m].iter_mut().enumerate() {
+            let index = first + k as u32;
+            let (i, j) = (index % n, index / n);
             let (a, b) = offset(i, j);
             let (fx, fy) = (
                 (i as f32 + a) / n as f32 - 0.5,
                 (j as f32 + b) / n as f32 - 0.5,
             );
-            let s = fp.s + fx * dx[0] + fy * dy[0];
-            let t = fp.t + fx * dx[1] + fy * dy[1];
-            let c = bilinear(&tables.texture, wrap, s, t);
+            sub.s = fp.s + fx * dx[0] + fy * dy[0];
+            sub.t = fp.t + fx * dx[1] + fy * dy[1];
+        }
+        Bilinear.sample_batch(tables, wrap, &subs[..m], &mut colors[..m]);
+        for c in &colors[..m] {
             for ch in 0..3 {
                 acc[ch] += u32::from(c[ch]);
             }
         }
     }
-    let count = n * n;
     acc.map(|v| ((v + count / 2) / count) as u8)
 }
 
