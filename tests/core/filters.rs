@@ -755,3 +755,33 @@ fn batches_equal_single_samples() {
         }
     }
 }
+
+/// The SAT's batch path (plan a group, prefetch, evaluate) gives its
+/// one-at-a-time results, on the one-pass path and the general one.
+#[test]
+fn table_filter_batches_equal_single_samples() {
+    let mut rng = Rng::new(73);
+    let tex = random_texture(&mut rng, 90, 70);
+    let sat = Tables::for_filter(tex, Filter::RepeatedIntegration(1));
+    let fps: Vec<Footprint> = (0..3000)
+        .map(|_| {
+            let size = 2f64.powf(rng.range(-2.0, 7.0)) as f32;
+            Footprint {
+                s: rng.range(-50.0, 150.0) as f32,
+                t: rng.range(-50.0, 120.0) as f32,
+                d_dx: [size, size * rng.range(-0.5, 0.5) as f32],
+                d_dy: [
+                    size * rng.range(-0.5, 0.5) as f32,
+                    size * rng.range(0.1, 1.0) as f32,
+                ],
+            }
+        })
+        .collect();
+    let mut out = vec![[0u8; 3]; fps.len()];
+    for wrap in WRAPS {
+        Sat.sample_batch(&sat, wrap, &fps, &mut out);
+        for (fp, got) in fps.iter().zip(&out) {
+            assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");
+        }
+    }
+}

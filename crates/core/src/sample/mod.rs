@@ -23,6 +23,7 @@ mod mip;
 mod pieces;
 mod repeated;
 mod sat;
+mod sat_fast;
 mod supersample;
 
 pub use adaptive::{MAX_STRIPS, SatAdaptive, TOLERANCE};
@@ -138,7 +139,13 @@ impl Footprint {
     /// the case filters filter; otherwise they reconstruct bilinearly.
     #[must_use]
     pub fn is_minified(&self) -> bool {
-        self.width() > 1.0 && self.s.is_finite() && self.t.is_finite()
+        // `width() > 1` without the square roots: a derivative counts when
+        // its squared length is finite and over 1 (NaN fails both).
+        let wide = |d: [f32; 2]| {
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            l2 > 1.0 && l2.is_finite()
+        };
+        (wide(self.d_dx) || wide(self.d_dy)) && self.s.is_finite() && self.t.is_finite()
     }
 
     /// Half-extents of the footprint's axis-aligned bounding box, in texels

@@ -13,9 +13,8 @@
 //! integral of the piecewise-constant texture over the rectangle, from
 //! integer box sums and the texels at its corners, divided once. When the
 //! rectangle lies inside the texture and its sums stay under 2³¹ (the
-//! common case), one pass reads the sixteen entries around its corners
-//! and weights nine exact box sums in f32; otherwise the general path
-//! splits it at wrap seams and works in f64.
+//! common case) the one-pass path of `sat_fast.rs` serves it; otherwise
+//! the general path splits it at wrap seams and works in f64.
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::{Footprint, Sampler, Tables, bilinear};
@@ -28,11 +27,11 @@ const BLOCK: u32 = 64;
 /// A summed-area table of an RGB8 texture.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SumTable {
-    width: u32,
-    height: u32,
+    pub(super) width: u32,
+    pub(super) height: u32,
     /// (width + 1) × (height + 1) entries, row k = sums over rows [0, k);
     /// the fourth lane is 0 (four lanes make one 16-byte load).
-    sums: Vec<[u32; 4]>,
+    pub(super) sums: Vec<[u32; 4]>,
     /// Exact sums over whole blocks: (bw + 1) × (bh + 1) entries.
     coarse: Vec<[u64; 3]>,
     coarse_width: u32,
@@ -90,73 +89,6 @@ impl SumTable {
     #[inline]
     fn at(&self, i: u32, k: u32) -> [u32; 4] {
         self.sums[k as usize * (self.width as usize + 1) + i as usize]
-    }
-
-    /// The mean over [x0, x1] × [y0, y1] when it lies inside the texture
-    /// (after whole periods for repeat) and its enclosing whole-texel box sums to under 2³¹; `None`
-    /// otherwise.
-    ///
-    /// The integral is Σ wx·wy·S over the 4×4 entries at columns i0,
-    /// i0 + 1, i1, i1 + 1 (and rows likewise), S bilinear between entries;
-    /// both weight sets sum to zero, so it equals the same weights on the
-    /// exact box sums D = S − S(i0, ·) − S(·, k0) + S(i0, k0).
-    #[inline]
-    fn mean_inside(&self, wrap: Wrap, x0: f32, x1: f32, y0: f32, y1: f32) -> Option<[f32; 3]> {
-        let (w, h) = (self.width as f32, self.height as f32);
-        // Repeat: move the box by whole periods to start inside.
-        let (x0, x1, y0, y1) = if wrap == Wrap::Repeat {
-            let (qx, qy) = ((x0 / w).floor() * w, (y0 / h).floor() * h);
-            (x0 - qx, x1 - qx, y0 - qy, y1 - qy)
-        } else {
-            (x0, x1, y0, y1)
-        };
-        // Inside, and wide enough that f32 still separates the edges
-        // (far from the origin it may not).
-        if !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w && y1 <= h && x1 > x0 && y1 > y0) {
-            return None;
-        }
-        // In range, so `as` floors; the last cell holds an edge at W.
-        let (i0, i1) = (x0 as u32, (x1 as u32).min(self.width - 1));
-        let (k0, k1) = (y0 as u32, (y1 as u32).min(self.height - 1));
-        let span = u64::from(i1 + 1 - i0) * u64::from(k1 + 1 - k0);
-        if span * 255 >= 1 << 31 {
-            return None;
-        }
-        let (a0, a1) = (x0 - i0 as f32, x1 - i1 as f32);
-        let (b0, b1) = (y0 - k0 as f32, y1 - k1 as f32);
-        let wx = [-a0, 1.0 - a1, a1];
-        let wy = [-b0, 1.0 - b1, b1];
-        let stride = self.width as usize + 1;
-        let cols = [i0, i0 + 1, i1, i1 + 1].map(|i| i as usize);
-        // Sums over columns [i0, cx) of row k, per lane, for the three
-        // columns after i0.
-        let row = |k: u32| -> [[u32; 4]; 3] {
-            let base = k as usize * stride;
-            let first = self.sums[base + cols[0]];
-            let mut out = [[0; 4]; 3];
-            for c in 0..3 {
-                let e = self.sums[base + cols[c + 1]];
-                for l in 0..4 {
-                    out[c][l] = e[l].wrapping_sub(first[l]);
-                }
-            }
-            out
-        };
-        let bottom = row(k0);
-        let mut acc = [0.0f32; 4];
-        for (r, k) in [k0 + 1, k1, k1 + 1].into_iter().enumerate() {
-            let this = row(k);
-            for c in 0..3 {
-                let weight = wx[c] * wy[r];
-                for l in 0..4 {
-                    // Exact box sum [i0, cx) × [k0, cy), under 2³¹.
-                    let d = this[c][l].wrapping_sub(bottom[c][l]) as i32;
-                    acc[l] += weight * d as f32;
-                }
-            }
-        }
-        let area = (x1 - x0) * (y1 - y0);
-        Some([acc[0] / area, acc[1] / area, acc[2] / area])
     }
 
     /// The exact sum of texels [x0, x1) × [y0, y1) (rows from the bottom)
@@ -277,14 +209,41 @@ impl Sampler for Sat {
         let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(tex, wrap, fp.s, fp.t);
         };
-        let [hx, hy] = fp.half_box().map(|h| h.max(0.5));
-        let (s, t) = (fp.s, fp.t);
-        if let Some(m) = table.mean_inside(wrap, s - hx, s + hx, t - hy, t + hy) {
-            return m.map(|v| (v + 0.5).clamp(0.0, 255.0) as u8);
+        if let Some(plan) = table.plan(wrap, fp) {
+            return table.mean_of(&plan);
         }
-        let [hx, hy] = [hx, hy].map(f64::from);
-        let (s, t) = (f64::from(s), f64::from(t));
+        let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
+        let (s, t) = (f64::from(fp.s), f64::from(fp.t));
         let m = table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy);
         m.map(|v| v.round().clamp(0.0, 255.0) as u8)
+    }
+
+    /// Plans a group of footprints and asks for their table rows first,
+    /// so that the memory reads of the group overlap; then evaluates.
+    fn sample_batch(&self, tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+        const GROUP: usize = 16;
+        let Some(table) = tables.sat.as_ref() else {
+            for (o, fp) in out.iter_mut().zip(fps) {
+                *o = self.sample(tables, wrap, fp);
+            }
+            return;
+        };
+        for (f, o) in fps.chunks(GROUP).zip(out.chunks_mut(GROUP)) {
+            let mut plans = [None; GROUP];
+            for (plan, fp) in plans.iter_mut().zip(f) {
+                if fp.is_minified() {
+                    *plan = table.plan(wrap, fp);
+                    if let Some(p) = plan {
+                        table.prefetch(p);
+                    }
+                }
+            }
+            for ((plan, fp), o) in plans.iter().zip(f).zip(o) {
+                *o = match plan {
+                    Some(p) => table.mean_of(p),
+                    None => self.sample(tables, wrap, fp),
+                };
+            }
+        }
     }
 }
