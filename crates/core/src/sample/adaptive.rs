@@ -112,12 +112,27 @@ impl Sampler for SatAdaptive {
             strips *= 2;
         }
         let h = (y1 - y0) / strips as f64;
-        let (mut sum, mut total) = ([0.0f64; 3], 0.0f64);
+        // Every strip's box first, with its table lines asked for, so the
+        // reads of all strips overlap; then the sums.
+        let mut boxes = [(0.0, 0.0, 0.0, 0.0); MAX_STRIPS];
+        let mut plans = [None; MAX_STRIPS];
         for k in 0..strips {
             let (ya, yb) = (y0 + k as f64 * h, y0 + (k + 1) as f64 * h);
             let (l, r) = cross_section(&poly, (0.5 * (ya + yb)).max(y_lo).min(y_hi));
             let (l, r) = at_least_one(l, r);
-            let m = table.mean(tex, wrap, l, r, ya, yb);
+            boxes[k] = (l, r, ya, yb);
+            plans[k] = table.plan_box(wrap, l as f32, r as f32, ya as f32, yb as f32);
+            if let Some(p) = &plans[k] {
+                table.prefetch(p);
+            }
+        }
+        let (mut sum, mut total) = ([0.0f64; 3], 0.0f64);
+        for (&(l, r, ya, yb), plan) in boxes.iter().zip(&plans).take(strips) {
+            // The one-pass path where it applies, the general one else.
+            let m = match plan {
+                Some(plan) => table.mean_f32(plan).map(f64::from),
+                None => table.mean(tex, wrap, l, r, ya, yb),
+            };
             let a = (r - l) * (yb - ya);
             for c in 0..3 {
                 sum[c] += m[c] * a;

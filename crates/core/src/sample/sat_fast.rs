@@ -32,7 +32,13 @@ impl SumTable {
     #[inline]
     pub(super) fn plan(&self, wrap: Wrap, fp: &Footprint) -> Option<Plan> {
         let [hx, hy] = fp.half_box().map(|h| h.max(0.5));
-        let (x0, x1, y0, y1) = (fp.s - hx, fp.s + hx, fp.t - hy, fp.t + hy);
+        self.plan_box(wrap, fp.s - hx, fp.s + hx, fp.t - hy, fp.t + hy)
+    }
+
+    /// The plan for the box [x0, x1] × [y0, y1] (texel coordinates), or
+    /// `None` when the general path must serve it.
+    #[inline]
+    pub(super) fn plan_box(&self, wrap: Wrap, x0: f32, x1: f32, y0: f32, y1: f32) -> Option<Plan> {
         let (w, h) = (self.width as f32, self.height as f32);
         // Repeat: move the box by whole periods to start inside.
         let (x0, x1, y0, y1) = if wrap == Wrap::Repeat {
@@ -94,6 +100,13 @@ impl SumTable {
         }
         #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
         let _ = plan;
+    }
+
+    /// The mean colour a plan describes, unrounded.
+    #[inline]
+    pub(super) fn mean_f32(&self, plan: &Plan) -> [f32; 3] {
+        let acc = weigh(&self.sums, plan);
+        [acc[0] / plan.area, acc[1] / plan.area, acc[2] / plan.area]
     }
 
     /// The rounded mean colour a plan describes.
