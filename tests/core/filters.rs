@@ -756,8 +756,9 @@ fn batches_equal_single_samples() {
     }
 }
 
-/// The SAT's batch path (plan a group, prefetch, evaluate) gives its
-/// one-at-a-time results, on the one-pass path and the general one.
+/// The batch paths of the SAT (plan a group, prefetch, evaluate) and of
+/// trilinear (runs of one level pair through the bilinear batch) give
+/// their one-at-a-time results, magnified, minified and across seams.
 #[test]
 fn table_filter_batches_equal_single_samples() {
     let mut rng = Rng::new(73);
@@ -777,8 +778,17 @@ fn table_filter_batches_equal_single_samples() {
             }
         })
         .collect();
+    let tri = Tables::for_filter(sat.texture.clone(), Filter::Trilinear);
     let mut out = vec![[0u8; 3]; fps.len()];
     for wrap in WRAPS {
+        Trilinear.sample_batch(&tri, wrap, &fps, &mut out);
+        for (fp, got) in fps.iter().zip(&out) {
+            assert_eq!(
+                *got,
+                Trilinear.sample(&tri, wrap, fp),
+                "trilinear {wrap:?} {fp:?}"
+            );
+        }
         Sat.sample_batch(&sat, wrap, &fps, &mut out);
         for (fp, got) in fps.iter().zip(&out) {
             assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");

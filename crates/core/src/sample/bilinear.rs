@@ -24,17 +24,23 @@ impl Sampler for Bilinear {
     }
 
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-        let n = fps.len().min(out.len());
-        let (fps, out) = (&fps[..n], &mut out[..n]);
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just now).
-            unsafe { super::bilinear8::bilinear_batch(&tex.texture, wrap, fps, out) };
-            return;
-        }
-        for (o, fp) in out.iter_mut().zip(fps) {
-            *o = bilinear(&tex.texture, wrap, fp.s, fp.t);
-        }
+        bilinear_many(&tex.texture, wrap, fps, out);
+    }
+}
+
+/// [`bilinear`] at each footprint's position (derivatives unused), eight
+/// at a time with AVX2 where the CPU has it.
+pub(crate) fn bilinear_many(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+    let n = fps.len().min(out.len());
+    let (fps, out) = (&fps[..n], &mut out[..n]);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just now).
+        unsafe { super::bilinear8::bilinear_batch(tex, wrap, fps, out) };
+        return;
+    }
+    for (o, fp) in out.iter_mut().zip(fps) {
+        *o = bilinear(tex, wrap, fp.s, fp.t);
     }
 }
 

@@ -28,7 +28,7 @@ mod supersample;
 
 pub use adaptive::{MAX_STRIPS, SatAdaptive, TOLERANCE};
 pub use bilinear::Bilinear;
-pub(crate) use bilinear::bilinear;
+pub(crate) use bilinear::{bilinear, bilinear_many};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
 pub use repeated::{MAX_WIDTH, Repeated, RepeatedTable, pad};
