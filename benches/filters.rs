@@ -101,52 +101,32 @@ fn per_sample(c: &mut Criterion) {
         .collect();
     let mut group = c.benchmark_group("sample");
     group.throughput(Throughput::Elements(4096));
+    // One filter on one footprint set.
+    let mut bench = |filter: &str, shape: &str, fps: &[Footprint], each: &dyn Fn(&[Footprint])| {
+        group.bench_with_input(BenchmarkId::new(filter, shape), fps, |b, f| {
+            b.iter(|| each(f))
+        });
+    };
     for (name, width, aspect) in &shapes {
         let fps = footprints(*width, *aspect);
-        group.bench_with_input(BenchmarkId::new("harness", name), &fps, |b, f| {
-            b.iter(|| run(&Harness, &point, f))
-        });
-        group.bench_with_input(BenchmarkId::new("point", name), &fps, |b, f| {
-            b.iter(|| run(&Point, &point, f))
-        });
-        group.bench_with_input(BenchmarkId::new("bilinear", name), &fps, |b, f| {
-            b.iter(|| run(&Bilinear, &point, f))
-        });
-        group.bench_with_input(BenchmarkId::new("trilinear", name), &fps, |b, f| {
-            b.iter(|| run(&Trilinear, &tri, f))
-        });
-        group.bench_with_input(BenchmarkId::new("sat", name), &fps, |b, f| {
-            b.iter(|| run(&Sat, &sat, f))
-        });
-        group.bench_with_input(BenchmarkId::new("sat-adaptive", name), &fps, |b, f| {
-            b.iter(|| run(&SatAdaptive, &sat, f))
-        });
-        group.bench_with_input(BenchmarkId::new("ri2", name), &fps, |b, f| {
-            b.iter(|| run(&Repeated, &ri2, f))
-        });
-        group.bench_with_input(BenchmarkId::new("ri4", name), &fps, |b, f| {
-            b.iter(|| run(&Repeated, &ri4, f))
-        });
-        group.bench_with_input(BenchmarkId::new("ewa", name), &fps, |b, f| {
-            b.iter(|| run(&Ewa, &tri, f))
-        });
-        group.bench_with_input(BenchmarkId::new("super4", name), &fps, |b, f| {
-            b.iter(|| run(&Super { n: 4 }, &point, f))
-        });
+        bench("harness", name, &fps, &|f| run(&Harness, &point, f));
+        bench("point", name, &fps, &|f| run(&Point, &point, f));
+        bench("bilinear", name, &fps, &|f| run(&Bilinear, &point, f));
+        bench("trilinear", name, &fps, &|f| run(&Trilinear, &tri, f));
+        bench("sat", name, &fps, &|f| run(&Sat, &sat, f));
+        bench("sat-adaptive", name, &fps, &|f| run(&SatAdaptive, &sat, f));
+        bench("ri2", name, &fps, &|f| run(&Repeated, &ri2, f));
+        bench("ri4", name, &fps, &|f| run(&Repeated, &ri4, f));
+        bench("ewa", name, &fps, &|f| run(&Ewa, &tri, f));
+        bench("super4", name, &fps, &|f| run(&Super { n: 4 }, &point, f));
     }
     // The same filters on coherent, scanline-ordered footprints.
     for width in [1.0f32, 4.0] {
         let fps = scanline(width);
         let name = format!("scanline_w{width}");
-        group.bench_with_input(BenchmarkId::new("bilinear", &name), &fps, |b, f| {
-            b.iter(|| run(&Bilinear, &point, f))
-        });
-        group.bench_with_input(BenchmarkId::new("trilinear", &name), &fps, |b, f| {
-            b.iter(|| run(&Trilinear, &tri, f))
-        });
-        group.bench_with_input(BenchmarkId::new("sat", &name), &fps, |b, f| {
-            b.iter(|| run(&Sat, &sat, f))
-        });
+        bench("bilinear", &name, &fps, &|f| run(&Bilinear, &point, f));
+        bench("trilinear", &name, &fps, &|f| run(&Trilinear, &tri, f));
+        bench("sat", &name, &fps, &|f| run(&Sat, &sat, f));
     }
     group.finish();
 }

@@ -7,7 +7,7 @@
 //! Elsewhere the same integer formula runs lane by lane; a test holds the
 //! two equal.
 
-use super::{Footprint, Sampler, Tables, wrap_pair};
+use super::{Footprint, Sampler, Tables, floor_clamped, wrap_pair};
 use crate::scene::Wrap;
 use crate::texture::{Texture, unpack};
 
@@ -118,9 +118,7 @@ fn fixed(x: [f32; 2]) -> [(i32, u32); 2] {
 #[inline]
 fn fixed_lanes(x: [f32; 2]) -> [(i32, u32); 2] {
     x.map(|x| {
-        let x = (x * 256.0).clamp(-LIMIT, LIMIT);
-        let i = x as i32;
-        let i = i - i32::from((i as f32) > x);
+        let i = floor_clamped(x * 256.0, LIMIT);
         (i >> 8, (i & 255) as u32)
     })
 }
@@ -192,16 +190,12 @@ fn blend_lanes(c: [u32; 4], fu: u32, fv: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{blend, blend_lanes, fixed, fixed_lanes};
+    use crate::sample::xorshift;
 
     #[test]
     fn simd_blend_equals_the_integer_definition() {
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut next = || xorshift(&mut x);
         for n in 0..200_000 {
             let r = next();
             let mut c = [0u32; 4].map(|_| (next() as u32) & 0x00ff_ffff);

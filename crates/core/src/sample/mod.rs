@@ -245,13 +245,29 @@ pub fn wrap_pair(i: i32, n: u32, wrap: Wrap) -> (u32, u32) {
 /// values (NaN goes to 0), so that wrapping is always defined.
 #[inline]
 pub(crate) fn floor_index(x: f32) -> i32 {
+    // Clamped far from i32 overflow in the +1 of bilinear and the 2n of
+    // mirror.
+    floor_clamped(x, (1 << 28) as f32)
+}
+
+/// floor(x) clamped to ±`limit` (under 2³¹), NaN going to 0.
+#[inline]
+pub(crate) fn floor_clamped(x: f32, limit: f32) -> i32 {
     // `as` truncates, saturates and maps NaN to 0; one step down for
     // negative non-integers makes it floor, without a libm call (x86-64's
-    // baseline has no rounding instruction). Clamped far from i32 overflow
-    // in the +1 of bilinear and the 2n of mirror.
-    let x = x.clamp(-(1 << 28) as f32, (1 << 28) as f32);
+    // baseline has no rounding instruction).
+    let x = x.clamp(-limit, limit);
     let i = x as i32;
     i - i32::from((i as f32) > x)
+}
+
+/// xorshift64 for the unit tests' random inputs.
+#[cfg(test)]
+pub(crate) fn xorshift(state: &mut u64) -> u64 {
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    *state
 }
 
 /// Nearest texel.

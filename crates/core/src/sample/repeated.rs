@@ -20,7 +20,7 @@
 //! levels (about 28 MB for a 1024² texture at order 4).
 
 use super::mip::MipPyramid;
-use super::{Footprint, Sampler, Tables, bilinear, wrap_index};
+use super::{Footprint, Sampler, Tables, bilinear, floor_index, wrap_index};
 use crate::scene::Wrap;
 use crate::texture::Texture;
 
@@ -37,7 +37,8 @@ pub const fn pad(n: u32) -> u32 {
     n * (MAX_WIDTH + 1) + 2
 }
 
-/// (−1)ⁿ⁻ʲ C(n, j) for j = 0..=n, the n-th forward difference.
+/// (−1)ⁿ⁻ʲ C(n, j) for j = 0..=n, the n-th forward difference (zero past
+/// n).
 fn difference(n: u32) -> [i32; 5] {
     let mut c = [0i32; 5];
     let mut binom = 1i32;
@@ -113,6 +114,8 @@ impl Level {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct RepeatedTable {
     order: u32,
+    /// c_l · c_j of the n-th difference along both axes, as wrapping u32.
+    coef: [[u32; 5]; 5],
     wrap: Wrap,
     levels: Vec<Level>,
 }
@@ -125,8 +128,10 @@ impl RepeatedTable {
         let levels = (0..mips.len())
             .map(|l| Level::new(mips.level(base, l), n, wrap))
             .collect();
+        let c = difference(n);
         Self {
             order: n,
+            coef: c.map(|cl| c.map(|cj| (cl * cj) as u32)),
             wrap,
             levels,
         }
@@ -167,13 +172,11 @@ impl RepeatedTable {
     #[inline]
     fn sum_at(&self, lv: &Level, x: usize, y: usize, wx: usize, wy: usize) -> [u32; 4] {
         let n = self.order as usize;
-        let c = difference(self.order);
         let mut acc = [0u32; 4];
-        for (l, &cl) in c.iter().enumerate().take(n + 1) {
+        for (l, coefs) in self.coef.iter().enumerate().take(n + 1) {
             let row = &lv.sums[(y + l * wy) * lv.stride..][..lv.stride];
-            for (j, &cj) in c.iter().enumerate().take(n + 1) {
+            for (j, &coef) in coefs.iter().enumerate().take(n + 1) {
                 let e = row[x + j * wx];
-                let coef = (cl * cj) as u32;
                 for q in 0..4 {
                     acc[q] = acc[q].wrapping_add(e[q].wrapping_mul(coef));
                 }
@@ -191,9 +194,9 @@ impl RepeatedTable {
 fn fold(u: f32, n: u32, wrap: Wrap, q: f32) -> f32 {
     let n = n as f32;
     match wrap {
-        Wrap::Repeat => u - (u / n).floor() * n,
+        Wrap::Repeat => u - floor_index(u / n) as f32 * n,
         Wrap::Mirror => {
-            let m = u - (u / (2.0 * n)).floor() * (2.0 * n);
+            let m = u - floor_index(u / (2.0 * n)) as f32 * (2.0 * n);
             if m > n { 2.0 * n - m } else { m }
         }
         Wrap::Clamp => u.clamp(-q, n + q),
@@ -209,15 +212,13 @@ impl Sampler for Repeated {
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let base = &tables.texture;
-        let (Some(table), Some(mips)) = (
+        let (Some(table), Some(mips), true) = (
             tables.repeated.iter().find(|t| t.wrap == wrap),
             tables.mips.as_ref(),
+            fp.is_minified(),
         ) else {
             return bilinear(base, wrap, fp.s, fp.t);
         };
-        if !fp.is_minified() {
-            return bilinear(base, wrap, fp.s, fp.t);
-        }
         let n = table.order;
         let root = (n as f32).sqrt();
         let [wx, wy] = fp.half_box().map(|h| 2.0 * h.max(0.5) / root);
@@ -237,7 +238,7 @@ impl Sampler for Repeated {
             start(fp.s * sx, lv.width, wxl),
             start(fp.t * sy, lv.height, wyl),
         );
-        let (x0, y0) = (x.floor(), y.floor());
+        let (x0, y0) = (floor_index(x) as f32, floor_index(y) as f32);
         let (a, b) = (x - x0, y - y0);
         let (xi, yi) = (x0 as usize, y0 as usize);
         let (wxu, wyu) = (wxl as usize, wyl as usize);

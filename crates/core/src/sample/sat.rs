@@ -17,6 +17,7 @@
 //! the general path splits it at wrap seams and works in f64.
 
 use super::pieces::{MAX_PIECES, pieces};
+use super::sat_fast::Plan;
 use super::{Footprint, Sampler, Tables, bilinear};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -201,6 +202,22 @@ impl SumTable {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Sat;
 
+/// How the batch serves one footprint.
+#[derive(Clone, Copy)]
+enum Way {
+    Magnified,
+    Planned(Plan),
+    General,
+}
+
+/// The general path for a minified footprint's box: split at seams, f64.
+fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+    let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
+    let (s, t) = (f64::from(fp.s), f64::from(fp.t));
+    let m = table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy);
+    m.map(|v| v.round().clamp(0.0, 255.0) as u8)
+}
+
 impl Sampler for Sat {
     const NEEDS_DERIVATIVES: bool = true;
 
@@ -209,13 +226,10 @@ impl Sampler for Sat {
         let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(tex, wrap, fp.s, fp.t);
         };
-        if let Some(plan) = table.plan(wrap, fp) {
-            return table.mean_of(&plan);
+        match table.plan(wrap, fp) {
+            Some(plan) => table.mean_of(&plan),
+            None => general(table, tex, wrap, fp),
         }
-        let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
-        let (s, t) = (f64::from(fp.s), f64::from(fp.t));
-        let m = table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy);
-        m.map(|v| v.round().clamp(0.0, 255.0) as u8)
     }
 
     /// Plans a group of footprints and asks for their table rows first,
@@ -228,20 +242,24 @@ impl Sampler for Sat {
             }
             return;
         };
+        let tex = &tables.texture;
         for (f, o) in fps.chunks(GROUP).zip(out.chunks_mut(GROUP)) {
-            let mut plans = [None; GROUP];
-            for (plan, fp) in plans.iter_mut().zip(f) {
+            // Per footprint: magnified, planned (and prefetched), or left
+            // to the general path.
+            let mut ways = [Way::Magnified; GROUP];
+            for (way, fp) in ways.iter_mut().zip(f) {
                 if fp.is_minified() {
-                    *plan = table.plan(wrap, fp);
-                    if let Some(p) = plan {
-                        table.prefetch(p);
-                    }
+                    *way = table.plan(wrap, fp).map_or(Way::General, |p| {
+                        table.prefetch(&p);
+                        Way::Planned(p)
+                    });
                 }
             }
-            for ((plan, fp), o) in plans.iter().zip(f).zip(o) {
-                *o = match plan {
-                    Some(p) => table.mean_of(p),
-                    None => self.sample(tables, wrap, fp),
+            for ((way, fp), o) in ways.iter().zip(f).zip(o) {
+                *o = match way {
+                    Way::Planned(p) => table.mean_of(p),
+                    Way::General => general(table, tex, wrap, fp),
+                    Way::Magnified => bilinear(tex, wrap, fp.s, fp.t),
                 };
             }
         }

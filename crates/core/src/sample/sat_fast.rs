@@ -195,19 +195,14 @@ fn weigh_lanes(sums: &[[u32; 4]], plan: &Plan) -> [f32; 4] {
 #[cfg(test)]
 mod tests {
     use super::{weigh, weigh_lanes};
-    use crate::sample::{Footprint, SumTable};
+    use crate::sample::{Footprint, SumTable, xorshift};
     use crate::scene::Wrap;
     use crate::texture::Texture;
 
     #[test]
     fn vector_weighing_equals_the_lane_by_lane_definition() {
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut next = || xorshift(&mut x);
         let texels: Vec<[u8; 3]> = (0..97 * 61)
             .map(|_| [0; 3].map(|_: u8| next() as u8))
             .collect();
