@@ -8,7 +8,7 @@ use txtmp::sample::{
     Bilinear, Ewa, Footprint, MipPyramid, Point, Repeated, RepeatedTable, Sampler, Sat,
     SatAdaptive, SumTable, Super, Tables, Trilinear,
 };
-use txtmp::scene::{Filter, Wrap};
+use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
 /// xorshift64, seeded: the same inputs on every run.
@@ -68,7 +68,7 @@ fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) {
     // black_box, so none can be skipped.
     let mut out = [[0u8; 3]; 64];
     for f in fps.chunks(64) {
-        sampler.sample_batch(t, Wrap::Repeat, f, &mut out);
+        t.sample_batch(sampler, Wrap::Repeat, f, &mut out);
         black_box(&out);
     }
 }
@@ -81,6 +81,10 @@ impl Sampler for Harness {
     const NEEDS_DERIVATIVES: bool = false;
     fn sample(&self, _: &Tables, _: Wrap, fp: &Footprint) -> [u8; 3] {
         [fp.s as u8, 0, 0]
+    }
+
+    fn mean(&self, _: &Tables, _: Wrap, fp: &Footprint) -> [f32; 3] {
+        [fp.s, 0.0, 0.0]
     }
 }
 
@@ -131,6 +135,32 @@ fn per_sample(c: &mut Criterion) {
     group.finish();
 }
 
+/// Filtering in linear light and U*V*W* against RGB, footprints 16 texels
+/// wide.
+fn spaces(c: &mut Criterion) {
+    let base = texture(1024);
+    let fps = footprints(16.0, 1.0);
+    let mut group = c.benchmark_group("space");
+    group.throughput(Throughput::Elements(4096));
+    for space in [FilterSpace::Rgb, FilterSpace::Linear, FilterSpace::Uvw] {
+        let tables = |filter| Tables::for_layers(base.clone(), filter, space, &[Wrap::Repeat]);
+        let (point, sat, tri) = (
+            tables(Filter::Point),
+            tables(Filter::RepeatedIntegration(1)),
+            tables(Filter::Trilinear),
+        );
+        let mut bench = |filter: &str, each: &dyn Fn(&[Footprint])| {
+            group.bench_with_input(BenchmarkId::new(filter, space.name()), &fps, |b, f| {
+                b.iter(|| each(f))
+            });
+        };
+        bench("bilinear", &|f| run(&Bilinear, &point, f));
+        bench("sat", &|f| run(&Sat, &sat, f));
+        bench("ewa", &|f| run(&Ewa, &tri, f));
+    }
+    group.finish();
+}
+
 fn tables(c: &mut Criterion) {
     let mut group = c.benchmark_group("build");
     group.sample_size(10);
@@ -155,5 +185,5 @@ fn tables(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, per_sample, tables);
+criterion_group!(benches, per_sample, spaces, tables);
 criterion_main!(benches);

@@ -5,7 +5,7 @@ use txtmp::sample::{
     Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SumTable, Super, Tables,
     Trilinear,
 };
-use txtmp::scene::{Filter, Wrap};
+use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
 use crate::support::Rng;
@@ -134,14 +134,25 @@ fn wrapped(t: &Texture, wrap: Wrap, i: i64, k: i64) -> [u8; 3] {
 
 /// The mean over a real rectangle by summing every cell's overlap.
 fn brute_mean(t: &Texture, wrap: Wrap, x0: f64, x1: f64, y0: f64, y1: f64) -> [f64; 3] {
+    brute_mean_by(t, wrap, [x0, x1, y0, y1], |c| c.map(f64::from))
+}
+
+/// The mean of `value` of the texels over the rectangle
+/// [x0, x1] × [y0, y1], by summing every cell's overlap.
+pub(crate) fn brute_mean_by(
+    t: &Texture,
+    wrap: Wrap,
+    [x0, x1, y0, y1]: [f64; 4],
+    value: impl Fn([u8; 3]) -> [f64; 3],
+) -> [f64; 3] {
     let mut s = [0.0; 3];
     for k in y0.floor() as i64..y1.ceil() as i64 {
         let oy = (y1.min(k as f64 + 1.0) - y0.max(k as f64)).max(0.0);
         for i in x0.floor() as i64..x1.ceil() as i64 {
             let ox = (x1.min(i as f64 + 1.0) - x0.max(i as f64)).max(0.0);
-            let c = wrapped(t, wrap, i, k);
+            let c = value(wrapped(t, wrap, i, k));
             for ch in 0..3 {
-                s[ch] += ox * oy * f64::from(c[ch]);
+                s[ch] += ox * oy * c[ch];
             }
         }
     }
@@ -172,7 +183,14 @@ fn sat_means_are_area_integrals_across_seams_in_every_wrap_mode() {
 }
 
 fn tables(t: Texture) -> [Tables; 5] {
-    let ri = |n| Tables::for_layers(t.clone(), Filter::RepeatedIntegration(n), &WRAPS);
+    let ri = |n| {
+        Tables::for_layers(
+            t.clone(),
+            Filter::RepeatedIntegration(n),
+            FilterSpace::Rgb,
+            &WRAPS,
+        )
+    };
     [
         Tables::for_filter(t.clone(), Filter::Trilinear),
         Tables::for_filter(t.clone(), Filter::RepeatedIntegration(1)),
@@ -182,7 +200,7 @@ fn tables(t: Texture) -> [Tables; 5] {
     ]
 }
 
-fn footprints(rng: &mut Rng) -> Vec<Footprint> {
+pub(crate) fn footprints(rng: &mut Rng) -> Vec<Footprint> {
     let mut out: Vec<Footprint> = (0..400)
         .map(|_| {
             let size = 2f64.powf(rng.range(-3.0, 10.0)) as f32;

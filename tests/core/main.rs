@@ -7,6 +7,7 @@ mod hand_mesh;
 mod patches;
 mod repeated;
 mod scenes;
+mod spaces;
 mod stability;
 mod superquadric;
 mod support;

@@ -2,7 +2,7 @@
 //! written out as explicit convolutions of boxes, exact bit for bit.
 
 use txtmp::sample::{Footprint, MAX_WIDTH, Repeated, RepeatedTable, Sampler, Tables, pad};
-use txtmp::scene::{Filter, Wrap};
+use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
 use crate::filters::{WRAPS, random_texture};
@@ -55,7 +55,12 @@ fn brute(t: &Texture, wrap: Wrap, n: u32, i: i64, k: i64, wx: u32, wy: u32) -> [
 }
 
 fn table(t: &Texture, n: u8, wrap: Wrap) -> RepeatedTable {
-    let tabs = Tables::for_layers(t.clone(), Filter::RepeatedIntegration(n), &[wrap]);
+    let tabs = Tables::for_layers(
+        t.clone(),
+        Filter::RepeatedIntegration(n),
+        FilterSpace::Rgb,
+        &[wrap],
+    );
     tabs.repeated[0].clone()
 }
 
@@ -117,7 +122,12 @@ fn the_filter_blends_exact_kernel_sums_on_the_base_level() {
     for n in 2..=4u8 {
         let nn = u32::from(n);
         for wrap in WRAPS {
-            let tabs = Tables::for_layers(t.clone(), Filter::RepeatedIntegration(n), &[wrap]);
+            let tabs = Tables::for_layers(
+                t.clone(),
+                Filter::RepeatedIntegration(n),
+                FilterSpace::Rgb,
+                &[wrap],
+            );
             for _ in 0..300 {
                 let side = rng.range(1.2, 4.0 * f64::from(nn).sqrt() - 0.1) as f32;
                 let fp = Footprint {

@@ -202,9 +202,9 @@ fn png_and_exr_hold_the_frame() {
 #[test]
 fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
     // Two layers on two models share one texture: built once.
-    let text = |filter: &str| {
+    let text = |filter: &str, space: &str| {
         format!(
-            "[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[render]\nfilter = \"{filter}\"\n[[model]]\nkind = \"superellipsoid\"\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model]]\nkind = \"supertoroid\"\nk = 2\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n"
+            "[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[render]\nfilter = \"{filter}\"\nfilter_space = \"{space}\"\n[[model]]\nkind = \"superellipsoid\"\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model]]\nkind = \"supertoroid\"\nk = 2\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n"
         )
     };
     let r = Renderer::new(1);
@@ -218,21 +218,41 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
         ("sat-adaptive", false, true),
         ("ri3", true, false),
     ] {
-        let p = r.prepare(&crate::support::scene(&text(filter))).unwrap();
-        assert_eq!(
-            p.textures().len(),
-            2,
-            "{filter}: one texture per distinct source"
-        );
-        for t in p.textures() {
-            assert_eq!((t.mips.is_some(), t.sat.is_some()), (mips, sat), "{filter}");
-            let ri: Vec<_> = t.repeated.iter().map(|r| (r.order(), r.wrap())).collect();
-            let want = if filter == "ri3" {
-                vec![(3, txtmp::scene::Wrap::Repeat)]
-            } else {
-                vec![]
-            };
-            assert_eq!(ri, want, "{filter}: repeated-integration tables");
+        for space in ["rgb", "linear", "uvw"] {
+            let p = r
+                .prepare(&crate::support::scene(&text(filter, space)))
+                .unwrap();
+            assert_eq!(
+                p.textures().len(),
+                2,
+                "{filter}: one texture per distinct source"
+            );
+            for t in p.textures() {
+                assert_eq!(t.space().name(), space);
+                // Another space's tables are the working values'; the
+                // texture's own then go unbuilt.
+                let own = match &t.wide {
+                    None => t,
+                    Some(wide) => {
+                        assert!(t.mips.is_none() && t.sat.is_none() && t.repeated.is_empty());
+                        assert_eq!(wide.low.mips.is_some(), mips, "{filter} {space}");
+                        assert_eq!(wide.low.sat.is_some(), sat, "{filter} {space}");
+                        &wide.high
+                    }
+                };
+                assert_eq!(
+                    (own.mips.is_some(), own.sat.is_some()),
+                    (mips, sat),
+                    "{filter} {space}"
+                );
+                let ri: Vec<_> = own.repeated.iter().map(|r| (r.order(), r.wrap())).collect();
+                let want = if filter == "ri3" {
+                    vec![(3, txtmp::scene::Wrap::Repeat)]
+                } else {
+                    vec![]
+                };
+                assert_eq!(ri, want, "{filter} {space}: repeated-integration tables");
+            }
         }
     }
 }

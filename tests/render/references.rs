@@ -143,10 +143,18 @@ fn thesis_figures() {
     check("default_scene", &t);
 }
 
+/// The grazing checker plane (thesis fig. 5.5 in spirit) with `filter`,
+/// averaging in `space`.
+fn grazing_checker(filter: &str, space: &str) -> Target {
+    let text = format!(
+        "[output]\nsize = [192, 120]\nbackground = [40, 40, 60]\n[camera]\neye = [0.0, -1.0, 0.6]\ntarget = [0.0, 6.0, 0.0]\nfov_y_deg = 50\n[render]\nfilter = \"{filter}\"\nfilter_space = \"{space}\"\nshading = \"none\"\nculling = false\n[[model]]\nkind = \"mesh\"\nvertices = [[-20, -2, 0], [20, -2, 0], [20, 60, 0], [-20, 60, 0]]\nuvs = [[0, 0], [1, 0], [1, 1], [0, 1]]\ntriangles = [[0, 1, 2], [0, 2, 3]]\n[[model.layer]]\ntexture = \"checker:256:8\"\nrepeat = [20, 31]\n"
+    );
+    render(&crate::support::scene(&text), 2).0
+}
+
 #[test]
 fn grazing_checker_with_every_filter() {
-    // Thesis fig. 5.5 in spirit: a checker plane running to the horizon,
-    // where filters differ most.
+    // Where filters differ most: a checker plane running to the horizon.
     for filter in [
         "point",
         "bilinear",
@@ -160,10 +168,19 @@ fn grazing_checker_with_every_filter() {
         "super:4",
         "jitter:4",
     ] {
-        let text = format!(
-            "[output]\nsize = [192, 120]\nbackground = [40, 40, 60]\n[camera]\neye = [0.0, -1.0, 0.6]\ntarget = [0.0, 6.0, 0.0]\nfov_y_deg = 50\n[render]\nfilter = \"{filter}\"\nshading = \"none\"\nculling = false\n[[model]]\nkind = \"mesh\"\nvertices = [[-20, -2, 0], [20, -2, 0], [20, 60, 0], [-20, 60, 0]]\nuvs = [[0, 0], [1, 0], [1, 1], [0, 1]]\ntriangles = [[0, 1, 2], [0, 2, 3]]\n[[model.layer]]\ntexture = \"checker:256:8\"\nrepeat = [20, 31]\n"
-        );
-        let (t, _) = render(&crate::support::scene(&text), 2);
+        let t = grazing_checker(filter, "rgb");
         check(&format!("grazing_checker_{}", filter.replace(':', "")), &t);
+    }
+}
+
+#[test]
+fn grazing_checker_in_linear_light_and_uvw() {
+    // Far away the checker averages to 188 in linear light (half the
+    // light) and 120 in U*V*W* (half the lightness), against RGB's 128.
+    for space in ["linear", "uvw"] {
+        for filter in ["trilinear", "sat", "ewa"] {
+            let t = grazing_checker(filter, space);
+            check(&format!("grazing_checker_{filter}_{space}"), &t);
+        }
     }
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use txtmp_core::io::frame::{FrameFormat, write_frame};
-use txtmp_core::scene::Filter;
+use txtmp_core::scene::{Filter, FilterSpace};
 use txtmp_core::{Control, Error, Location, Renderer, Scene};
 
 /// Render a scene file to an image.
@@ -26,12 +26,25 @@ pub struct RenderArgs {
     /// Texture filter, overriding the scene's `render.filter`.
     #[arg(long, value_name = "NAME", value_parser = Filter::parse)]
     filter: Option<Filter>,
+    /// Colour space the filter averages in (rgb, linear, uvw), overriding
+    /// the scene's `render.filter_space`.
+    #[arg(long, value_name = "SPACE", value_parser = parse_space)]
+    filter_space: Option<FilterSpace>,
     /// Threads to render on (0 = all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
     /// Print timings and render statistics.
     #[arg(short, long)]
     verbose: bool,
+}
+
+fn parse_space(s: &str) -> Result<FilterSpace, String> {
+    FilterSpace::from_name(s).ok_or_else(|| {
+        format!(
+            "unknown filter space \"{s}\"; expected one of: {}",
+            FilterSpace::NAMES.join(", ")
+        )
+    })
 }
 
 fn parse_size(s: &str) -> Result<[u32; 2], String> {
@@ -52,6 +65,9 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
     }
     if let Some(filter) = args.filter {
         scene.render.filter = filter;
+    }
+    if let Some(space) = args.filter_space {
+        scene.render.filter_space = space;
     }
     let renderer = Renderer::new(args.threads);
     let prepared = renderer

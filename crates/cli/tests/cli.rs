@@ -248,6 +248,42 @@ fn render_writes_the_frame_the_library_draws() {
     r.render(&p, &mut t, &txtmp_core::Control::default())
         .unwrap();
     assert_eq!(png.as_raw().as_slice(), t.rgb_bytes());
+    // Filter and space overridden, on a textured scene: the library's
+    // frame in linear light, which differs from the RGB one.
+    let checkers = workspace("examples/scenes/mesh_hand.toml");
+    let lin = dir.join("checkers_linear.png");
+    let run = txtmp(&[
+        "render",
+        checkers.to_str().unwrap(),
+        "-o",
+        lin.to_str().unwrap(),
+        "--size",
+        "64x48",
+        "--filter",
+        "sat",
+        "--filter-space",
+        "linear",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let png = image::open(&lin).unwrap().to_rgb8();
+    let mut scene = Scene::from_file(&checkers).unwrap();
+    scene.output.size = [64, 48];
+    scene.render.filter = txtmp_core::scene::Filter::RepeatedIntegration(1);
+    let frame = |scene: &Scene| {
+        let p = r.prepare(scene).unwrap();
+        let mut t = p.new_target().unwrap();
+        r.render(&p, &mut t, &txtmp_core::Control::default())
+            .unwrap();
+        t.rgb_bytes().to_vec()
+    };
+    let rgb = frame(&scene);
+    scene.render.filter_space = txtmp_core::scene::FilterSpace::Linear;
+    assert!(png.as_raw() == &frame(&scene), "not the library's frame");
+    assert!(png.as_raw() != &rgb, "the same as in RGB");
     // EXR too, with the filter overridden.
     let exr = dir.join("torus.exr");
     let run = txtmp(&[
@@ -279,12 +315,13 @@ fn render_rejects_bad_requests_and_leaves_no_file() {
     let out = dir.join("out.png");
     let out_s = out.to_str().unwrap();
     let missing = dir.join("no/folder/out.png");
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["--size", "0x10"], "at least 1"),
         (&["--size", "20000x10"], "16384"),
         (&["--size", "12"], "WIDTHxHEIGHT"),
         (&["--filter", "gaussian"], "unknown filter"),
         (&["--filter", "ri5"], "unknown filter"),
+        (&["--filter-space", "hsv"], "unknown filter space"),
         (&["-o", missing.to_str().unwrap()], "cannot write"),
         (&["-o", "out.bmp"], ".png or .exr"),
     ];

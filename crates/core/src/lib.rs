@@ -8,6 +8,7 @@
 //! command line.
 
 mod clip;
+pub mod color_space;
 pub mod error;
 pub mod io;
 pub mod limits;

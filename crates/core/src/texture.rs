@@ -53,6 +53,19 @@ impl Texture {
         })
     }
 
+    /// A texture of [`pack`]ed words, rows from the bottom up.
+    ///
+    /// # Panics
+    /// If the word count is not `width × height` or a side is 0.
+    pub(crate) fn from_words(width: u32, height: u32, texels: Vec<u32>) -> Self {
+        assert!(width > 0 && height > 0 && texels.len() == width as usize * height as usize);
+        Self {
+            width,
+            height,
+            texels,
+        }
+    }
+
     /// `checker:SIZE:CHECKS` (see [`TextureSource::Checker`]).
     #[must_use]
     pub fn checker(size: u32, checks: u32) -> Self {

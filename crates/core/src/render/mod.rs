@@ -200,7 +200,12 @@ impl Renderer {
                                 ),
                                 other => other,
                             })?;
-                        textures.push(Tables::for_layers(texture, opts.filter, &[layer.wrap]));
+                        textures.push(Tables::for_layers(
+                            texture,
+                            opts.filter,
+                            opts.filter_space,
+                            &[layer.wrap],
+                        ));
                         sources.push(&layer.texture);
                         textures.len() - 1
                     }

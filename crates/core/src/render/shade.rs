@@ -107,8 +107,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
             for (fp, frag) in fps.iter_mut().zip(frags) {
                 *fp = footprint(layer, w, h, frag);
             }
-            self.sampler
-                .sample_batch(tex, layer.wrap, &fps[..n], &mut texel[..n]);
+            tex.sample_batch(&self.sampler, layer.wrap, &fps[..n], &mut texel[..n]);
             for (c, &t) in color.iter_mut().zip(&texel[..n]) {
                 *c = if layer.keep == 0 {
                     t

@@ -12,7 +12,7 @@
 //! [`TOLERANCE`] of the footprint's area. Every strip and the footprint as
 //! a whole are at least one texel across, so thin footprints do not alias.
 
-use super::{Footprint, Sampler, Tables, bilinear, clean};
+use super::{Footprint, Sampler, Tables, Unrounded, clean};
 use crate::scene::Wrap;
 
 /// Most strips per footprint.
@@ -69,76 +69,85 @@ impl Sampler for SatAdaptive {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        let tex = &tables.texture;
-        let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
-            return bilinear(tex, wrap, fp.s, fp.t);
-        };
-        let (dx, dy) = (clean(fp.d_dx).map(f64::from), clean(fp.d_dy).map(f64::from));
-        let (s, t) = (f64::from(fp.s), f64::from(fp.t));
-        let corner = |a: f64, b: f64| [s + a * dx[0] + b * dy[0], t + a * dx[1] + b * dy[1]];
-        let poly = [
-            corner(-0.5, -0.5),
-            corner(0.5, -0.5),
-            corner(0.5, 0.5),
-            corner(-0.5, 0.5),
-        ];
-        let y_lo = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
-        let y_hi = poly.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
-        let (y0, y1) = at_least_one(y_lo, y_hi);
-        let area = (dx[0] * dy[1] - dx[1] * dy[0]).abs().max(1.0);
-        let mut strips = 1;
-        while strips < MAX_STRIPS {
-            let h = (y1 - y0) / strips as f64;
-            let range: f64 = (0..strips)
-                .map(|k| {
-                    let (ya, yb) = (y0 + k as f64 * h, y0 + (k + 1) as f64 * h);
-                    let at = |y: f64| cross_section(&poly, y.max(y_lo).min(y_hi));
-                    let corners = poly.iter().map(|p| p[1]).filter(|&y| y > ya && y < yb);
-                    let (mut l, mut r) = (
-                        (f64::INFINITY, f64::NEG_INFINITY),
-                        (f64::INFINITY, f64::NEG_INFINITY),
-                    );
-                    for y in [ya, yb].into_iter().chain(corners) {
-                        let (a, b) = at(y);
-                        l = (l.0.min(a), l.1.max(a));
-                        r = (r.0.min(b), r.1.max(b));
-                    }
-                    (l.1 - l.0) + (r.1 - r.0)
-                })
-                .sum();
-            if 0.5 * h * range <= TOLERANCE * area {
-                break;
-            }
-            strips *= 2;
-        }
-        let h = (y1 - y0) / strips as f64;
-        // Every strip's box first, with its table lines asked for, so the
-        // reads of all strips overlap; then the sums.
-        let mut boxes = [(0.0, 0.0, 0.0, 0.0); MAX_STRIPS];
-        let mut plans = [None; MAX_STRIPS];
-        for k in 0..strips {
-            let (ya, yb) = (y0 + k as f64 * h, y0 + (k + 1) as f64 * h);
-            let (l, r) = cross_section(&poly, (0.5 * (ya + yb)).max(y_lo).min(y_hi));
-            let (l, r) = at_least_one(l, r);
-            boxes[k] = (l, r, ya, yb);
-            plans[k] = table.plan_box(wrap, l as f32, r as f32, ya as f32, yb as f32);
-            if let Some(p) = &plans[k] {
-                table.prefetch(p);
-            }
-        }
-        let (mut sum, mut total) = ([0.0f64; 3], 0.0f64);
-        for (&(l, r, ya, yb), plan) in boxes.iter().zip(&plans).take(strips) {
-            // The one-pass path where it applies, the general one else.
-            let m = match plan {
-                Some(plan) => table.mean_f32(plan).map(f64::from),
-                None => table.mean(tex, wrap, l, r, ya, yb),
-            };
-            let a = (r - l) * (yb - ya);
-            for c in 0..3 {
-                sum[c] += m[c] * a;
-            }
-            total += a;
-        }
-        sum.map(|v| (v / total).round().clamp(0.0, 255.0) as u8)
+        adaptive(tables, wrap, fp).rounded(wrap, |v| v.round().clamp(0.0, 255.0) as u8)
     }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        adaptive(tables, wrap, fp).mean(wrap)
+    }
+}
+
+/// The area-weighted mean of the strips' rectangles.
+fn adaptive<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
+    let tex = &tables.texture;
+    let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
+        return Unrounded::Bilinear(tex, fp.s, fp.t);
+    };
+    let (dx, dy) = (clean(fp.d_dx).map(f64::from), clean(fp.d_dy).map(f64::from));
+    let (s, t) = (f64::from(fp.s), f64::from(fp.t));
+    let corner = |a: f64, b: f64| [s + a * dx[0] + b * dy[0], t + a * dx[1] + b * dy[1]];
+    let poly = [
+        corner(-0.5, -0.5),
+        corner(0.5, -0.5),
+        corner(0.5, 0.5),
+        corner(-0.5, 0.5),
+    ];
+    let y_lo = poly.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+    let y_hi = poly.iter().map(|p| p[1]).fold(f64::NEG_INFINITY, f64::max);
+    let (y0, y1) = at_least_one(y_lo, y_hi);
+    let area = (dx[0] * dy[1] - dx[1] * dy[0]).abs().max(1.0);
+    let mut strips = 1;
+    while strips < MAX_STRIPS {
+        let h = (y1 - y0) / strips as f64;
+        let range: f64 = (0..strips)
+            .map(|k| {
+                let (ya, yb) = (y0 + k as f64 * h, y0 + (k + 1) as f64 * h);
+                let at = |y: f64| cross_section(&poly, y.max(y_lo).min(y_hi));
+                let corners = poly.iter().map(|p| p[1]).filter(|&y| y > ya && y < yb);
+                let (mut l, mut r) = (
+                    (f64::INFINITY, f64::NEG_INFINITY),
+                    (f64::INFINITY, f64::NEG_INFINITY),
+                );
+                for y in [ya, yb].into_iter().chain(corners) {
+                    let (a, b) = at(y);
+                    l = (l.0.min(a), l.1.max(a));
+                    r = (r.0.min(b), r.1.max(b));
+                }
+                (l.1 - l.0) + (r.1 - r.0)
+            })
+            .sum();
+        if 0.5 * h * range <= TOLERANCE * area {
+            break;
+        }
+        strips *= 2;
+    }
+    let h = (y1 - y0) / strips as f64;
+    // Every strip's box first, with its table lines asked for, so the
+    // reads of all strips overlap; then the sums.
+    let mut boxes = [(0.0, 0.0, 0.0, 0.0); MAX_STRIPS];
+    let mut plans = [None; MAX_STRIPS];
+    for k in 0..strips {
+        let (ya, yb) = (y0 + k as f64 * h, y0 + (k + 1) as f64 * h);
+        let (l, r) = cross_section(&poly, (0.5 * (ya + yb)).max(y_lo).min(y_hi));
+        let (l, r) = at_least_one(l, r);
+        boxes[k] = (l, r, ya, yb);
+        plans[k] = table.plan_box(wrap, l as f32, r as f32, ya as f32, yb as f32);
+        if let Some(p) = &plans[k] {
+            table.prefetch(p);
+        }
+    }
+    let (mut sum, mut total) = ([0.0f64; 3], 0.0f64);
+    for (&(l, r, ya, yb), plan) in boxes.iter().zip(&plans).take(strips) {
+        // The one-pass path where it applies, the general one else.
+        let m = match plan {
+            Some(plan) => table.mean_f32(plan).map(f64::from),
+            None => table.mean(tex, wrap, l, r, ya, yb),
+        };
+        let a = (r - l) * (yb - ya);
+        for c in 0..3 {
+            sum[c] += m[c] * a;
+        }
+        total += a;
+    }
+    Unrounded::Mean(sum.map(|v| v / total))
 }

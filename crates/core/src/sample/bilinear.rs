@@ -26,6 +26,10 @@ impl Sampler for Bilinear {
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         bilinear_many(&tex.texture, wrap, fps, out);
     }
+
+    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        bilinear_mean(&tex.texture, wrap, fp.s, fp.t)
+    }
 }
 
 /// [`bilinear`] at each footprint's position (derivatives unused), eight
@@ -53,6 +57,31 @@ pub(crate) fn bilinear(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> [u8; 3] {
 /// [`bilinear`] as a packed word.
 #[inline]
 pub(crate) fn bilinear_word(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> u32 {
+    let (c, fu, fv) = corners(tex, wrap, s, t);
+    blend(c, fu, fv)
+}
+
+/// [`bilinear`] before rounding: `Σ c · weights / 2¹⁶` per channel (exact
+/// in f32, every sum being under 2²⁴).
+pub(crate) fn bilinear_mean(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> [f32; 3] {
+    let (c, fu, fv) = corners(tex, wrap, s, t);
+    let w = [
+        (256 - fu) * (256 - fv),
+        fu * (256 - fv),
+        (256 - fu) * fv,
+        fu * fv,
+    ];
+    let c = c.map(unpack);
+    [0, 1, 2].map(|ch| {
+        let sum: u32 = (0..4).map(|k| u32::from(c[k][ch]) * w[k]).sum();
+        sum as f32 / 65536.0
+    })
+}
+
+/// The four texel words around (s, t), `[c00, c10, c01, c11]`, and the
+/// 8-bit fractions of the position between them.
+#[inline]
+fn corners(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> ([u32; 4], u32, u32) {
     let [(x, fu), (y, fv)] = fixed([s - 0.5, t - 0.5]);
     let (w, h) = (tex.width(), tex.height());
     let c = if (x as u32) < w - 1 && (y as u32) < h - 1 {
@@ -71,7 +100,7 @@ pub(crate) fn bilinear_word(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> u32 {
             tex.word(ib, kb),
         ]
     };
-    blend(c, fu, fv)
+    (c, fu, fv)
 }
 
 /// Largest |x · 256| [`fixed`] resolves: ±2²² texels, where f32 no longer

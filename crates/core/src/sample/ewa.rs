@@ -12,7 +12,7 @@
 
 use std::sync::OnceLock;
 
-use super::{Footprint, Sampler, Tables, bilinear, clean, floor_index, wrap_index};
+use super::{Footprint, Sampler, Tables, Unrounded, clean, floor_index, wrap_index};
 use crate::scene::Wrap;
 
 /// Largest major/minor axis ratio filtered as is.
@@ -53,70 +53,79 @@ impl Sampler for Ewa {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        let base = &tables.texture;
-        let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
-        let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
-            return bilinear(base, wrap, fp.s, fp.t);
+        ewa(tables, wrap, fp).rounded(wrap, |v| v.round().clamp(0.0, 255.0) as u8)
+    }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        ewa(tables, wrap, fp).mean(wrap)
+    }
+}
+
+/// The weighted mean over the footprint's ellipse.
+fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
+    let base = &tables.texture;
+    let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
+    let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
+        return Unrounded::Bilinear(base, fp.s, fp.t);
+    };
+    // The derivatives as the ellipse's axes, longer first (PBRT's
+    // convention); cap the eccentricity by lengthening the shorter.
+    let len = |d: [f32; 2]| (d[0] * d[0] + d[1] * d[1]).sqrt();
+    if len(dx) < len(dy) {
+        std::mem::swap(&mut dx, &mut dy);
+    }
+    let (major, mut minor) = (len(dx), len(dy));
+    if minor * MAX_ANISOTROPY < major {
+        let want = major / MAX_ANISOTROPY;
+        dy = if minor > 0.0 {
+            dy.map(|v| v * want / minor)
+        } else {
+            [-dx[1] / MAX_ANISOTROPY, dx[0] / MAX_ANISOTROPY]
         };
-        // The derivatives as the ellipse's axes, longer first (PBRT's
-        // convention); cap the eccentricity by lengthening the shorter.
-        let len = |d: [f32; 2]| (d[0] * d[0] + d[1] * d[1]).sqrt();
-        if len(dx) < len(dy) {
-            std::mem::swap(&mut dx, &mut dy);
-        }
-        let (major, mut minor) = (len(dx), len(dy));
-        if minor * MAX_ANISOTROPY < major {
-            let want = major / MAX_ANISOTROPY;
-            dy = if minor > 0.0 {
-                dy.map(|v| v * want / minor)
-            } else {
-                [-dx[1] / MAX_ANISOTROPY, dx[0] / MAX_ANISOTROPY]
-            };
-            minor = want;
-        }
-        let lod = minor.max(1.0).log2().min((mips.len() - 1) as f32).max(0.0);
-        let level = lod.floor() as usize;
-        let (tex, [sx, sy]) = mips.scaled_level(base, level);
-        let (mut dx, mut dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
-        // Past the coarsest level a footprint covers the texture more than
-        // twice over: shrink it to that, keeping its shape, so the cost stays
-        // bounded (a 1×1 level averages everything anyway).
-        let limit = 2.0 * tex.width().max(tex.height()) as f32;
-        let long = len(dx).max(len(dy));
-        if long > limit {
-            let k = limit / long;
-            dx = dx.map(|v| v * k);
-            dy = dy.map(|v| v * k);
-        }
-        let (s, t) = (fp.s * sx - 0.5, fp.t * sy - 0.5);
-        let (a, b, c) = ellipse(dx, dy);
-        let det = 4.0 * a * c - b * b;
-        let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
-        let (i0, i1) = (floor_index(s - du) + 1, floor_index(s + du));
-        let (k0, k1) = (floor_index(t - dv) + 1, floor_index(t + dv));
-        let table = weights();
-        let (mut sum, mut total) = ([0f32; 3], 0f32);
-        for k in k0..=k1 {
-            let v = k as f32 - t;
-            let kk = wrap_index(k, tex.height(), wrap);
-            for i in i0..=i1 {
-                let u = i as f32 - s;
-                let r2 = a * u * u + b * u * v + c * v * v;
-                if r2 < 1.0 {
-                    let w = table[((r2 * (WEIGHTS - 1) as f32) as usize).min(WEIGHTS - 1)];
-                    let texel = tex.texel(wrap_index(i, tex.width(), wrap), kk);
-                    for ch in 0..3 {
-                        sum[ch] += w * f32::from(texel[ch]);
-                    }
-                    total += w;
+        minor = want;
+    }
+    let lod = minor.max(1.0).log2().min((mips.len() - 1) as f32).max(0.0);
+    let level = lod.floor() as usize;
+    let (tex, [sx, sy]) = mips.scaled_level(base, level);
+    let (mut dx, mut dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
+    // Past the coarsest level a footprint covers the texture more than
+    // twice over: shrink it to that, keeping its shape, so the cost stays
+    // bounded (a 1×1 level averages everything anyway).
+    let limit = 2.0 * tex.width().max(tex.height()) as f32;
+    let long = len(dx).max(len(dy));
+    if long > limit {
+        let k = limit / long;
+        dx = dx.map(|v| v * k);
+        dy = dy.map(|v| v * k);
+    }
+    let (s, t) = (fp.s * sx - 0.5, fp.t * sy - 0.5);
+    let (a, b, c) = ellipse(dx, dy);
+    let det = 4.0 * a * c - b * b;
+    let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
+    let (i0, i1) = (floor_index(s - du) + 1, floor_index(s + du));
+    let (k0, k1) = (floor_index(t - dv) + 1, floor_index(t + dv));
+    let table = weights();
+    let (mut sum, mut total) = ([0f32; 3], 0f32);
+    for k in k0..=k1 {
+        let v = k as f32 - t;
+        let kk = wrap_index(k, tex.height(), wrap);
+        for i in i0..=i1 {
+            let u = i as f32 - s;
+            let r2 = a * u * u + b * u * v + c * v * v;
+            if r2 < 1.0 {
+                let w = table[((r2 * (WEIGHTS - 1) as f32) as usize).min(WEIGHTS - 1)];
+                let texel = tex.texel(wrap_index(i, tex.width(), wrap), kk);
+                for ch in 0..3 {
+                    sum[ch] += w * f32::from(texel[ch]);
                 }
+                total += w;
             }
         }
-        if total <= 0.0 {
-            return bilinear(tex, wrap, s + 0.5, t + 0.5);
-        }
-        sum.map(|v| (v / total).round().clamp(0.0, 255.0) as u8)
     }
+    if total <= 0.0 {
+        return Unrounded::Bilinear(tex, s + 0.5, t + 0.5);
+    }
+    Unrounded::Mean(sum.map(|v| f64::from(v / total)))
 }
 
 #[cfg(test)]

@@ -6,9 +6,9 @@
 //! footprint's width in base texels; the two nearest levels are sampled
 //! bilinearly and blended with an 8-bit weight.
 
-use super::{Footprint, Sampler, Tables, bilinear, bilinear_many};
+use super::{Footprint, Sampler, Tables, bilinear, bilinear_many, bilinear_mean};
 use crate::scene::Wrap;
-use crate::texture::Texture;
+use crate::texture::{Texture, pack};
 
 /// Levels 1, 2, … of a texture (level 0 is the texture itself).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -16,27 +16,40 @@ pub struct MipPyramid {
     levels: Vec<Texture>,
 }
 
-/// One level down: the rounded mean of each 2×2 block.
-fn half(t: &Texture) -> Texture {
-    let (w, h) = ((t.width() / 2).max(1), (t.height() / 2).max(1));
-    let mut top_rows = vec![[0u8; 3]; w as usize * h as usize];
-    for j in 0..h {
-        // Rows are stored bottom first; build top-first rows for the constructor.
-        let k = h - 1 - j;
+/// One level down from a `width × height` grid (rows bottom first) whose
+/// texel (i, k) is `at(i, k)`: the rounded mean of each 2×2 block, the
+/// last row or column repeated for odd sides; returns the new sides and
+/// texels, rows bottom first.
+pub(crate) fn halve<T>(
+    width: u32,
+    height: u32,
+    at: impl Fn(u32, u32) -> [u32; 3],
+    make: impl Fn([u32; 3]) -> T,
+) -> (u32, u32, Vec<T>) {
+    let (w, h) = ((width / 2).max(1), (height / 2).max(1));
+    let mut out = Vec::with_capacity(w as usize * h as usize);
+    for k in 0..h {
         for i in 0..w {
             let (i0, k0) = (2 * i, 2 * k);
-            let (i1, k1) = ((i0 + 1).min(t.width() - 1), (k0 + 1).min(t.height() - 1));
-            let c = [0, 1, 2].map(|ch| {
-                let sum: u32 = [(i0, k0), (i1, k0), (i0, k1), (i1, k1)]
-                    .iter()
-                    .map(|&(a, b)| u32::from(t.texel(a, b)[ch]))
-                    .sum();
-                ((sum + 2) / 4) as u8
-            });
-            top_rows[(j * w + i) as usize] = c;
+            let (i1, k1) = ((i0 + 1).min(width - 1), (k0 + 1).min(height - 1));
+            let c = [(i0, k0), (i1, k0), (i0, k1), (i1, k1)].map(|(a, b)| at(a, b));
+            out.push(make(
+                [0, 1, 2].map(|ch| (c[0][ch] + c[1][ch] + c[2][ch] + c[3][ch] + 2) / 4),
+            ));
         }
     }
-    Texture::from_top_rows(w, h, &top_rows).unwrap_or_else(|_| t.clone())
+    (w, h, out)
+}
+
+/// One level down: the rounded mean of each 2×2 block.
+fn half(t: &Texture) -> Texture {
+    let (w, h, words) = halve(
+        t.width(),
+        t.height(),
+        |i, k| t.texel(i, k).map(u32::from),
+        |c| pack(c.map(|v| v as u8)),
+    );
+    Texture::from_words(w, h, words)
 }
 
 impl MipPyramid {
@@ -52,6 +65,11 @@ impl MipPyramid {
             let next = half(last);
             levels.push(next);
         }
+        Self { levels }
+    }
+
+    /// The pyramid of the given levels 1, 2, … (each half the one before).
+    pub(crate) fn from_levels(levels: Vec<Texture>) -> Self {
         Self { levels }
     }
 
@@ -141,6 +159,24 @@ impl Sampler for Trilinear {
             return a;
         }
         mix(a, at_level(tables, mips, wrap, l0 + 1, fp.s, fp.t), f)
+    }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
+            return bilinear_mean(&tables.texture, wrap, fp.s, fp.t);
+        };
+        let (l0, f) = level_pair(mips, fp);
+        let at = |l: usize| {
+            let (tex, [sx, sy]) = mips.scaled_level(&tables.texture, l);
+            bilinear_mean(tex, wrap, fp.s * sx, fp.t * sy)
+        };
+        let a = at(l0);
+        if f == 0 {
+            return a;
+        }
+        let b = at(l0 + 1);
+        let (fa, fb) = ((256 - f) as f32, f as f32);
+        [0, 1, 2].map(|c| (a[c] * fa + b[c] * fb) / 256.0)
     }
 
     /// Runs of footprints on the same level pair go through the bilinear

@@ -1,6 +1,8 @@
 //! Texture filters (thesis §5) behind one interface: a [`Sampler`] takes the
 //! pixel's [`Footprint`] and the texture with its prefiltered tables
-//! ([`Tables`]) and returns a colour.
+//! ([`Tables`]) and returns a colour. [`Tables::sample`] filters in the
+//! tables' colour space (RGB, or linear light and U\*V\*W\* through
+//! [`Wide`]).
 //!
 //! Footprints are in texel units of the layer (s·W, t·H after repeat and
 //! flip); texel centres are at half-integers. Colour arithmetic is fixed
@@ -25,17 +27,19 @@ mod repeated;
 mod sat;
 mod sat_fast;
 mod supersample;
+mod wide;
 
 pub use adaptive::{MAX_STRIPS, SatAdaptive, TOLERANCE};
 pub use bilinear::Bilinear;
-pub(crate) use bilinear::{bilinear, bilinear_many};
+pub(crate) use bilinear::{bilinear, bilinear_many, bilinear_mean};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
 pub use repeated::{MAX_WIDTH, Repeated, RepeatedTable, pad};
 pub use sat::{Sat, SumTable};
 pub use supersample::{Jitter, Super};
+pub use wide::Wide;
 
-use crate::scene::{Filter, Wrap};
+use crate::scene::{Filter, FilterSpace, Wrap};
 use crate::texture::Texture;
 
 /// Largest footprint side considered, in texels; larger derivatives are
@@ -55,32 +59,45 @@ pub struct Tables {
     /// Heckbert's n-fold integrated tables for `ri2`–`ri4`, one per wrap
     /// mode asked for.
     pub repeated: Vec<RepeatedTable>,
+    /// For filtering in a space other than RGB: the working values' tables
+    /// (the fields above then hold the texture alone).
+    pub wide: Option<Box<Wide>>,
+}
+
+/// Whether `filter` reads a mip pyramid.
+fn needs_mips(filter: Filter) -> bool {
+    matches!(
+        filter,
+        Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..)
+    )
 }
 
 impl Tables {
     /// The texture with the tables `filter` needs, for layers that wrap
-    /// by repeat.
+    /// by repeat, filtering in RGB.
     #[must_use]
     pub fn for_filter(texture: Texture, filter: Filter) -> Self {
-        Self::for_layers(texture, filter, &[Wrap::Repeat])
+        Self::for_layers(texture, filter, FilterSpace::Rgb, &[Wrap::Repeat])
     }
 
-    /// The texture with the tables `filter` needs for layers wrapping by
-    /// each of `wraps` (only repeated integration depends on the mode).
+    /// The texture with the tables `filter` needs in `space` for layers
+    /// wrapping by each of `wraps` (only repeated integration depends on
+    /// the mode).
     #[must_use]
-    pub fn for_layers(texture: Texture, filter: Filter, wraps: &[Wrap]) -> Self {
-        let needs_mips = matches!(
-            filter,
-            Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..)
-        );
-        let mips = needs_mips.then(|| MipPyramid::new(&texture));
-        let sat = matches!(filter, Filter::RepeatedIntegration(1) | Filter::SatAdaptive)
-            .then(|| SumTable::new(&texture));
-        let mut tables = Self {
-            texture,
-            mips,
-            sat,
-            repeated: Vec::new(),
+    pub fn for_layers(
+        texture: Texture,
+        filter: Filter,
+        space: FilterSpace,
+        wraps: &[Wrap],
+    ) -> Self {
+        let mut tables = if space == FilterSpace::Rgb {
+            let mips = needs_mips(filter).then(|| MipPyramid::new(&texture));
+            Self::with_mips(texture, filter, mips)
+        } else {
+            let wide = Wide::new(&texture, filter, space, needs_mips(filter));
+            let mut tables = Self::with_mips(texture, Filter::Bilinear, None);
+            tables.wide = Some(Box::new(wide));
+            tables
         };
         for &w in wraps {
             tables.add_wrap(filter, w);
@@ -88,9 +105,34 @@ impl Tables {
         tables
     }
 
+    /// `texture` with `mips` and the summed-area table if `filter` reads
+    /// it.
+    fn with_mips(texture: Texture, filter: Filter, mips: Option<MipPyramid>) -> Self {
+        let sat = matches!(filter, Filter::RepeatedIntegration(1) | Filter::SatAdaptive)
+            .then(|| SumTable::new(&texture));
+        Self {
+            texture,
+            mips,
+            sat,
+            repeated: Vec::new(),
+            wide: None,
+        }
+    }
+
+    /// The space the tables filter in.
+    #[must_use]
+    pub fn space(&self) -> FilterSpace {
+        self.wide.as_ref().map_or(FilterSpace::Rgb, |w| w.space)
+    }
+
     /// Adds what `filter` needs for a layer wrapping by `wrap`, if missing:
     /// the repeated-integration table padded for that mode.
     pub fn add_wrap(&mut self, filter: Filter, wrap: Wrap) {
+        if let Some(wide) = &mut self.wide {
+            wide.high.add_wrap(filter, wrap);
+            wide.low.add_wrap(filter, wrap);
+            return;
+        }
         let Filter::RepeatedIntegration(n @ 2..) = filter else {
             return;
         };
@@ -102,6 +144,35 @@ impl Tables {
             .get_or_insert_with(|| MipPyramid::new(&self.texture));
         let table = RepeatedTable::new(&self.texture, mips, u32::from(n), wrap);
         self.repeated.push(table);
+    }
+
+    /// `sampler`'s colour over `fp`, filtered in the tables' space (see
+    /// [`Tables::sample_batch`]).
+    pub fn sample<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        match &self.wide {
+            None => sampler.sample(self, wrap, fp),
+            Some(wide) => wide.sample(sampler, wrap, fp),
+        }
+    }
+
+    /// `out[i]` = `sampler`'s colour over `fps[i]`, filtered in the
+    /// tables' space: the entry point that honours it (the [`Sampler`]
+    /// methods filter the values they are given).
+    pub fn sample_batch<S: Sampler>(
+        &self,
+        sampler: &S,
+        wrap: Wrap,
+        fps: &[Footprint],
+        out: &mut [[u8; 3]],
+    ) {
+        match &self.wide {
+            None => sampler.sample_batch(self, wrap, fps, out),
+            Some(wide) => {
+                for (o, fp) in out.iter_mut().zip(fps) {
+                    *o = wide.sample(sampler, wrap, fp);
+                }
+            }
+        }
     }
 }
 
@@ -186,6 +257,13 @@ pub trait Sampler: Sync {
     /// The filtered colour of `tex` over `fp`.
     fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3];
 
+    /// The filtered value before its final rounding, per channel in texel
+    /// units (0 to 255): what [`Sampler::sample`] rounds, except that the
+    /// steps `sample` rounds on the way (trilinear's two levels,
+    /// supersampling's sub-samples) stay unrounded here too. Filtering in
+    /// another colour space averages working values through this.
+    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3];
+
     /// `out[i] = self.sample(tex, wrap, &fps[i])` for every i (up to the
     /// shorter length): filters with a vector path override this, with
     /// the same results.
@@ -193,6 +271,32 @@ pub trait Sampler: Sync {
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         for (fp, o) in fps.iter().zip(out) {
             *o = self.sample(tex, wrap, fp);
+        }
+    }
+}
+
+/// A filter's result before its final rounding: the mean it computed, or
+/// a position where it reconstructs bilinearly instead (magnified
+/// footprints, missing tables, empty kernels).
+pub(crate) enum Unrounded<'a> {
+    Mean([f64; 3]),
+    Bilinear(&'a Texture, f32, f32),
+}
+
+impl Unrounded<'_> {
+    /// The value unrounded, as [`Sampler::mean`] returns it.
+    pub(crate) fn mean(self, wrap: Wrap) -> [f32; 3] {
+        match self {
+            Self::Mean(m) => m.map(|v| v as f32),
+            Self::Bilinear(tex, s, t) => bilinear_mean(tex, wrap, s, t),
+        }
+    }
+
+    /// The value rounded by `round` (a mean) or bilinearly.
+    pub(crate) fn rounded(self, wrap: Wrap, round: impl Fn(f64) -> u8) -> [u8; 3] {
+        match self {
+            Self::Mean(m) => m.map(round),
+            Self::Bilinear(tex, s, t) => bilinear(tex, wrap, s, t),
         }
     }
 }
@@ -283,5 +387,9 @@ impl Sampler for Point {
         let i = wrap_index(floor_index(fp.s), tex.width(), wrap);
         let k = wrap_index(floor_index(fp.t), tex.height(), wrap);
         tex.texel(i, k)
+    }
+
+    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        self.sample(tex, wrap, fp).map(f32::from)
     }
 }

@@ -20,7 +20,7 @@
 //! levels (about 28 MB for a 1024² texture at order 4).
 
 use super::mip::MipPyramid;
-use super::{Footprint, Sampler, Tables, bilinear, floor_index, wrap_index};
+use super::{Footprint, Sampler, Tables, Unrounded, floor_index, wrap_index};
 use crate::scene::Wrap;
 use crate::texture::Texture;
 
@@ -211,45 +211,52 @@ impl Sampler for Repeated {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        let base = &tables.texture;
-        let (Some(table), Some(mips), true) = (
-            tables.repeated.iter().find(|t| t.wrap == wrap),
-            tables.mips.as_ref(),
-            fp.is_minified(),
-        ) else {
-            return bilinear(base, wrap, fp.s, fp.t);
-        };
-        let n = table.order;
-        let root = (n as f32).sqrt();
-        let [wx, wy] = fp.half_box().map(|h| 2.0 * h.max(0.5) / root);
-        let lod = (wx.max(wy) / MIN_WIDTH).log2().floor().max(0.0);
-        let l = (lod as usize).min(table.levels.len() - 1);
-        let (_, [sx, sy]) = mips.scaled_level(base, l);
-        let lv = &table.levels[l];
-        let width = |w: f32| (w.round() as u32).clamp(1, MAX_WIDTH);
-        let (wxl, wyl) = (width(wx * sx), width(wy * sy));
-        let p = pad(n) as f32;
-        let q = (n * MAX_WIDTH / 2) as f32;
-        // Kernel start (texel index in the padded table), fractional.
-        let start = |u: f32, size: u32, w: u32| {
-            p + fold(u, size, wrap, q) - 0.5 - (n * (w - 1)) as f32 / 2.0
-        };
-        let (x, y) = (
-            start(fp.s * sx, lv.width, wxl),
-            start(fp.t * sy, lv.height, wyl),
-        );
-        let (x0, y0) = (floor_index(x) as f32, floor_index(y) as f32);
-        let (a, b) = (x - x0, y - y0);
-        let (xi, yi) = (x0 as usize, y0 as usize);
-        let (wxu, wyu) = (wxl as usize, wyl as usize);
-        let sum = |dx: usize, dy: usize| table.sum_at(lv, xi + dx, yi + dy, wxu, wyu);
-        let (s00, s10, s01, s11) = (sum(0, 0), sum(1, 0), sum(0, 1), sum(1, 1));
-        let norm = ((wxl.pow(n) as f32) * (wyl.pow(n) as f32)).recip();
-        [0, 1, 2].map(|c| {
-            let lo = s00[c] as f32 * (1.0 - a) + s10[c] as f32 * a;
-            let hi = s01[c] as f32 * (1.0 - a) + s11[c] as f32 * a;
-            let v = (lo * (1.0 - b) + hi * b) * norm;
-            (v + 0.5).clamp(0.0, 255.0) as u8
-        })
+        repeated(tables, wrap, fp).rounded(wrap, |v| (v as f32 + 0.5).clamp(0.0, 255.0) as u8)
     }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        repeated(tables, wrap, fp).mean(wrap)
+    }
+}
+
+/// The kernel-weighted mean around the footprint.
+fn repeated<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
+    let base = &tables.texture;
+    let (Some(table), Some(mips), true) = (
+        tables.repeated.iter().find(|t| t.wrap == wrap),
+        tables.mips.as_ref(),
+        fp.is_minified(),
+    ) else {
+        return Unrounded::Bilinear(base, fp.s, fp.t);
+    };
+    let n = table.order;
+    let root = (n as f32).sqrt();
+    let [wx, wy] = fp.half_box().map(|h| 2.0 * h.max(0.5) / root);
+    let lod = (wx.max(wy) / MIN_WIDTH).log2().floor().max(0.0);
+    let l = (lod as usize).min(table.levels.len() - 1);
+    let (_, [sx, sy]) = mips.scaled_level(base, l);
+    let lv = &table.levels[l];
+    let width = |w: f32| (w.round() as u32).clamp(1, MAX_WIDTH);
+    let (wxl, wyl) = (width(wx * sx), width(wy * sy));
+    let p = pad(n) as f32;
+    let q = (n * MAX_WIDTH / 2) as f32;
+    // Kernel start (texel index in the padded table), fractional.
+    let start =
+        |u: f32, size: u32, w: u32| p + fold(u, size, wrap, q) - 0.5 - (n * (w - 1)) as f32 / 2.0;
+    let (x, y) = (
+        start(fp.s * sx, lv.width, wxl),
+        start(fp.t * sy, lv.height, wyl),
+    );
+    let (x0, y0) = (floor_index(x) as f32, floor_index(y) as f32);
+    let (a, b) = (x - x0, y - y0);
+    let (xi, yi) = (x0 as usize, y0 as usize);
+    let (wxu, wyu) = (wxl as usize, wyl as usize);
+    let sum = |dx: usize, dy: usize| table.sum_at(lv, xi + dx, yi + dy, wxu, wyu);
+    let (s00, s10, s01, s11) = (sum(0, 0), sum(1, 0), sum(0, 1), sum(1, 1));
+    let norm = ((wxl.pow(n) as f32) * (wyl.pow(n) as f32)).recip();
+    Unrounded::Mean([0, 1, 2].map(|c| {
+        let lo = s00[c] as f32 * (1.0 - a) + s10[c] as f32 * a;
+        let hi = s01[c] as f32 * (1.0 - a) + s11[c] as f32 * a;
+        f64::from((lo * (1.0 - b) + hi * b) * norm)
+    }))
 }

@@ -18,7 +18,7 @@
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
-use super::{Footprint, Sampler, Tables, bilinear};
+use super::{Footprint, Sampler, Tables, bilinear, bilinear_mean};
 use crate::scene::Wrap;
 use crate::texture::Texture;
 
@@ -211,11 +211,15 @@ enum Way {
 }
 
 /// The general path for a minified footprint's box: split at seams, f64.
-fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+fn general_mean(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [f64; 3] {
     let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
     let (s, t) = (f64::from(fp.s), f64::from(fp.t));
-    let m = table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy);
-    m.map(|v| v.round().clamp(0.0, 255.0) as u8)
+    table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy)
+}
+
+/// [`general_mean`], rounded.
+fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+    general_mean(table, tex, wrap, fp).map(|v| v.round().clamp(0.0, 255.0) as u8)
 }
 
 impl Sampler for Sat {
@@ -229,6 +233,17 @@ impl Sampler for Sat {
         match table.plan(wrap, fp) {
             Some(plan) => table.mean_of(&plan),
             None => general(table, tex, wrap, fp),
+        }
+    }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        let tex = &tables.texture;
+        let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
+            return bilinear_mean(tex, wrap, fp.s, fp.t);
+        };
+        match table.plan(wrap, fp) {
+            Some(plan) => table.mean_f32(&plan),
+            None => general_mean(table, tex, wrap, fp).map(|v| v as f32),
         }
     }
 

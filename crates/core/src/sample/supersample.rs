@@ -5,7 +5,7 @@
 //! the sample's index, so frames stay deterministic and identical for any
 //! thread count.
 
-use super::{Bilinear, Footprint, Sampler, Tables, bilinear, clean};
+use super::{Bilinear, Footprint, Sampler, Tables, bilinear, bilinear_mean, clean};
 use crate::scene::Wrap;
 
 /// Regular N×N supersampling.
@@ -30,27 +30,20 @@ fn mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Averages `n × n` bilinear samples at cell offsets `offset(i, j)` in
-/// [0, 1)² of the footprint parallelogram.
-fn average(
-    tables: &Tables,
-    wrap: Wrap,
+/// Sub-sample footprints of cell offsets `offset(i, j)` in [0, 1)² of the
+/// parallelogram of a minified `fp`, `n × n` of them, handed to `each` in
+/// groups of up to sixteen; returns the count.
+fn sub_samples(
     fp: &Footprint,
     n: u8,
     offset: impl Fn(u32, u32) -> (f32, f32),
-) -> [u8; 3] {
-    if !fp.is_minified() {
-        return bilinear(&tables.texture, wrap, fp.s, fp.t);
-    }
+    mut each: impl FnMut(&[Footprint]),
+) -> u32 {
+    const GROUP: usize = 16;
     let (dx, dy) = (clean(fp.d_dx), clean(fp.d_dy));
     let n = u32::from(n.clamp(1, 16));
-    // Sub-sample positions sixteen at a time, each group one bilinear
-    // batch.
-    const GROUP: usize = 16;
     let count = n * n;
     let mut subs = [Footprint::default(); GROUP];
-    let mut colors = [[0u8; 3]; GROUP];
-    let mut acc = [0u32; 3];
     for first in (0..count).step_by(GROUP) {
         let m = (count - first).min(GROUP as u32) as usize;
         for (k, sub) in subs[..m].iter_mut().enumerate() {
@@ -64,21 +57,85 @@ fn average(
             sub.s = fp.s + fx * dx[0] + fy * dy[0];
             sub.t = fp.t + fx * dx[1] + fy * dy[1];
         }
-        Bilinear.sample_batch(tables, wrap, &subs[..m], &mut colors[..m]);
-        for c in &colors[..m] {
+        each(&subs[..m]);
+    }
+    count
+}
+
+/// The rounded mean of the rounded bilinear sub-samples (each group one
+/// bilinear batch).
+fn average(
+    tables: &Tables,
+    wrap: Wrap,
+    fp: &Footprint,
+    n: u8,
+    offset: impl Fn(u32, u32) -> (f32, f32),
+) -> [u8; 3] {
+    if !fp.is_minified() {
+        return bilinear(&tables.texture, wrap, fp.s, fp.t);
+    }
+    let mut colors = [[0u8; 3]; 16];
+    let mut acc = [0u32; 3];
+    let count = sub_samples(fp, n, offset, |subs| {
+        let colors = &mut colors[..subs.len()];
+        Bilinear.sample_batch(tables, wrap, subs, colors);
+        for c in colors.iter() {
             for ch in 0..3 {
                 acc[ch] += u32::from(c[ch]);
             }
         }
-    }
+    });
     acc.map(|v| ((v + count / 2) / count) as u8)
+}
+
+/// The mean of the unrounded bilinear sub-samples.
+fn average_mean(
+    tables: &Tables,
+    wrap: Wrap,
+    fp: &Footprint,
+    n: u8,
+    offset: impl Fn(u32, u32) -> (f32, f32),
+) -> [f32; 3] {
+    let tex = &tables.texture;
+    if !fp.is_minified() {
+        return bilinear_mean(tex, wrap, fp.s, fp.t);
+    }
+    let mut acc = [0f32; 3];
+    let count = sub_samples(fp, n, offset, |subs| {
+        for sub in subs {
+            let c = bilinear_mean(tex, wrap, sub.s, sub.t);
+            for ch in 0..3 {
+                acc[ch] += c[ch];
+            }
+        }
+    });
+    acc.map(|v| v / count as f32)
+}
+
+/// The centres of the cells.
+fn centres(_: u32, _: u32) -> (f32, f32) {
+    (0.5, 0.5)
+}
+
+/// A random offset in cell (i, j), seeded by the footprint's position.
+fn jittered(fp: &Footprint) -> impl Fn(u32, u32) -> (f32, f32) {
+    let seed = mix((u64::from(fp.s.to_bits()) << 32) | u64::from(fp.t.to_bits()));
+    move |i, j| {
+        let h = mix(seed ^ (u64::from(j) << 16 | u64::from(i)));
+        let unit = |bits: u64| (bits & 0xff_ffff) as f32 / (1 << 24) as f32;
+        (unit(h), unit(h >> 24))
+    }
 }
 
 impl Sampler for Super {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        average(tables, wrap, fp, self.n, |_, _| (0.5, 0.5))
+        average(tables, wrap, fp, self.n, centres)
+    }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        average_mean(tables, wrap, fp, self.n, centres)
     }
 }
 
@@ -86,11 +143,10 @@ impl Sampler for Jitter {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        let seed = mix((u64::from(fp.s.to_bits()) << 32) | u64::from(fp.t.to_bits()));
-        average(tables, wrap, fp, self.n, |i, j| {
-            let h = mix(seed ^ (u64::from(j) << 16 | u64::from(i)));
-            let unit = |bits: u64| (bits & 0xff_ffff) as f32 / (1 << 24) as f32;
-            (unit(h), unit(h >> 24))
-        })
+        average(tables, wrap, fp, self.n, jittered(fp))
+    }
+
+    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        average_mean(tables, wrap, fp, self.n, jittered(fp))
     }
 }

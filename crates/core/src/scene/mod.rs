@@ -7,7 +7,8 @@ mod read;
 mod texture;
 
 pub use options::{
-    Colormap, Dither, Filter, Hidden, Interpolation, MAX_SUPERSAMPLES, Mapping, Mode, Shading, Wrap,
+    Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, MAX_SUPERSAMPLES, Mapping, Mode,
+    Shading, Wrap,
 };
 pub use texture::TextureSource;
 
@@ -90,6 +91,8 @@ impl Default for Light {
 pub struct RenderOptions {
     /// Texture filter.
     pub filter: Filter,
+    /// The colour space the filter averages in.
+    pub filter_space: FilterSpace,
     /// Shading on or off.
     pub shading: Shading,
     /// Back-face culling.
@@ -110,6 +113,7 @@ impl Default for RenderOptions {
     fn default() -> Self {
         Self {
             filter: Filter::Bilinear,
+            filter_space: FilterSpace::Rgb,
             shading: Shading::Gouraud,
             culling: true,
             hidden: Hidden::ZBuffer,

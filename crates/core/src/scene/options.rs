@@ -130,6 +130,18 @@ named_enum! {
 }
 
 named_enum! {
+    /// The colour space a filter averages in (thesis §5.3).
+    FilterSpace {
+        /// The texels' own (sRGB-encoded) values, channel by channel.
+        Rgb = "rgb",
+        /// Linear light: the sRGB decoding.
+        Linear = "linear",
+        /// CIE U*V*W*, from linear light (thesis eq. (1), (2)).
+        Uvw = "uvw",
+    }
+}
+
+named_enum! {
     /// What happens to texture coordinates outside [0, 1].
     Wrap {
         /// Tile.

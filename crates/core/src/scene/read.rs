@@ -6,8 +6,8 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{
-    Camera, Colormap, Dither, Filter, Hidden, Interpolation, Layer, Light, Mapping, Mode, Output,
-    Projection, RenderOptions, Scene, SceneModel, Shading, TextureSource, Wrap,
+    Camera, Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, Layer, Light, Mapping,
+    Mode, Output, Projection, RenderOptions, Scene, SceneModel, Shading, TextureSource, Wrap,
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
@@ -150,6 +150,13 @@ fn render(t: &mut Table<'_>) -> Result<RenderOptions> {
         .unwrap_or(d.filter);
     let options = RenderOptions {
         filter,
+        filter_space: named(
+            t,
+            "filter_space",
+            FilterSpace::NAMES,
+            FilterSpace::from_index,
+        )?
+        .unwrap_or(d.filter_space),
         shading: named(t, "shading", Shading::NAMES, Shading::from_index)?.unwrap_or(d.shading),
         culling: t.with("culling", |v| v.bool())?.unwrap_or(d.culling),
         hidden: named(t, "hidden", Hidden::NAMES, Hidden::from_index)?.unwrap_or(d.hidden),
