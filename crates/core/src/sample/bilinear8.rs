@@ -1,14 +1,15 @@
 //! Bilinear reconstruction of eight footprints at once with AVX2, taken
 //! when the CPU has it (detected at run time); the result equals
 //! [`super::bilinear`] bit for bit (same fixed-point split, same wrapping,
-//! same integer weights, one rounding).
+//! same integer weights, one rounding). No gathers: texel pairs are read
+//! as 64-bit words.
 
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
 use super::{Footprint, bilinear};
 use crate::scene::Wrap;
-use crate::texture::{Texture, unpack};
+use crate::texture::Texture;
 
 /// floor((x − 0.5) · 256) per lane as (texel index, 8-bit fraction), with
 /// the scalar path's clamp and NaN rule.
@@ -41,84 +42,183 @@ pub(super) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: 
     let mut o8 = out.chunks_exact_mut(8);
     for (f, o) in (&mut f8).zip(&mut o8) {
         let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
-        let mut words = [0u32; 8];
-        bilinear8(tex, wrap, f, &mut words);
-        for (o, w) in o.iter_mut().zip(words) {
-            *o = unpack(w);
-        }
+        let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
+        bilinear8(tex, wrap, f, o);
     }
     for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
         *o = bilinear(tex, wrap, fp.s, fp.t);
     }
 }
 
-/// The eight bilinear colours of `fps` as packed words.
+/// The positions (s, t) of eight footprints as two vectors: four 16-byte
+/// loads and a transpose (`Footprint` is `repr(C)`, s and t first).
 #[target_feature(enable = "avx2")]
 #[inline]
-fn bilinear8(tex: &Texture, wrap: Wrap, fps: &[Footprint; 8], out: &mut [u32; 8]) {
-    // Eight loads each (a gather is slower here).
-    let s = _mm256_setr_ps(
-        fps[0].s, fps[1].s, fps[2].s, fps[3].s, fps[4].s, fps[5].s, fps[6].s, fps[7].s,
-    );
-    let t = _mm256_setr_ps(
-        fps[0].t, fps[1].t, fps[2].t, fps[3].t, fps[4].t, fps[5].t, fps[6].t, fps[7].t,
-    );
+fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
+    let load = |j: usize| {
+        // SAFETY: a footprint is six f32, so its first four are in bounds;
+        // loadu has no alignment need.
+        unsafe { _mm_loadu_ps(std::ptr::from_ref(&fps[j]).cast::<f32>()) }
+    };
+    // [s_j t_j · · | s_j+4 t_j+4 · ·]
+    let a = [0, 1, 2, 3].map(|j| _mm256_set_m128(load(j + 4), load(j)));
+    let lo01 = _mm256_unpacklo_ps(a[0], a[1]);
+    let lo23 = _mm256_unpacklo_ps(a[2], a[3]);
+    (
+        _mm256_shuffle_ps::<0x44>(lo01, lo23),
+        _mm256_shuffle_ps::<0xEE>(lo01, lo23),
+    )
+}
+
+/// The eight bilinear colours of `fps`, without gathers (slow on CPUs with
+/// the gather-data-sampling fix): per sample the two texel pairs of the
+/// top and bottom rows are read as 64-bit words, two samples to a vector;
+/// the horizontal step multiplies 16-bit lanes and adds pairs, the
+/// vertical one too, on biased values (see below); one rounding.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn bilinear8(tex: &Texture, wrap: Wrap, fps: &[Footprint; 8], out: &mut [[u8; 3]; 8]) {
+    let (s, t) = positions(fps);
     let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
     let (w, h) = (tex.width() as i32, tex.height() as i32);
-    let (ia, ib) = wrap8(x, w, wrap);
-    let (ka, kb) = wrap8(y, h, wrap);
-    let wv = _mm256_set1_epi32(w);
-    let (rowa, rowb) = (_mm256_mullo_epi32(ka, wv), _mm256_mullo_epi32(kb, wv));
-    let words = tex.words().as_ptr().cast::<i32>();
-    // SAFETY: wrapped indices satisfy 0 ≤ i < w and 0 ≤ k < h, so every
-    // k·w + i is below w·h, the number of words.
-    let (c00, c10, c01, c11) = unsafe {
-        (
-            _mm256_i32gather_epi32::<4>(words, _mm256_add_epi32(rowa, ia)),
-            _mm256_i32gather_epi32::<4>(words, _mm256_add_epi32(rowa, ib)),
-            _mm256_i32gather_epi32::<4>(words, _mm256_add_epi32(rowb, ia)),
-            _mm256_i32gather_epi32::<4>(words, _mm256_add_epi32(rowb, ib)),
+    let words = tex.words();
+    // Per sample: [c00 | c10 << 32, c01 | c11 << 32].
+    let mut pairs = [[0u64; 2]; 8];
+    let inside = _mm256_and_si256(
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(w - 1), x),
+        ),
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(y, _mm256_set1_epi32(-1)),
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(h - 1), y),
+        ),
+    );
+    let mut at = [0i32; 8];
+    if _mm256_movemask_epi8(inside) == -1 {
+        let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
+        // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
+        unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
+        let base = words.as_ptr();
+        for (p, &i) in pairs.iter_mut().zip(&at) {
+            // SAFETY: 0 ≤ x < w − 1 and 0 ≤ y < h − 1, so the words i, i + 1,
+            // i + w, i + w + 1 are all below w·h, the number of words.
+            unsafe {
+                let c = base.add(i as usize);
+                *p = [
+                    c.cast::<u64>().read_unaligned(),
+                    c.add(w as usize).cast::<u64>().read_unaligned(),
+                ];
+            }
+        }
+    } else {
+        let (ia, ib) = wrap8(x, w, wrap);
+        let (ka, kb) = wrap8(y, h, wrap);
+        let wv = _mm256_set1_epi32(w);
+        let lanes = |v: __m256i| {
+            let mut a = [0i32; 8];
+            // SAFETY: `a` is eight i32, 32 bytes.
+            unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
+            a.map(|v| v as usize)
+        };
+        let (ia, ib) = (lanes(ia), lanes(ib));
+        let (ra, rb) = (
+            lanes(_mm256_mullo_epi32(ka, wv)),
+            lanes(_mm256_mullo_epi32(kb, wv)),
+        );
+        let word = |k: usize| u64::from(words[k]);
+        for (j, p) in pairs.iter_mut().enumerate() {
+            *p = [
+                word(ra[j] + ia[j]) | word(ra[j] + ib[j]) << 32,
+                word(rb[j] + ia[j]) | word(rb[j] + ib[j]) << 32,
+            ];
+        }
+    }
+    // Weight pairs as 16-bit lanes: (256 − f, f).
+    let pair = |f: __m256i| {
+        _mm256_or_si256(
+            _mm256_sub_epi32(_mm256_set1_epi32(256), f),
+            _mm256_slli_epi32::<16>(f),
         )
     };
-    let w11 = _mm256_mullo_epi32(fu, fv);
-    let (fu8, fv8) = (_mm256_slli_epi32::<8>(fu), _mm256_slli_epi32::<8>(fv));
-    let w10 = _mm256_sub_epi32(fu8, w11);
-    let w01 = _mm256_sub_epi32(fv8, w11);
-    let w00 = _mm256_add_epi32(
-        _mm256_sub_epi32(_mm256_sub_epi32(_mm256_set1_epi32(65536), fu8), fv8),
-        w11,
+    let (hw, vw) = (pair(fu), pair(fv));
+    // Bytes of one row's texel pair as 16-bit (c0, c1) per channel.
+    let top = _mm256_setr_epi8(
+        0, -128, 4, -128, 1, -128, 5, -128, 2, -128, 6, -128, -128, -128, -128, -128, 0, -128, 4,
+        -128, 1, -128, 5, -128, 2, -128, 6, -128, -128, -128, -128, -128,
     );
-    let byte = _mm256_set1_epi32(255);
-    let channel = |c: __m256i, shift: i32| -> __m256i {
-        // Shift counts are immediates; three channels, three arms.
-        match shift {
-            0 => _mm256_and_si256(c, byte),
-            8 => _mm256_and_si256(_mm256_srli_epi32::<8>(c), byte),
-            _ => _mm256_and_si256(_mm256_srli_epi32::<16>(c), byte),
+    let bottom = _mm256_add_epi8(
+        top,
+        _mm256_andnot_si256(
+            _mm256_cmpgt_epi8(_mm256_setzero_si256(), top),
+            _mm256_set1_epi8(8),
+        ),
+    );
+    // Vector v holds samples v and v + 4, so that each lane's weights are
+    // an in-lane broadcast and packing keeps the samples in order.
+    let texels = |v: usize| {
+        // SAFETY: each pair is 16 bytes; loadu has no alignment need.
+        unsafe {
+            _mm256_set_m128i(
+                _mm_loadu_si128(pairs[v + 4].as_ptr().cast::<__m128i>()),
+                _mm_loadu_si128(pairs[v].as_ptr().cast::<__m128i>()),
+            )
         }
     };
-    let mut packed = _mm256_set1_epi32(0);
-    for shift in [0, 8, 16] {
+    let blend = |texels: __m256i, hw: __m256i, vw: __m256i| {
+        // Row values c0·(256 − fu) + c1·fu ≤ 255·256 per channel.
+        let rt = _mm256_madd_epi16(_mm256_shuffle_epi8(texels, top), hw);
+        let rb = _mm256_madd_epi16(_mm256_shuffle_epi8(texels, bottom), hw);
+        // Paired (top, bottom) as 16-bit lanes, biased by −2¹⁵ into i16
+        // for the signed multiply-add; the bias comes back as
+        // 2¹⁵·256 = 2²³, with the rounding half 2¹⁵.
+        let tb = _mm256_or_si256(rt, _mm256_slli_epi32::<16>(rb));
+        let tb = _mm256_xor_si256(tb, _mm256_set1_epi16(i16::MIN));
         let sum = _mm256_add_epi32(
-            _mm256_add_epi32(
-                _mm256_mullo_epi32(channel(c00, shift), w00),
-                _mm256_mullo_epi32(channel(c10, shift), w10),
-            ),
-            _mm256_add_epi32(
-                _mm256_mullo_epi32(channel(c01, shift), w01),
-                _mm256_mullo_epi32(channel(c11, shift), w11),
-            ),
+            _mm256_madd_epi16(tb, vw),
+            _mm256_set1_epi32((1 << 23) + (1 << 15)),
         );
-        let v = _mm256_srli_epi32::<16>(_mm256_add_epi32(sum, _mm256_set1_epi32(1 << 15)));
-        let v = match shift {
-            0 => v,
-            8 => _mm256_slli_epi32::<8>(v),
-            _ => _mm256_slli_epi32::<16>(v),
-        };
-        packed = _mm256_or_si256(packed, v);
-    }
-    // SAFETY: `out` is eight u32, 32 bytes; storeu has no alignment need.
-    unsafe { _mm256_storeu_si256(out.as_mut_ptr().cast::<__m256i>(), packed) };
+        _mm256_srli_epi32::<16>(sum)
+    };
+    let rgb = [
+        blend(
+            texels(0),
+            _mm256_shuffle_epi32::<0x00>(hw),
+            _mm256_shuffle_epi32::<0x00>(vw),
+        ),
+        blend(
+            texels(1),
+            _mm256_shuffle_epi32::<0x55>(hw),
+            _mm256_shuffle_epi32::<0x55>(vw),
+        ),
+        blend(
+            texels(2),
+            _mm256_shuffle_epi32::<0xAA>(hw),
+            _mm256_shuffle_epi32::<0xAA>(vw),
+        ),
+        blend(
+            texels(3),
+            _mm256_shuffle_epi32::<0xFF>(hw),
+            _mm256_shuffle_epi32::<0xFF>(vw),
+        ),
+    ];
+    // Words in sample order: 0 1 2 3 | 4 5 6 7.
+    let ordered = _mm256_packus_epi16(
+        _mm256_packus_epi32(rgb[0], rgb[1]),
+        _mm256_packus_epi32(rgb[2], rgb[3]),
+    );
+    // Four RGB0 words to twelve bytes per half.
+    let squeeze = _mm256_setr_epi8(
+        0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -128, -128, -128, -128, 0, 1, 2, 4, 5, 6, 8, 9, 10,
+        12, 13, 14, -128, -128, -128, -128,
+    );
+    let bytes = _mm256_shuffle_epi8(ordered, squeeze);
+    let mut staged = [0u8; 32];
+    // SAFETY: `staged` is 32 bytes; storeu has no alignment need.
+    unsafe { _mm256_storeu_si256(staged.as_mut_ptr().cast::<__m256i>(), bytes) };
+    let flat = out.as_flattened_mut();
+    flat[..12].copy_from_slice(&staged[..12]);
+    flat[12..].copy_from_slice(&staged[16..28]);
 }
 
 /// x mod n in [0, n) per lane, for |x| ≤ 2²² and 1 ≤ n ≤ 2¹⁶ (the f32
