@@ -12,6 +12,7 @@
 //! [`TOLERANCE`] of the footprint's area. Every strip and the footprint as
 //! a whole are at least one texel across, so thin footprints do not alias.
 
+use super::sat::Way;
 use super::{Footprint, Sampler, Tables, Unrounded, clean};
 use crate::scene::Wrap;
 
@@ -124,26 +125,19 @@ fn adaptive<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a>
     let h = (y1 - y0) / strips as f64;
     // Every strip's box first, with its table lines asked for, so the
     // reads of all strips overlap; then the sums.
-    let mut boxes = [(0.0, 0.0, 0.0, 0.0); MAX_STRIPS];
-    let mut plans = [None; MAX_STRIPS];
+    let mut boxes = [[0.0; 4]; MAX_STRIPS];
+    let mut ways = [Way::General; MAX_STRIPS];
     for k in 0..strips {
         let (ya, yb) = (y0 + k as f64 * h, y0 + (k + 1) as f64 * h);
         let (l, r) = cross_section(&poly, (0.5 * (ya + yb)).max(y_lo).min(y_hi));
         let (l, r) = at_least_one(l, r);
-        boxes[k] = (l, r, ya, yb);
-        plans[k] = table.plan_box(wrap, l as f32, r as f32, ya as f32, yb as f32);
-        if let Some(p) = &plans[k] {
-            table.prefetch(p);
-        }
+        boxes[k] = [l, r, ya, yb];
+        ways[k] = table.way_box(wrap, l, r, ya, yb);
     }
     let (mut sum, mut total) = ([0.0f64; 3], 0.0f64);
-    for (&(l, r, ya, yb), plan) in boxes.iter().zip(&plans).take(strips) {
-        // The one-pass path where it applies, the general one else.
-        let m = match plan {
-            Some(plan) => table.mean_f32(plan).map(f64::from),
-            None => table.mean(tex, wrap, l, r, ya, yb),
-        };
-        let a = (r - l) * (yb - ya);
+    for (b, way) in boxes.iter().zip(&ways).take(strips) {
+        let m = table.way_mean(tex, wrap, way, *b);
+        let a = (b[1] - b[0]) * (b[3] - b[2]);
         for c in 0..3 {
             sum[c] += m[c] * a;
         }

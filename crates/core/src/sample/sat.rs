@@ -13,8 +13,10 @@
 //! integral of the piecewise-constant texture over the rectangle, from
 //! integer box sums and the texels at its corners, divided once. When the
 //! rectangle lies inside the texture and its sums stay under 2³¹ (the
-//! common case) the one-pass path of `sat_fast.rs` serves it; otherwise
-//! the general path splits it at wrap seams and works in f64.
+//! common case) the one-pass path of `sat_fast.rs` serves it, and a
+//! rectangle across seams or edges as up to four such pieces; otherwise
+//! (wider than the texture, or sums past 2³¹) the general path splits it
+//! at wrap seams and works in f64.
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
@@ -202,12 +204,88 @@ impl SumTable {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Sat;
 
-/// How the batch serves one footprint.
+/// How a box is served. A split carries nothing: it is cut again when
+/// evaluated (rare, and it keeps the batch's array of ways small).
 #[derive(Clone, Copy)]
-enum Way {
+pub(super) enum Way {
     Magnified,
     Planned(Plan),
+    Split,
     General,
+}
+
+impl SumTable {
+    /// How a minified footprint's box is served (one plan, a split at
+    /// seams, or the general path), its reads asked for.
+    #[inline(always)]
+    fn way(&self, wrap: Wrap, fp: &Footprint) -> Way {
+        if let Some(plan) = self.plan(wrap, fp) {
+            self.prefetch(&plan);
+            return Way::Planned(plan);
+        }
+        self.split(wrap, fp).map_or(Way::General, |s| {
+            self.prefetch_split(&s);
+            Way::Split
+        })
+    }
+
+    /// How the box [x0, x1] × [y0, y1] is served, its reads asked for.
+    pub(super) fn way_box(&self, wrap: Wrap, x0: f64, x1: f64, y0: f64, y1: f64) -> Way {
+        if let Some(plan) = self.plan_box(wrap, x0 as f32, x1 as f32, y0 as f32, y1 as f32) {
+            self.prefetch(&plan);
+            return Way::Planned(plan);
+        }
+        self.split_box(wrap, x0, x1, y0, y1)
+            .map_or(Way::General, |s| {
+                self.prefetch_split(&s);
+                Way::Split
+            })
+    }
+
+    /// The unrounded mean a way gives for the box [x0, x1] × [y0, y1].
+    pub(super) fn way_mean(&self, tex: &Texture, wrap: Wrap, way: &Way, b: [f64; 4]) -> [f64; 3] {
+        let [x0, x1, y0, y1] = b;
+        match way {
+            Way::Planned(p) => self.mean_f32(p).map(f64::from),
+            Way::Split => match self.split_box(wrap, x0, x1, y0, y1) {
+                Some(s) => self.split_mean(&s).map(f64::from),
+                None => self.mean(tex, wrap, x0, x1, y0, y1),
+            },
+            _ => self.mean(tex, wrap, x0, x1, y0, y1),
+        }
+    }
+
+    /// The unrounded mean of a minified footprint's box served by `way`.
+    #[inline]
+    fn footprint_mean(&self, tex: &Texture, wrap: Wrap, way: &Way, fp: &Footprint) -> [f32; 3] {
+        match way {
+            Way::Planned(p) => self.mean_f32(p),
+            Way::Split => match self.split(wrap, fp) {
+                Some(s) => self.split_mean(&s),
+                None => general_mean(self, tex, wrap, fp).map(|v| v as f32),
+            },
+            _ => general_mean(self, tex, wrap, fp).map(|v| v as f32),
+        }
+    }
+
+    /// [`SumTable::footprint_mean`], rounded.
+    #[inline(always)]
+    fn footprint_colour(&self, tex: &Texture, wrap: Wrap, way: &Way, fp: &Footprint) -> [u8; 3] {
+        match way {
+            Way::Planned(p) => self.mean_of(p),
+            Way::Split => match self.split(wrap, fp) {
+                Some(s) => round(self.split_mean(&s)),
+                None => general(self, tex, wrap, fp),
+            },
+            _ => general(self, tex, wrap, fp),
+        }
+    }
+}
+
+/// Rounds a mean in texel units.
+#[inline]
+fn round(m: [f32; 3]) -> [u8; 3] {
+    m.map(|v| (v + 0.5).clamp(0.0, 255.0) as u8)
 }
 
 /// The general path for a minified footprint's box: split at seams, f64.
@@ -230,10 +308,7 @@ impl Sampler for Sat {
         let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear(tex, wrap, fp.s, fp.t);
         };
-        match table.plan(wrap, fp) {
-            Some(plan) => table.mean_of(&plan),
-            None => general(table, tex, wrap, fp),
-        }
+        table.footprint_colour(tex, wrap, &table.way(wrap, fp), fp)
     }
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
@@ -241,10 +316,7 @@ impl Sampler for Sat {
         let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
             return bilinear_mean(tex, wrap, fp.s, fp.t);
         };
-        match table.plan(wrap, fp) {
-            Some(plan) => table.mean_f32(&plan),
-            None => general_mean(table, tex, wrap, fp).map(|v| v as f32),
-        }
+        table.footprint_mean(tex, wrap, &table.way(wrap, fp), fp)
     }
 
     /// Plans a group of footprints and asks for their table rows first,
@@ -264,17 +336,13 @@ impl Sampler for Sat {
             let mut ways = [Way::Magnified; GROUP];
             for (way, fp) in ways.iter_mut().zip(f) {
                 if fp.is_minified() {
-                    *way = table.plan(wrap, fp).map_or(Way::General, |p| {
-                        table.prefetch(&p);
-                        Way::Planned(p)
-                    });
+                    *way = table.way(wrap, fp);
                 }
             }
             for ((way, fp), o) in ways.iter().zip(f).zip(o) {
                 *o = match way {
-                    Way::Planned(p) => table.mean_of(p),
-                    Way::General => general(table, tex, wrap, fp),
                     Way::Magnified => bilinear(tex, wrap, fp.s, fp.t),
+                    _ => table.footprint_colour(tex, wrap, way, fp),
                 };
             }
         }
