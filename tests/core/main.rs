@@ -5,6 +5,7 @@ mod files;
 mod filters;
 mod hand_mesh;
 mod patches;
+mod quality;
 mod repeated;
 mod scenes;
 mod spaces;

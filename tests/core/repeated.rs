@@ -6,7 +6,7 @@ use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
 use crate::filters::{WRAPS, random_texture};
-use crate::support::Rng;
+use crate::support::{Rng, wrapped};
 
 /// The n-fold convolution of a box `w` long, by direct convolution.
 fn bspline(n: u32, w: u32) -> Vec<u64> {
@@ -21,19 +21,6 @@ fn bspline(n: u32, w: u32) -> Vec<u64> {
         k = next;
     }
     k
-}
-
-/// Texel i of a side n wrapped by hand.
-fn wrapped(i: i64, n: u32, wrap: Wrap) -> u32 {
-    let n = i64::from(n);
-    (match wrap {
-        Wrap::Repeat => i.rem_euclid(n),
-        Wrap::Clamp => i.clamp(0, n - 1),
-        Wrap::Mirror => {
-            let m = i.rem_euclid(2 * n);
-            if m < n { m } else { 2 * n - 1 - m }
-        }
-    }) as u32
 }
 
 /// Σ f · Bx · By from texel (i, k), written out.

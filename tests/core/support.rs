@@ -2,6 +2,7 @@
 
 use glam::DVec3;
 use txtmp::mesh::{Shape, Superquadric};
+use txtmp::scene::Wrap;
 
 /// `|c|^e`, written out for the implicit forms.
 fn p(c: f64, e: f64) -> f64 {
@@ -70,4 +71,17 @@ impl Rng {
     pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next_f64()
     }
+}
+
+/// Texel i of a side n wrapped by hand.
+pub fn wrapped(i: i64, n: u32, wrap: Wrap) -> u32 {
+    let n = i64::from(n);
+    (match wrap {
+        Wrap::Repeat => i.rem_euclid(n),
+        Wrap::Clamp => i.clamp(0, n - 1),
+        Wrap::Mirror => {
+            let m = i.rem_euclid(2 * n);
+            if m < n { m } else { 2 * n - 1 - m }
+        }
+    }) as u32
 }

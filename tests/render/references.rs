@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use txtmp::scene::Filter;
 use txtmp::{Scene, Target};
 
 use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, output_dir, render};
@@ -155,19 +156,7 @@ fn grazing_checker(filter: &str, space: &str) -> Target {
 #[test]
 fn grazing_checker_with_every_filter() {
     // Where filters differ most: a checker plane running to the horizon.
-    for filter in [
-        "point",
-        "bilinear",
-        "trilinear",
-        "sat",
-        "sat-adaptive",
-        "ri2",
-        "ri3",
-        "ri4",
-        "ewa",
-        "super:4",
-        "jitter:4",
-    ] {
+    for &filter in Filter::EACH_KIND {
         let t = grazing_checker(filter, "rgb");
         check(&format!("grazing_checker_{}", filter.replace(':', "")), &t);
     }

@@ -14,6 +14,7 @@ pub mod io;
 pub mod limits;
 pub mod mesh;
 mod pool;
+pub mod quality;
 mod raster;
 pub mod render;
 pub mod sample;

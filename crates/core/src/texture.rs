@@ -88,6 +88,28 @@ impl Texture {
         }
     }
 
+    /// `zoneplate:SIZE` (see [`TextureSource::Zoneplate`]).
+    #[must_use]
+    pub fn zoneplate(size: u32) -> Self {
+        let size = size.clamp(2, MAX_TEXTURE_SIDE);
+        let c = f64::from(size) / 2.0;
+        let mut texels = Vec::with_capacity(size as usize * size as usize);
+        // The plate is symmetric top to bottom: row order does not matter.
+        for k in 0..size {
+            for i in 0..size {
+                let (x, y) = (f64::from(i) + 0.5 - c, f64::from(k) + 0.5 - c);
+                let phase = std::f64::consts::PI * (x * x + y * y) / f64::from(size);
+                let v = (127.5 + 127.5 * phase.cos()).round() as u8;
+                texels.push(pack([v; 3]));
+            }
+        }
+        Self {
+            width: size,
+            height: size,
+            texels,
+        }
+    }
+
     /// Reads an image file (PNG or JPEG) as RGB8.
     ///
     /// # Errors
@@ -112,6 +134,7 @@ impl Texture {
     pub fn from_source(source: &TextureSource) -> Result<Self> {
         match source {
             TextureSource::Checker { size, checks } => Ok(Self::checker(*size, *checks)),
+            TextureSource::Zoneplate { size } => Ok(Self::zoneplate(*size)),
             TextureSource::Image(path) => Self::load(path),
         }
     }

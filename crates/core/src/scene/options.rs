@@ -195,6 +195,22 @@ impl Filter {
         "jitter:N",
     ];
 
+    /// One filter of each kind, from cheap to dear (supersampling at 4×4):
+    /// what the quality harness and the reference images compare.
+    pub const EACH_KIND: &'static [&'static str] = &[
+        "point",
+        "bilinear",
+        "trilinear",
+        "sat",
+        "sat-adaptive",
+        "ri2",
+        "ri3",
+        "ri4",
+        "ewa",
+        "super:4",
+        "jitter:4",
+    ];
+
     /// Parses a filter name.
     ///
     /// # Errors

@@ -19,6 +19,15 @@ pub enum TextureSource {
         /// Checks along each side, 1 to `size`.
         checks: u32,
     },
+    /// `zoneplate:SIZE`: a SIZE×SIZE grey zone plate, the aliasing torture
+    /// test: texel (i, j) has value round(127.5 + 127.5·cos(π r²/SIZE)),
+    /// r the distance of its centre from the image centre in texels, so
+    /// the rings' frequency rises linearly from 0 at the centre to the
+    /// Nyquist limit (½ cycle per texel) at the middle of each edge.
+    Zoneplate {
+        /// Side in texels, 2 to [`MAX_TEXTURE_SIDE`].
+        size: u32,
+    },
 }
 
 impl TextureSource {
@@ -41,6 +50,15 @@ impl TextureSource {
                 return Err(bad());
             }
             return Ok(Self::Checker { size, checks });
+        }
+        if let Some(rest) = text.strip_prefix("zoneplate:") {
+            let size = rest
+                .parse()
+                .ok()
+                .filter(|s| (2..=MAX_TEXTURE_SIDE).contains(s));
+            return size.map(|size| Self::Zoneplate { size }).ok_or_else(|| {
+                format!("\"{text}\": expected zoneplate:SIZE with 2 ≤ SIZE ≤ {MAX_TEXTURE_SIDE}")
+            });
         }
         if text.is_empty() {
             return Err("an empty texture path".into());
