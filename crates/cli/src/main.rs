@@ -1,6 +1,7 @@
 //! `txtmp`: batch use of txtmp from scene files.
 
 mod mesh_cmd;
+mod quality_cmd;
 mod render_cmd;
 
 use std::process::ExitCode;
@@ -18,6 +19,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Mesh(mesh_cmd::MeshArgs),
+    Quality(quality_cmd::QualityArgs),
     Render(render_cmd::RenderArgs),
 }
 
@@ -25,6 +27,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Mesh(args) => mesh_cmd::run(&args),
+        Command::Quality(args) => quality_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
     };
     match result {

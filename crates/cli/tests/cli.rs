@@ -370,3 +370,67 @@ fn a_missing_texture_names_the_layer() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn quality_measures_every_filter_on_every_scene() {
+    let dir = scratch("cli_quality");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    // The checker plane to the horizon, small, and a curved scene.
+    for (name, size) in [
+        ("checker_horizon", "[96, 64]"),
+        ("checker_superellipsoid", "[48, 48]"),
+    ] {
+        let text = std::fs::read_to_string(workspace(&format!("examples/quality/{name}.toml")))
+            .unwrap()
+            .replacen("size = [", &format!("size = {size} # was ["), 1);
+        std::fs::write(scenes.join(format!("{name}.toml")), text).unwrap();
+    }
+    let report = dir.join("report");
+    let run = txtmp(&[
+        "quality",
+        "--scenes",
+        scenes.to_str().unwrap(),
+        "--filters",
+        "point,sat,super:4",
+        "--frames",
+        "1",
+        "--dense",
+        "4",
+        "-o",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let csv = std::fs::read_to_string(report.join("results.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 6, "{csv}");
+    let rmse = |scene: &str, filter: &str| -> f64 {
+        let r = rows
+            .iter()
+            .find(|r| r[0] == scene && r[2] == filter)
+            .unwrap();
+        r[5].parse().unwrap()
+    };
+    assert!(rows.iter().all(|r| r[1]
+        == if r[0] == "checker_horizon" {
+            "exact"
+        } else {
+            "dense"
+        }));
+    // Point sampling aliases the minified checker; the area filters don't.
+    for scene in ["checker_horizon", "checker_superellipsoid"] {
+        assert!(rmse(scene, "sat") < rmse(scene, "point"), "{csv}");
+        assert!(rmse(scene, "super:4") < rmse(scene, "point"), "{csv}");
+    }
+    let md = std::fs::read_to_string(report.join("results.md")).unwrap();
+    assert!(md.contains("## checker_horizon (exact reference"), "{md}");
+    assert!(md.contains("dense reference 4² against 8²"), "{md}");
+}

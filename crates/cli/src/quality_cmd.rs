@@ -1,0 +1,272 @@
+//! `txtmp quality`: every scene with every filter, timed and measured
+//! against a ground truth; writes `results.csv` and `results.md`.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use txtmp_core::io::write_atomic;
+use txtmp_core::quality::{Errors, Reference, compare, dense, exact};
+use txtmp_core::scene::Filter;
+use txtmp_core::{Control, Error, Renderer, Scene};
+
+/// Render every quality scene with every filter; time each and measure
+/// its error against a ground truth (exact for planar scenes, 32×32
+/// stratified samples per pixel otherwise).
+#[derive(Args)]
+pub struct QualityArgs {
+    /// Folder of scene files (.toml), each one harness scene.
+    #[arg(long, default_value = "examples/quality")]
+    scenes: PathBuf,
+    /// Filters to compare, comma-separated (default: all of them).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = Filter::parse)]
+    filters: Option<Vec<Filter>>,
+    /// Threads to render on (0 = all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Timed frames per run (after one warm-up); the median is reported.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    frames: u32,
+    /// Samples per pixel side of the dense reference.
+    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u32).range(2..=256))]
+    dense: u32,
+    /// Report folder (created if missing).
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
+}
+
+/// One filter on one scene.
+struct Row {
+    scene: String,
+    reference: &'static str,
+    filter: String,
+    ms: f64,
+    ns_per_pixel: f64,
+    errors: Errors,
+}
+
+pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
+    let filters: Vec<Filter> = match &args.filters {
+        Some(f) => f.clone(),
+        None => Filter::EACH_KIND
+            .iter()
+            .map(|f| Filter::parse(f).expect("default filters parse"))
+            .collect(),
+    };
+    let scenes = scene_files(&args.scenes)?;
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| Error::io(&args.output, "create the report folder", e))?;
+    let renderer = Renderer::new(args.threads);
+    let total = scenes.len() * filters.len();
+    let mut rows = Vec::with_capacity(total);
+    let mut notes = Vec::new();
+    let mut scratch = Vec::new();
+    for (k, path) in scenes.iter().enumerate() {
+        let name = path
+            .file_stem()
+            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+        let scene = Scene::from_file(path)?;
+        progress(k * filters.len(), total, &format!("{name}: reference"));
+        let base = renderer.prepare(&scene)?;
+        let (reference, kind) = match exact(&base) {
+            Ok(r) => (r, "exact"),
+            Err(_) => {
+                let r = dense(&renderer, &base, args.dense, 0x7e57)?;
+                let finer = dense(&renderer, &base, 2 * args.dense, 0x7e58)?;
+                let own = self_error(&r, &finer, &mut scratch);
+                notes.push(format!(
+                    "{name}: dense reference {n}² against {m}²: RMSE {:.3}, PSNR {:.1} dB, p99 {:.2}",
+                    own.rmse,
+                    own.psnr,
+                    own.p99,
+                    n = args.dense,
+                    m = 2 * args.dense
+                ));
+                (r, "dense")
+            }
+        };
+        drop(base);
+        for (f, filter) in filters.iter().enumerate() {
+            progress(k * filters.len() + f, total, &format!("{name}: {filter}"));
+            let mut s = scene.clone();
+            s.render.filter = *filter;
+            let prepared = renderer.prepare(&s)?;
+            let mut target = prepared.new_target()?;
+            let control = Control::default();
+            let mut stats = renderer.render(&prepared, &mut target, &control)?;
+            let mut times = Vec::with_capacity(args.frames as usize);
+            for _ in 0..args.frames {
+                let t = Instant::now();
+                stats = renderer.render(&prepared, &mut target, &control)?;
+                times.push(t.elapsed().as_secs_f64());
+            }
+            times.sort_by(f64::total_cmp);
+            let median = times[times.len() / 2];
+            let errors = compare(&target.color, &reference, &mut scratch);
+            rows.push(Row {
+                scene: name.clone(),
+                reference: kind,
+                filter: filter.to_string(),
+                ms: median * 1e3,
+                ns_per_pixel: median * 1e9 / stats.pixels_shaded.max(1) as f64,
+                errors,
+            });
+        }
+    }
+    progress(total, total, "done");
+    eprintln!();
+    let csv = csv(&rows);
+    let md = markdown(&rows, &notes, renderer.threads(), args.frames);
+    write_atomic(&args.output.join("results.csv"), csv.as_bytes())?;
+    write_atomic(&args.output.join("results.md"), md.as_bytes())?;
+    print!("{md}");
+    Ok(())
+}
+
+/// The scene files of a folder, sorted by name.
+fn scene_files(dir: &Path) -> txtmp_core::Result<Vec<PathBuf>> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, "read the scene folder", e))?;
+    let mut files = Vec::new();
+    for entry in entries {
+        let path = entry
+            .map_err(|e| Error::io(dir, "read the scene folder", e))?
+            .path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            files.push(path);
+        }
+    }
+    files.sort();
+    if files.is_empty() {
+        return Err(Error::input(
+            txtmp_core::Location::file(dir),
+            "no scene files (.toml) in the folder",
+        ));
+    }
+    Ok(files)
+}
+
+/// The coarser dense reference against the finer, where both cover.
+fn self_error(coarse: &Reference, fine: &Reference, scratch: &mut Vec<f64>) -> Errors {
+    let frame: Vec<[u8; 3]> = coarse
+        .rgb
+        .iter()
+        .map(|c| c.map(|v| v.round().clamp(0.0, 255.0) as u8))
+        .collect();
+    let both = Reference {
+        covered: coarse
+            .covered
+            .iter()
+            .zip(&fine.covered)
+            .map(|(a, b)| *a && *b)
+            .collect(),
+        ..fine.clone()
+    };
+    compare(&frame, &both, scratch)
+}
+
+/// A one-line progress bar on standard error.
+fn progress(done: usize, total: usize, what: &str) {
+    const WIDTH: usize = 30;
+    let filled = (done * WIDTH)
+        .checked_div(total)
+        .unwrap_or(WIDTH)
+        .min(WIDTH);
+    let mut err = std::io::stderr().lock();
+    let _ = write!(
+        err,
+        "\r[{}{}] {done}/{total} {what:<40.40}",
+        "#".repeat(filled),
+        " ".repeat(WIDTH - filled)
+    );
+    let _ = err.flush();
+}
+
+fn csv(rows: &[Row]) -> String {
+    let mut out =
+        String::from("scene,reference,filter,ms_per_frame,ns_per_pixel,rmse,psnr_db,p99,pixels\n");
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{},{},{},{:.4},{:.2},{:.4},{:.3},{:.3},{}",
+            r.scene,
+            r.reference,
+            r.filter,
+            r.ms,
+            r.ns_per_pixel,
+            r.errors.rmse,
+            r.errors.psnr,
+            r.errors.p99,
+            r.errors.pixels
+        );
+    }
+    out
+}
+
+/// A report column: its value, whether higher is better, its decimals.
+type Column<'a> = (&'a dyn Fn(&Row) -> f64, bool, usize);
+
+fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> String {
+    let mut out = format!(
+        "# txtmp quality report\n\nMedian of {frames} frames after a warm-up, {threads} threads. \
+         Errors in 8-bit units over the pixels the reference covers; the best \
+         value of each column is in bold.\n"
+    );
+    let mut start = 0;
+    while start < rows.len() {
+        let scene = &rows[start].scene;
+        let end = start
+            + rows[start..]
+                .iter()
+                .take_while(|r| &r.scene == scene)
+                .count();
+        let group = &rows[start..end];
+        let _ = write!(
+            out,
+            "\n## {scene} ({} reference, {} pixels)\n\n\
+             | filter | ms/frame | ns/pixel | RMSE | PSNR dB | p99 |\n|---|---:|---:|---:|---:|---:|\n",
+            group[0].reference, group[0].errors.pixels
+        );
+        let best = |key: &dyn Fn(&Row) -> f64, high: bool| {
+            let pick = |a: f64, b: f64| if high { a.max(b) } else { a.min(b) };
+            group.iter().map(key).fold(
+                if high {
+                    f64::NEG_INFINITY
+                } else {
+                    f64::INFINITY
+                },
+                pick,
+            )
+        };
+        let cols: [Column; 5] = [
+            (&|r| r.ms, false, 2),
+            (&|r| r.ns_per_pixel, false, 1),
+            (&|r| r.errors.rmse, false, 3),
+            (&|r| r.errors.psnr, true, 2),
+            (&|r| r.errors.p99, false, 2),
+        ];
+        let bests: Vec<f64> = cols.iter().map(|(k, high, _)| best(*k, *high)).collect();
+        for r in group {
+            let _ = write!(out, "| {} |", r.filter);
+            for ((key, _, digits), b) in cols.iter().zip(&bests) {
+                let v = key(r);
+                let text = format!("{v:.digits$}");
+                if v == *b {
+                    let _ = write!(out, " **{text}** |");
+                } else {
+                    let _ = write!(out, " {text} |");
+                }
+            }
+            out.push('\n');
+        }
+        start = end;
+    }
+    if !notes.is_empty() {
+        out.push_str("\n## References\n\n");
+        for n in notes {
+            let _ = writeln!(out, "- {n}");
+        }
+    }
+    out
+}
