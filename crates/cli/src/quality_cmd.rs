@@ -9,7 +9,7 @@ use std::time::Instant;
 use clap::Args;
 use txtmp_core::io::write_atomic;
 use txtmp_core::quality::{Errors, Reference, compare, dense, exact};
-use txtmp_core::scene::Filter;
+use txtmp_core::scene::{Filter, TextureSource};
 use txtmp_core::{Control, Error, Renderer, Scene};
 
 /// Render every quality scene with every filter; time each and measure
@@ -68,6 +68,13 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
             .file_stem()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         let scene = Scene::from_file(path)?;
+        if let Some(missing) = missing_texture(&scene) {
+            notes.push(format!(
+                "{name}: skipped, its texture {} is missing",
+                missing.display()
+            ));
+            continue;
+        }
         progress(k * filters.len(), total, &format!("{name}: reference"));
         let base = renderer.prepare(&scene)?;
         let (reference, kind) = match exact(&base) {
@@ -123,6 +130,19 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
     write_atomic(&args.output.join("results.md"), md.as_bytes())?;
     print!("{md}");
     Ok(())
+}
+
+/// A texture file the scene names that does not exist (scenes may read
+/// images from outside the checkout, such as `../shared/data/`).
+fn missing_texture(scene: &Scene) -> Option<PathBuf> {
+    scene
+        .models
+        .iter()
+        .flat_map(|m| &m.layers)
+        .find_map(|l| match &l.texture {
+            TextureSource::Image(path) if !path.exists() => Some(path.clone()),
+            _ => None,
+        })
 }
 
 /// The scene files of a folder, sorted by name.
@@ -263,7 +283,7 @@ fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> Stri
         start = end;
     }
     if !notes.is_empty() {
-        out.push_str("\n## References\n\n");
+        out.push_str("\n## Notes\n\n");
         for n in notes {
             let _ = writeln!(out, "- {n}");
         }

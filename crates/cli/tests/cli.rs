@@ -386,6 +386,10 @@ fn quality_measures_every_filter_on_every_scene() {
             .replacen("size = [", &format!("size = {size} # was ["), 1);
         std::fs::write(scenes.join(format!("{name}.toml")), text).unwrap();
     }
+    // A scene whose image is missing is skipped, and the report says so.
+    let photo = std::fs::read_to_string(workspace("examples/quality/photo_plane.toml")).unwrap();
+    let photo = photo.replace("data/astronaut256.png", "no_such_image.png");
+    std::fs::write(scenes.join("photo_plane.toml"), photo).unwrap();
     let report = dir.join("report");
     let run = txtmp(&[
         "quality",
@@ -433,4 +437,5 @@ fn quality_measures_every_filter_on_every_scene() {
     let md = std::fs::read_to_string(report.join("results.md")).unwrap();
     assert!(md.contains("## checker_horizon (exact reference"), "{md}");
     assert!(md.contains("dense reference 4² against 8²"), "{md}");
+    assert!(md.contains("photo_plane: skipped, its texture"), "{md}");
 }
