@@ -315,3 +315,46 @@ fn zone_plate_rings_reach_nyquist_at_the_edges() {
         assert!(e.contains("zoneplate:SIZE"), "{e}");
     }
 }
+
+#[test]
+fn frontier_is_what_a_sweep_by_time_keeps() {
+    use txtmp::quality::{frontier, slowdown};
+    let mut rng = Rng::new(4242);
+    for _ in 0..200 {
+        // A coarse grid, so that ties in time and error happen.
+        let n = 1 + (rng.next_f64() * 12.0) as usize;
+        let points: Vec<(f64, f64)> = (0..n)
+            .map(|_| {
+                (
+                    (rng.next_f64() * 6.0).floor(),
+                    (rng.next_f64() * 6.0).floor(),
+                )
+            })
+            .collect();
+        // Sweep: by time then error; a point stays if its error is below
+        // every earlier one's, or it repeats the last point kept.
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| {
+            points[a]
+                .0
+                .total_cmp(&points[b].0)
+                .then(points[a].1.total_cmp(&points[b].1))
+        });
+        let mut kept: Vec<usize> = Vec::new();
+        let mut best = f64::INFINITY;
+        for i in order {
+            if points[i].1 < best || kept.last().is_some_and(|&k| points[k] == points[i]) {
+                best = best.min(points[i].1);
+                kept.push(i);
+            }
+        }
+        let mut got = frontier(&points);
+        got.sort_unstable();
+        kept.sort_unstable();
+        assert_eq!(got, kept, "{points:?}");
+    }
+    let pts = [(1.0, 10.0), (2.0, 5.0), (8.0, 1.0)];
+    assert_eq!(slowdown(2.2, 5.0, &pts), 1.1);
+    assert_eq!(slowdown(3.0, 6.0, &pts), 1.5);
+    assert_eq!(slowdown(9.0, 0.5, &pts), 0.0);
+}

@@ -12,6 +12,8 @@ use txtmp_core::quality::{Errors, Reference, compare, dense, exact};
 use txtmp_core::scene::{Filter, TextureSource};
 use txtmp_core::{Control, Error, Renderer, Scene};
 
+use crate::quality_plot;
+
 /// Render every quality scene with every filter; time each and measure
 /// its error against a ground truth (exact for planar scenes, 32×32
 /// stratified samples per pixel otherwise).
@@ -58,6 +60,9 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
     let scenes = scene_files(&args.scenes)?;
     std::fs::create_dir_all(&args.output)
         .map_err(|e| Error::io(&args.output, "create the report folder", e))?;
+    let heat_dir = args.output.join("heatmaps");
+    std::fs::create_dir_all(&heat_dir)
+        .map_err(|e| Error::io(&heat_dir, "create the heat-map folder", e))?;
     let renderer = Renderer::new(args.threads);
     let total = scenes.len() * filters.len();
     let mut rows = Vec::with_capacity(total);
@@ -112,6 +117,8 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
             times.sort_by(f64::total_cmp);
             let median = times[times.len() / 2];
             let errors = compare(&target.color, &reference, &mut scratch);
+            let heat = heat_dir.join(format!("{name}_{}.png", file_name(&filter.to_string())));
+            quality_plot::heat_map(&heat, &target.color, &reference)?;
             rows.push(Row {
                 scene: name.clone(),
                 reference: kind,
@@ -121,6 +128,17 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
                 errors,
             });
         }
+        let points: Vec<quality_plot::Point> = rows
+            .iter()
+            .filter(|r| r.scene == name)
+            .map(|r| quality_plot::Point {
+                label: &r.filter,
+                ms: r.ms,
+                rmse: r.errors.rmse,
+            })
+            .collect();
+        let title = format!("{name}: error against time ({kind} reference)");
+        quality_plot::error_vs_time(&args.output.join(format!("{name}.png")), &title, &points)?;
     }
     progress(total, total, "done");
     eprintln!();
@@ -186,6 +204,11 @@ fn self_error(coarse: &Reference, fine: &Reference, scratch: &mut Vec<f64>) -> E
     compare(&frame, &both, scratch)
 }
 
+/// A filter's name as part of a file name (`super:4` → `super-4`).
+fn file_name(filter: &str) -> String {
+    filter.replace(':', "-")
+}
+
 /// A one-line progress bar on standard error.
 fn progress(done: usize, total: usize, what: &str) {
     const WIDTH: usize = 30;
@@ -244,9 +267,25 @@ fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> Stri
         let group = &rows[start..end];
         let _ = write!(
             out,
-            "\n## {scene} ({} reference, {} pixels)\n\n\
-             | filter | ms/frame | ns/pixel | RMSE | PSNR dB | p99 |\n|---|---:|---:|---:|---:|---:|\n",
+            "\n## {scene} ({} reference, {} pixels)\n\n",
             group[0].reference, group[0].errors.pixels
+        );
+        let _ = write!(
+            out,
+            "![{scene}: RMSE against time]({scene}.png)\n\nHeat maps of |error| (black 0, white ≥ {} in 8-bit units): {}.\n\n",
+            quality_plot::HEAT_MAX,
+            group
+                .iter()
+                .map(|r| format!(
+                    "[{}](heatmaps/{scene}_{}.png)",
+                    r.filter,
+                    file_name(&r.filter)
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        out.push_str(
+            "| filter | ms/frame | ns/pixel | RMSE | PSNR dB | p99 |\n|---|---:|---:|---:|---:|---:|\n",
         );
         let best = |key: &dyn Fn(&Row) -> f64, high: bool| {
             let pick = |a: f64, b: f64| if high { a.max(b) } else { a.min(b) };

@@ -438,4 +438,25 @@ fn quality_measures_every_filter_on_every_scene() {
     assert!(md.contains("## checker_horizon (exact reference"), "{md}");
     assert!(md.contains("dense reference 4² against 8²"), "{md}");
     assert!(md.contains("photo_plane: skipped, its texture"), "{md}");
+    // A plot per scene; a heat map per run, grey exactly where the
+    // reference does not cover.
+    for scene in ["checker_horizon", "checker_superellipsoid"] {
+        let plot = image::open(report.join(format!("{scene}.png"))).unwrap();
+        assert_eq!((plot.width(), plot.height()), (900, 600));
+        assert!(
+            md.contains(&format!("![{scene}: RMSE against time]({scene}.png)")),
+            "{md}"
+        );
+        for filter in ["point", "sat", "super:4"] {
+            let name = format!("heatmaps/{scene}_{}.png", filter.replace(':', "-"));
+            assert!(md.contains(&name), "{md}");
+            let heat = image::open(report.join(&name)).unwrap().to_rgb8();
+            let covered = heat.pixels().filter(|p| p.0 != [40, 40, 40]).count();
+            let row = rows
+                .iter()
+                .find(|r| r[0] == scene && r[2] == filter)
+                .unwrap();
+            assert_eq!(covered.to_string(), row[8], "{name}");
+        }
+    }
 }
