@@ -2,7 +2,7 @@
 //! area integrals, constant textures, independent pyramid levels.
 
 use txtmp::sample::{
-    Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SumTable, Super, Tables,
+    Auto, Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SumTable, Super, Tables,
     Trilinear,
 };
 use txtmp::scene::{Filter, FilterSpace, Wrap};
@@ -255,6 +255,11 @@ fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
     f("ri2-4", &|t, w, fp| Repeated.sample(t, w, fp));
     f("super:3", &|t, w, fp| Super { n: 3 }.sample(t, w, fp));
     f("jitter:4", &|t, w, fp| Jitter { n: 4 }.sample(t, w, fp));
+    for level in [1, 3, 4] {
+        f(&format!("auto level {level}"), &|t, w, fp| {
+            Auto { level }.sample(t, w, fp)
+        });
+    }
 }
 
 #[test]
@@ -810,6 +815,33 @@ fn table_filter_batches_equal_single_samples() {
         Sat.sample_batch(&sat, wrap, &fps, &mut out);
         for (fp, got) in fps.iter().zip(&out) {
             assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");
+        }
+    }
+}
+
+#[test]
+fn auto_batches_route_each_footprint_to_its_filter() {
+    // Mixed batches (magnified, aligned, rotated, long) split by choice
+    // and put back in order: the same as one footprint at a time.
+    let mut rng = Rng::new(79);
+    let tex = random_texture(&mut rng, 64, 48);
+    let fps = footprints(&mut rng);
+    let mut out = vec![[0u8; 3]; fps.len()];
+    for level in 0..=4 {
+        let tables = Tables::for_filter(tex.clone(), Filter::Auto(level));
+        let auto = Auto { level };
+        for wrap in WRAPS {
+            // Odd lengths: batches are cut in 64s inside.
+            for len in [fps.len(), 63, 65, 1] {
+                auto.sample_batch(&tables, wrap, &fps[..len], &mut out[..len]);
+                for (fp, got) in fps[..len].iter().zip(&out) {
+                    assert_eq!(
+                        *got,
+                        auto.sample(&tables, wrap, fp),
+                        "level {level} {wrap:?} {fp:?}"
+                    );
+                }
+            }
         }
     }
 }

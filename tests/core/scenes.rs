@@ -8,9 +8,10 @@ use txtmp::scene::{Filter, Hidden, Mapping, Mode, Projection, Shading, TextureSo
 use txtmp::{Geometry, Scene};
 
 fn examples() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<PathBuf> = ["examples/scenes", "examples/quality"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root.join(d)).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
@@ -170,6 +171,56 @@ fn every_filter_name_parses_and_prints_back() {
     for bad in ["Bilinear", "super:0", "super:17", "jitter:x", "ri5", ""] {
         assert!(Filter::parse(bad).is_err(), "{bad}");
     }
+}
+
+#[test]
+fn the_quality_knob_sets_the_auto_level() {
+    let scene = |render: &str| {
+        let text = format!(
+            "[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[render]\n{render}\n[[model]]\nkind = \"superellipsoid\"\n"
+        );
+        Scene::from_toml(&text, Path::new("q.toml"), Path::new("."))
+    };
+    for (q, level) in [(0.0, 0), (0.2, 1), (0.5, 2), (0.75, 3), (1.0, 4)] {
+        let s = scene(&format!("filter = \"auto\"\nquality = {q}")).unwrap();
+        assert_eq!(s.render.filter, Filter::Auto(level), "quality {q}");
+    }
+    assert_eq!(
+        scene("filter = \"auto\"").unwrap().render.filter,
+        Filter::Auto(2)
+    );
+    for (name, level) in [
+        ("auto:0", 0),
+        ("auto:0.25", 1),
+        ("auto:0.75", 3),
+        ("auto:1", 4),
+    ] {
+        let f = Filter::parse(name).unwrap();
+        assert_eq!(f, Filter::Auto(level));
+        assert_eq!(f.to_string(), name);
+    }
+    for bad in ["auto:x", "auto:1.5", "auto:-0.1", "auto:"] {
+        assert!(
+            Filter::parse(bad)
+                .unwrap_err()
+                .contains("quality from 0 to 1"),
+            "{bad}"
+        );
+    }
+    let e = scene("filter = \"sat\"\nquality = 0.5")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("render.quality") && e.contains("filter = \"auto\" only"),
+        "{e}"
+    );
+    let e = scene("filter = \"auto\"\nquality = 2")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("render.quality") && e.contains("from 0 to 1"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -217,6 +217,11 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
         ("sat", false, true),
         ("sat-adaptive", false, true),
         ("ri3", true, false),
+        ("auto:0", false, false),
+        ("auto:0.25", true, true),
+        ("auto:0.5", false, true),
+        ("auto:0.75", false, true),
+        ("auto:1", false, true),
     ] {
         for space in ["rgb", "linear", "uvw"] {
             let p = r

@@ -13,7 +13,7 @@ use crate::error::{Error, Location, Result};
 use crate::pool::{Pool, Shards};
 use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
 use crate::sample::{
-    Bilinear, Ewa, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Trilinear,
+    Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Trilinear,
 };
 use crate::scene::{Filter, Hidden, Mode, Shading};
 use crate::target::Target;
@@ -327,6 +327,10 @@ fn draw_bands(
                     shade_band(p, Repeated, tris(), y0, y1, &mut rows)
                 }
                 Filter::Bilinear => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
+                // Levels 0 and 2 are bilinear and sat (see sample/auto.rs).
+                Filter::Auto(0) => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
+                Filter::Auto(2) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
+                Filter::Auto(level) => shade_band(p, Auto { level }, tris(), y0, y1, &mut rows),
             },
         };
         shaded.fetch_add(n, Ordering::Relaxed);

@@ -17,6 +17,7 @@
 //! one texel) every filter reconstructs bilinearly.
 
 mod adaptive;
+mod auto;
 mod bilinear;
 #[cfg(target_arch = "x86_64")]
 mod bilinear8;
@@ -30,6 +31,7 @@ mod supersample;
 mod wide;
 
 pub use adaptive::{MAX_STRIPS, SatAdaptive, TOLERANCE};
+pub use auto::{ANISOTROPIC, Auto, FITS, STRONG, WIDE};
 pub use bilinear::Bilinear;
 pub(crate) use bilinear::{bilinear, bilinear_many, bilinear_mean};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
@@ -68,7 +70,7 @@ pub struct Tables {
 fn needs_mips(filter: Filter) -> bool {
     matches!(
         filter,
-        Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..)
+        Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..) | Filter::Auto(1)
     )
 }
 
@@ -108,8 +110,11 @@ impl Tables {
     /// `texture` with `mips` and the summed-area table if `filter` reads
     /// it.
     fn with_mips(texture: Texture, filter: Filter, mips: Option<MipPyramid>) -> Self {
-        let sat = matches!(filter, Filter::RepeatedIntegration(1) | Filter::SatAdaptive)
-            .then(|| SumTable::new(&texture));
+        let sat = matches!(
+            filter,
+            Filter::RepeatedIntegration(1) | Filter::SatAdaptive | Filter::Auto(1..)
+        )
+        .then(|| SumTable::new(&texture));
         Self {
             texture,
             mips,

@@ -173,6 +173,10 @@ pub enum Filter {
     Super(u8),
     /// N×N stratified (jittered) supersampling, seeded.
     Jitter(u8),
+    /// A filter per pixel from the footprint, at quality level 0–4
+    /// (`auto:Q` or the scene's `quality` = Q, level = round(4·Q); see
+    /// `sample/auto.rs`).
+    Auto(u8),
 }
 
 /// Largest N of `super:N` and `jitter:N`.
@@ -193,6 +197,8 @@ impl Filter {
         "ewa",
         "super:N",
         "jitter:N",
+        "auto",
+        "auto:Q",
     ];
 
     /// One filter of each kind, from cheap to dear (supersampling at 4×4):
@@ -210,6 +216,12 @@ impl Filter {
         "super:4",
         "jitter:4",
     ];
+
+    /// The `auto` level of quality `q` in [0, 1]: round(4·q).
+    #[must_use]
+    pub fn auto_level(q: f64) -> u8 {
+        (q.clamp(0.0, 1.0) * 4.0).round() as u8
+    }
 
     /// Parses a filter name.
     ///
@@ -232,11 +244,17 @@ impl Filter {
             "ri4" => Self::RepeatedIntegration(4),
             "sat-adaptive" => Self::SatAdaptive,
             "ewa" => Self::Ewa,
+            "auto" => Self::Auto(Self::auto_level(0.5)),
             _ => {
                 if let Some(n) = text.strip_prefix("super:") {
                     Self::Super(samples(n)?)
                 } else if let Some(n) = text.strip_prefix("jitter:") {
                     Self::Jitter(samples(n)?)
+                } else if let Some(q) = text.strip_prefix("auto:") {
+                    let q = q.parse::<f64>().ok().filter(|q| (0.0..=1.0).contains(q));
+                    Self::Auto(Self::auto_level(q.ok_or_else(|| {
+                        format!("\"{text}\": Q must be a quality from 0 to 1")
+                    })?))
                 } else {
                     return Err(format!(
                         "unknown filter \"{text}\"; expected one of: {}",
@@ -260,6 +278,7 @@ impl fmt::Display for Filter {
             Self::Ewa => f.write_str("ewa"),
             Self::Super(n) => write!(f, "super:{n}"),
             Self::Jitter(n) => write!(f, "jitter:{n}"),
+            Self::Auto(level) => write!(f, "auto:{}", f64::from(*level) / 4.0),
         }
     }
 }

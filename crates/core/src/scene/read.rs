@@ -148,6 +148,17 @@ fn render(t: &mut Table<'_>) -> Result<RenderOptions> {
             Filter::parse(v.str()?).map_err(|m| v.error(m))
         })?
         .unwrap_or(d.filter);
+    // The quality knob sets auto's level (thesis ch. 6).
+    let filter = match (t.with("quality", |v| unit_or_more(&v, 1.0))?, filter) {
+        (Some(q), Filter::Auto(_)) => Filter::Auto(Filter::auto_level(q)),
+        (Some(_), other) => {
+            return Err(t.error(
+                "quality",
+                format!("applies to filter = \"auto\" only, not to \"{other}\""),
+            ));
+        }
+        (None, f) => f,
+    };
     let options = RenderOptions {
         filter,
         filter_space: named(

@@ -1,0 +1,292 @@
+//! `auto`: a filter per pixel, chosen from the footprint at one of five
+//! quality levels (thesis ch. 6: "the chance to select between the quality
+//! and the speed").
+//!
+//! A magnified footprint takes bilinear. A minified one is judged by its
+//! anisotropy (axes within [`ANISOTROPIC`] : 1 or not) and by how well its
+//! axis-aligned bounding box fits it (the parallelogram's area over the
+//! box's: 1 when aligned, ½ for a square at 45°; at least [`FITS`] or
+//! not), and takes by level:
+//!
+//! | level | takes |
+//! |---|---|
+//! | 0 | bilinear |
+//! | 1 | trilinear when near-isotropic, else `sat` |
+//! | 2 | `sat` |
+//! | 3 | `sat` when its box fits; else `super:4` when near-isotropic, else `jitter:4` |
+//! | 4 | as 3, but `sat-adaptive` for unfitting footprints past [`STRONG`] : 1 and [`WIDE`] texels long |
+//!
+//! Trilinear's isotropic level over-blurs anisotropic footprints; the
+//! SAT's box is exact for aligned ones and over-blurs rotated ones;
+//! supersamples follow any shape at a fixed cost — a regular grid is the
+//! cheaper, jittered ones do not alias with regular textures along long
+//! footprints; Glassner's strips pay off on long, wide footprints. Levels 0 and 2 equal `bilinear` and
+//! `sat` (those fall back to bilinear when magnified), and the renderer
+//! uses them so. The tables built are those of the filters a level can
+//! pick. The harness (`txtmp quality`) measures each level against the
+//! fixed filters' time–error frontier.
+//!
+//! A batch is split by choice, each part through its filter's own batch
+//! path, and put back in order: on stack arrays, nothing allocated.
+
+use super::{
+    Bilinear, Footprint, Jitter, Sampler, Sat, SatAdaptive, Super, Tables, Trilinear, bilinear,
+    bilinear_mean,
+};
+use crate::scene::Wrap;
+
+/// Anisotropy (major over minor axis of the footprint's parallelogram)
+/// from which a footprint counts as anisotropic.
+pub const ANISOTROPIC: f32 = 2.0;
+
+/// The least box fit (footprint area over bounding-box area) for which
+/// levels 3 and 4 keep `sat`.
+pub const FITS: f32 = 0.75;
+
+/// Anisotropy from which level 4 takes `sat-adaptive` …
+pub const STRONG: f32 = 8.0;
+
+/// … for footprints at least this many texels long.
+pub const WIDE: f32 = 16.0;
+
+/// The `auto` filter at one level (0 = fastest … 4 = best).
+#[derive(Clone, Copy, Debug)]
+pub struct Auto {
+    pub level: u8,
+}
+
+/// What one footprint is served by.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Choice {
+    Bilinear,
+    Trilinear,
+    Sat,
+    Super,
+    Jitter,
+    Adaptive,
+}
+
+const SUPER: Super = Super { n: 4 };
+const JITTER: Jitter = Jitter { n: 4 };
+
+impl Auto {
+    fn choose(self, fp: &Footprint) -> Choice {
+        if self.level == 0 {
+            return Choice::Bilinear;
+        }
+        if !fp.is_minified() {
+            return Choice::Bilinear;
+        }
+        match self.level {
+            1 if anisotropy(fp) <= ANISOTROPIC => Choice::Trilinear,
+            1 | 2 => Choice::Sat,
+            _ if box_fit(fp) >= FITS => Choice::Sat,
+            level => {
+                let a = anisotropy(fp);
+                if a <= ANISOTROPIC {
+                    Choice::Super
+                } else if level == 4 && a > STRONG && fp.width() >= WIDE {
+                    Choice::Adaptive
+                } else {
+                    Choice::Jitter
+                }
+            }
+        }
+    }
+}
+
+/// Major over minor axis of the footprint's parallelogram: its longer
+/// side squared over its area (1 for a square; ∞ for a line).
+fn anisotropy(fp: &Footprint) -> f32 {
+    let [a, b] = [fp.d_dx, fp.d_dy];
+    let (la, lb) = (a[0] * a[0] + a[1] * a[1], b[0] * b[0] + b[1] * b[1]);
+    let area = (a[0] * b[1] - a[1] * b[0]).abs();
+    let ratio = la.max(lb) / area;
+    if ratio.is_nan() { f32::INFINITY } else { ratio }
+}
+
+/// The footprint parallelogram's area over its bounding box's (1 when
+/// aligned with the texel grid; 0 for a degenerate footprint).
+fn box_fit(fp: &Footprint) -> f32 {
+    let [a, b] = [fp.d_dx, fp.d_dy];
+    let area = (a[0] * b[1] - a[1] * b[0]).abs();
+    let bbox = (a[0].abs() + b[0].abs()) * (a[1].abs() + b[1].abs());
+    let fit = area / bbox;
+    if fit.is_finite() { fit } else { 0.0 }
+}
+
+impl Sampler for Auto {
+    const NEEDS_DERIVATIVES: bool = true;
+
+    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        match self.choose(fp) {
+            Choice::Bilinear => bilinear(&tex.texture, wrap, fp.s, fp.t),
+            Choice::Trilinear => Trilinear.sample(tex, wrap, fp),
+            Choice::Sat => Sat.sample(tex, wrap, fp),
+            Choice::Super => SUPER.sample(tex, wrap, fp),
+            Choice::Jitter => JITTER.sample(tex, wrap, fp),
+            Choice::Adaptive => SatAdaptive.sample(tex, wrap, fp),
+        }
+    }
+
+    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
+        match self.choose(fp) {
+            Choice::Bilinear => bilinear_mean(&tex.texture, wrap, fp.s, fp.t),
+            Choice::Trilinear => Trilinear.mean(tex, wrap, fp),
+            Choice::Sat => Sat.mean(tex, wrap, fp),
+            Choice::Super => SUPER.mean(tex, wrap, fp),
+            Choice::Jitter => JITTER.mean(tex, wrap, fp),
+            Choice::Adaptive => SatAdaptive.mean(tex, wrap, fp),
+        }
+    }
+
+    fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+        const CHUNK: usize = 64;
+        for (fps, out) in fps.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let mut choice = [Choice::Bilinear; CHUNK];
+            for (c, fp) in choice.iter_mut().zip(fps) {
+                *c = self.choose(fp);
+            }
+            let choice = &choice[..fps.len()];
+            // One filter at a time over the footprints that chose it.
+            let mut part = [Footprint::default(); CHUNK];
+            let mut got = [[0u8; 3]; CHUNK];
+            let mut index = [0usize; CHUNK];
+            for which in [
+                Choice::Bilinear,
+                Choice::Trilinear,
+                Choice::Sat,
+                Choice::Super,
+                Choice::Jitter,
+                Choice::Adaptive,
+            ] {
+                let mut n = 0;
+                for (i, (c, fp)) in choice.iter().zip(fps).enumerate() {
+                    if *c == which {
+                        part[n] = *fp;
+                        index[n] = i;
+                        n += 1;
+                    }
+                }
+                if n == 0 {
+                    continue;
+                }
+                let (p, g) = (&part[..n], &mut got[..n]);
+                match which {
+                    Choice::Bilinear => Bilinear.sample_batch(tex, wrap, p, g),
+                    Choice::Trilinear => Trilinear.sample_batch(tex, wrap, p, g),
+                    Choice::Sat => Sat.sample_batch(tex, wrap, p, g),
+                    Choice::Super => SUPER.sample_batch(tex, wrap, p, g),
+                    Choice::Jitter => JITTER.sample_batch(tex, wrap, p, g),
+                    Choice::Adaptive => SatAdaptive.sample_batch(tex, wrap, p, g),
+                }
+                for (&i, g) in index[..n].iter().zip(g.iter()) {
+                    out[i] = *g;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Auto, Choice, anisotropy, box_fit};
+    use crate::sample::Footprint;
+
+    fn fp(d_dx: [f32; 2], d_dy: [f32; 2]) -> Footprint {
+        Footprint {
+            s: 100.5,
+            t: 50.25,
+            d_dx,
+            d_dy,
+        }
+    }
+
+    #[test]
+    fn shape_measures() {
+        let (c, s) = (
+            std::f32::consts::FRAC_1_SQRT_2,
+            std::f32::consts::FRAC_1_SQRT_2,
+        );
+        assert_eq!(box_fit(&fp([4.0, 0.0], [0.0, 9.0])), 1.0);
+        assert!((box_fit(&fp([4.0 * c, 4.0 * s], [-4.0 * s, 4.0 * c])) - 0.5).abs() < 1e-6);
+        assert_eq!(box_fit(&fp([0.0, 0.0], [0.0, 0.0])), 0.0);
+        assert!((anisotropy(&fp([4.0, 0.0], [0.0, 16.0])) - 4.0).abs() < 1e-6);
+        assert_eq!(anisotropy(&fp([4.0, 4.0], [8.0, 8.0])), f32::INFINITY);
+    }
+
+    #[test]
+    fn each_level_picks_as_its_table_says() {
+        let (c, s) = (0.8f32, 0.6f32); // a rotation by about 37°
+        let rot = |w: f32, h: f32| fp([w * c, w * s], [-h * s, h * c]);
+        let magnified = fp([0.5, 0.0], [0.0, 0.7]);
+        let iso_aligned = fp([4.0, 0.0], [0.0, 4.0]);
+        let iso_rotated = rot(4.0, 4.0);
+        let aniso_aligned = fp([4.0, 0.0], [0.0, 24.0]);
+        let aniso_rotated = rot(4.0, 12.0);
+        let long_rotated = rot(4.0, 40.0);
+        let cases = [
+            (0, [Choice::Bilinear; 6]),
+            (
+                1,
+                [
+                    Choice::Bilinear,
+                    Choice::Trilinear,
+                    Choice::Trilinear,
+                    Choice::Sat,
+                    Choice::Sat,
+                    Choice::Sat,
+                ],
+            ),
+            (
+                2,
+                [
+                    Choice::Bilinear,
+                    Choice::Sat,
+                    Choice::Sat,
+                    Choice::Sat,
+                    Choice::Sat,
+                    Choice::Sat,
+                ],
+            ),
+            (
+                3,
+                [
+                    Choice::Bilinear,
+                    Choice::Sat,
+                    Choice::Super,
+                    Choice::Sat,
+                    Choice::Jitter,
+                    Choice::Jitter,
+                ],
+            ),
+            (
+                4,
+                [
+                    Choice::Bilinear,
+                    Choice::Sat,
+                    Choice::Super,
+                    Choice::Sat,
+                    Choice::Jitter,
+                    Choice::Adaptive,
+                ],
+            ),
+        ];
+        let fps = [
+            magnified,
+            iso_aligned,
+            iso_rotated,
+            aniso_aligned,
+            aniso_rotated,
+            long_rotated,
+        ];
+        for (level, want) in cases {
+            for (k, (f, w)) in fps.iter().zip(want).enumerate() {
+                assert!(
+                    Auto { level }.choose(f) == w,
+                    "level {level}, footprint {k}"
+                );
+            }
+        }
+    }
+}
