@@ -2,6 +2,7 @@
 
 mod mesh_cmd;
 mod quality_cmd;
+mod quality_peer;
 mod quality_plot;
 mod render_cmd;
 

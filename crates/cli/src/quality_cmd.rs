@@ -8,11 +8,11 @@ use std::time::Instant;
 
 use clap::Args;
 use txtmp_core::io::write_atomic;
-use txtmp_core::quality::{Errors, Reference, compare, dense, exact};
+use txtmp_core::quality::{Errors, Reference, compare, dense, exact, slowdown};
 use txtmp_core::scene::{Filter, TextureSource};
 use txtmp_core::{Control, Error, Renderer, Scene};
 
-use crate::quality_plot;
+use crate::{quality_peer, quality_plot};
 
 /// Render every quality scene with every filter; time each and measure
 /// its error against a ground truth (exact for planar scenes, 32×32
@@ -34,10 +34,28 @@ pub struct QualityArgs {
     /// Samples per pixel side of the dense reference.
     #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u32).range(2..=256))]
     dense: u32,
+    /// Also measure a peer renderer on its scenes in the same run: only
+    /// `llvmpipe` (Mesa's CPU OpenGL, `shared/peers/llvmpipe/`), whose
+    /// frames are compared against txtmp's references for `peer_*` scenes.
+    #[arg(long, value_name = "NAME", value_parser = ["llvmpipe"])]
+    peer: Option<String>,
+    /// Python with the peer's packages (see its README).
+    #[arg(long, value_name = "PATH", default_value = "python3")]
+    peer_python: PathBuf,
+    /// The peer's benchmark script.
+    #[arg(
+        long,
+        value_name = "PATH",
+        default_value = "../shared/peers/llvmpipe/peer_bench.py"
+    )]
+    peer_script: PathBuf,
     /// Report folder (created if missing).
     #[arg(short, long, value_name = "DIR")]
     output: PathBuf,
 }
+
+/// The five quality levels of `auto`, measured beside the fixed filters.
+const AUTO_LEVELS: &[&str] = &["auto:0", "auto:0.25", "auto:0.5", "auto:0.75", "auto:1"];
 
 /// One filter on one scene.
 struct Row {
@@ -54,6 +72,7 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
         Some(f) => f.clone(),
         None => Filter::EACH_KIND
             .iter()
+            .chain(AUTO_LEVELS)
             .map(|f| Filter::parse(f).expect("default filters parse"))
             .collect(),
     };
@@ -64,6 +83,19 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
     std::fs::create_dir_all(&heat_dir)
         .map_err(|e| Error::io(&heat_dir, "create the heat-map folder", e))?;
     let renderer = Renderer::new(args.threads);
+    // The peer first, so that its timings come from this run too.
+    let peer = match &args.peer {
+        Some(_) => {
+            eprintln!("running the llvmpipe peer (a few minutes)…");
+            quality_peer::run_llvmpipe(
+                &args.peer_python,
+                &args.peer_script,
+                &args.output.join("peer"),
+                renderer.threads(),
+            )?
+        }
+        None => Vec::new(),
+    };
     let total = scenes.len() * filters.len();
     let mut rows = Vec::with_capacity(total);
     let mut notes = Vec::new();
@@ -100,20 +132,33 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
             }
         };
         drop(base);
-        for (f, filter) in filters.iter().enumerate() {
-            progress(k * filters.len() + f, total, &format!("{name}: {filter}"));
+        // Every filter prepared and warmed up, then timed in interleaved
+        // rounds (one frame each per round), so that the machine's drift
+        // touches all alike; the median of each filter's frames counts.
+        let mut runs = Vec::with_capacity(filters.len());
+        for filter in &filters {
             let mut s = scene.clone();
             s.render.filter = *filter;
             let prepared = renderer.prepare(&s)?;
             let mut target = prepared.new_target()?;
-            let control = Control::default();
-            let mut stats = renderer.render(&prepared, &mut target, &control)?;
-            let mut times = Vec::with_capacity(args.frames as usize);
-            for _ in 0..args.frames {
+            let stats = renderer.render(&prepared, &mut target, &Control::default())?;
+            runs.push((
+                prepared,
+                target,
+                stats,
+                Vec::with_capacity(args.frames as usize),
+            ));
+        }
+        for round in 0..args.frames as usize {
+            let done = k * filters.len() + round * filters.len() / args.frames as usize;
+            progress(done, total, &format!("{name}: timing round {}", round + 1));
+            for (prepared, target, _, times) in &mut runs {
                 let t = Instant::now();
-                stats = renderer.render(&prepared, &mut target, &control)?;
+                renderer.render(prepared, target, &Control::default())?;
                 times.push(t.elapsed().as_secs_f64());
             }
+        }
+        for (filter, (_, target, stats, mut times)) in filters.iter().zip(runs) {
             times.sort_by(f64::total_cmp);
             let median = times[times.len() / 2];
             let errors = compare(&target.color, &reference, &mut scratch);
@@ -128,6 +173,21 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
                 errors,
             });
         }
+        for run in peer.iter().filter(|r| r.scene == name) {
+            let frame = quality_peer::load_frame(&run.image, reference.size)?;
+            let label = format!("llvmpipe {}", run.mode);
+            let heat = heat_dir.join(format!("{name}_{}.png", file_name(&label)));
+            quality_plot::heat_map(&heat, &frame, &reference)?;
+            rows.push(Row {
+                scene: name.clone(),
+                reference: kind,
+                filter: label,
+                ms: run.ms,
+                ns_per_pixel: run.ns_per_pixel,
+                errors: compare(&frame, &reference, &mut scratch),
+            });
+        }
+        notes.extend(auto_verdicts(&name, &rows));
         let points: Vec<quality_plot::Point> = rows
             .iter()
             .filter(|r| r.scene == name)
@@ -204,9 +264,44 @@ fn self_error(coarse: &Reference, fine: &Reference, scratch: &mut Vec<f64>) -> E
     compare(&frame, &both, scratch)
 }
 
+/// How each `auto` run of a scene stands against the time–error frontier
+/// of the scene's fixed filters (not `auto`, not the peer): on it (or
+/// beyond), within 10 % of its time at equal or lower error, or not.
+fn auto_verdicts(scene: &str, rows: &[Row]) -> Vec<String> {
+    let rows: Vec<&Row> = rows.iter().filter(|r| r.scene == scene).collect();
+    let fixed: Vec<&Row> = rows
+        .iter()
+        .copied()
+        .filter(|r| !r.filter.starts_with("auto") && !r.filter.starts_with("llvmpipe"))
+        .collect();
+    let points: Vec<(f64, f64)> = fixed.iter().map(|r| (r.ms, r.errors.rmse)).collect();
+    rows.iter()
+        .filter(|r| r.filter.starts_with("auto"))
+        .map(|r| {
+            let ratio = slowdown(r.ms, r.errors.rmse, &points);
+            let rival = fixed
+                .iter()
+                .filter(|f| f.errors.rmse <= r.errors.rmse)
+                .min_by(|a, b| a.ms.total_cmp(&b.ms))
+                .map_or("none", |f| f.filter.as_str());
+            let verdict = if ratio <= 1.0 {
+                "on the frontier".to_owned()
+            } else if ratio <= 1.1 {
+                format!("within 10 % ({ratio:.2}× {rival})")
+            } else {
+                format!("OFF the frontier: {ratio:.2}× the time of {rival} at equal or lower error")
+            };
+            format!(
+                "{scene}: {} ({:.2} ms, RMSE {:.3}): {verdict}",
+                r.filter, r.ms, r.errors.rmse
+            )
+        })
+        .collect()
+}
+
 /// A filter's name as part of a file name (`super:4` → `super-4`).
 fn file_name(filter: &str) -> String {
-    filter.replace(':', "-")
+    filter.replace([':', ' '], "-")
 }
 
 /// A one-line progress bar on standard error.

@@ -460,3 +460,117 @@ fn quality_measures_every_filter_on_every_scene() {
         }
     }
 }
+
+#[test]
+fn quality_measures_the_peer_in_the_same_run() {
+    // A stand-in peer: a shell script that "times" one mode and saves, as
+    // its frame, txtmp's own trilinear render of the scene, so that its
+    // row must show exactly txtmp's trilinear error.
+    let dir = scratch("cli_quality_peer");
+    let scenes = dir.join("scenes");
+    std::fs::create_dir_all(&scenes).unwrap();
+    let scene = scenes.join("peer_base_checker.toml");
+    let text = std::fs::read_to_string(workspace("examples/quality/peer_base_checker.toml"))
+        .unwrap()
+        .replacen("size = [", "size = [64, 64] # was [", 1);
+    std::fs::write(&scene, text).unwrap();
+    let frame = dir.join("frame.png");
+    let s = scene.to_str().unwrap();
+    let run = txtmp(&[
+        "render",
+        s,
+        "-o",
+        frame.to_str().unwrap(),
+        "--filter",
+        "trilinear",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let script = dir.join("fake_peer.sh");
+    std::fs::write(
+        &script,
+        format!(
+            "# called as: fake_peer.sh bench --save --out JSON\n\
+             cp '{}' \"$PEER_OUT/base_checker_trilinear.png\"\n\
+             echo '{{\"runs\": [{{\"scene\": \"base\", \"texture\": \"checker\", \"mode\": \"trilinear\", \
+             \"ms_median\": 7.25, \"ns_per_px\": 13.5}}]}}' > \"$4\"\n",
+            frame.display()
+        ),
+    )
+    .unwrap();
+    let report = dir.join("report");
+    let run = txtmp(&[
+        "quality",
+        "--scenes",
+        scenes.to_str().unwrap(),
+        "--filters",
+        "trilinear,sat",
+        "--frames",
+        "1",
+        "--dense",
+        "4",
+        "--peer",
+        "llvmpipe",
+        "--peer-python",
+        "/bin/sh",
+        "--peer-script",
+        script.to_str().unwrap(),
+        "-o",
+        report.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let csv = std::fs::read_to_string(report.join("results.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let row = |filter: &str| {
+        rows.iter()
+            .find(|r| r[2] == filter)
+            .unwrap_or_else(|| panic!("{csv}"))
+    };
+    let (ours, peer) = (row("trilinear"), row("llvmpipe trilinear"));
+    assert_eq!(peer[0], "peer_base_checker");
+    assert_eq!((peer[3], peer[4]), ("7.2500", "13.50"));
+    assert_eq!(peer[5..], ours[5..], "same frame, same error: {csv}");
+    assert!(
+        report
+            .join("heatmaps/peer_base_checker_llvmpipe-trilinear.png")
+            .exists()
+    );
+    // A peer that fails is an error naming its script.
+    std::fs::write(&script, "exit 3\n").unwrap();
+    let run = txtmp(&[
+        "quality",
+        "--scenes",
+        scenes.to_str().unwrap(),
+        "--filters",
+        "sat",
+        "--frames",
+        "1",
+        "--dense",
+        "2",
+        "--peer",
+        "llvmpipe",
+        "--peer-python",
+        "/bin/sh",
+        "--peer-script",
+        script.to_str().unwrap(),
+        "-o",
+        report.to_str().unwrap(),
+    ]);
+    assert!(!run.status.success());
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("fake_peer.sh") && err.contains("peer benchmark failed"),
+        "{err}"
+    );
+}
