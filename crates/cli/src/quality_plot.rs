@@ -89,12 +89,26 @@ pub fn error_vs_time(path: &Path, title: &str, points: &[Point]) -> txtmp_core::
             .map_err(|e| plot_error(path, e))?
             .label("Pareto frontier")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
-        let blue = RGBColor(30, 70, 180);
+        // Fixed filters blue, auto green, the peer orange.
+        let colour = |label: &str| {
+            if label.starts_with("auto") {
+                RGBColor(20, 140, 60)
+            } else if label.starts_with("llvmpipe") {
+                RGBColor(230, 120, 0)
+            } else {
+                RGBColor(30, 70, 180)
+            }
+        };
         chart
             .draw_series(points.iter().map(|p| {
+                let c = colour(p.label);
                 EmptyElement::at((p.ms, p.rmse))
-                    + Circle::new((0, 0), 5, blue.filled())
-                    + Text::new(p.label.to_owned(), (7, -16), (FONT_NAME, 15))
+                    + Circle::new((0, 0), 5, c.filled())
+                    + Text::new(
+                        p.label.to_owned(),
+                        (7, -16),
+                        (FONT_NAME, 15).into_font().color(&c),
+                    )
             }))
             .map_err(|e| plot_error(path, e))?;
         chart

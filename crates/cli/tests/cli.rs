@@ -371,6 +371,27 @@ fn a_missing_texture_names_the_layer() {
     assert!(!out.exists());
 }
 
+/// `txtmp quality` on `scenes` with `filters`, one timed frame, a dense
+/// reference of `dense`² samples, and `extra` arguments.
+fn quality(scenes: &Path, report: &Path, filters: &str, dense: u32, extra: &[&str]) -> Output {
+    let dense = dense.to_string();
+    let mut args = vec![
+        "quality",
+        "--scenes",
+        scenes.to_str().unwrap(),
+        "--filters",
+        filters,
+        "--frames",
+        "1",
+        "--dense",
+        &dense,
+        "-o",
+        report.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    txtmp(&args)
+}
+
 #[test]
 fn quality_measures_every_filter_on_every_scene() {
     let dir = scratch("cli_quality");
@@ -391,19 +412,7 @@ fn quality_measures_every_filter_on_every_scene() {
     let photo = photo.replace("data/astronaut256.png", "no_such_image.png");
     std::fs::write(scenes.join("photo_plane.toml"), photo).unwrap();
     let report = dir.join("report");
-    let run = txtmp(&[
-        "quality",
-        "--scenes",
-        scenes.to_str().unwrap(),
-        "--filters",
-        "point,sat,super:4",
-        "--frames",
-        "1",
-        "--dense",
-        "4",
-        "-o",
-        report.to_str().unwrap(),
-    ]);
+    let run = quality(&scenes, &report, "point,sat,super:4", 4, &[]);
     assert!(
         run.status.success(),
         "{}",
@@ -502,25 +511,15 @@ fn quality_measures_the_peer_in_the_same_run() {
     )
     .unwrap();
     let report = dir.join("report");
-    let run = txtmp(&[
-        "quality",
-        "--scenes",
-        scenes.to_str().unwrap(),
-        "--filters",
-        "trilinear,sat",
-        "--frames",
-        "1",
-        "--dense",
-        "4",
+    let peer = [
         "--peer",
         "llvmpipe",
         "--peer-python",
         "/bin/sh",
         "--peer-script",
-        script.to_str().unwrap(),
-        "-o",
-        report.to_str().unwrap(),
-    ]);
+    ];
+    let peer_args = [&peer[..], &[script.to_str().unwrap()]].concat();
+    let run = quality(&scenes, &report, "trilinear,sat", 4, &peer_args);
     assert!(
         run.status.success(),
         "{}",
@@ -548,25 +547,7 @@ fn quality_measures_the_peer_in_the_same_run() {
     );
     // A peer that fails is an error naming its script.
     std::fs::write(&script, "exit 3\n").unwrap();
-    let run = txtmp(&[
-        "quality",
-        "--scenes",
-        scenes.to_str().unwrap(),
-        "--filters",
-        "sat",
-        "--frames",
-        "1",
-        "--dense",
-        "2",
-        "--peer",
-        "llvmpipe",
-        "--peer-python",
-        "/bin/sh",
-        "--peer-script",
-        script.to_str().unwrap(),
-        "-o",
-        report.to_str().unwrap(),
-    ]);
+    let run = quality(&scenes, &report, "sat", 2, &peer_args);
     assert!(!run.status.success());
     let err = String::from_utf8_lossy(&run.stderr);
     assert!(
