@@ -261,3 +261,93 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
         }
     }
 }
+
+/// A superellipsoid seen from (3, −4, 2), with `render` and `layers`
+/// (bodies of `[render]` and of the model's layer tables), and maybe a
+/// second model.
+fn skipping_scene(render: &str, layers: &str, extra: &str) -> txtmp::Scene {
+    crate::support::scene(&format!(
+        "[output]\nsize = [96, 72]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[render]\n{render}\n[[model]]\nkind = \"superellipsoid\"\nsegments = [32, 16]\n{layers}\n{extra}"
+    ))
+}
+
+const ONE_LAYER: &str = "[[model.layer]]\ntexture = \"checker:64:8\"\n";
+
+#[test]
+fn a_frame_skips_what_its_scene_does_not_need() {
+    let r = Renderer::new(2);
+    let run = |scene: &txtmp::Scene| {
+        let p = r.prepare(scene).unwrap();
+        let mut t = p.new_target().unwrap();
+        let stats = r.render(&p, &mut t, &Control::default()).unwrap();
+        (p.stats(), stats, t)
+    };
+    // point, unshaded, one opaque layer: no table, no light, no blend.
+    let (built, s, _) = run(&skipping_scene(
+        "filter = \"point\"\nshading = \"none\"",
+        ONE_LAYER,
+        "",
+    ));
+    assert_eq!(
+        built,
+        txtmp::PrepareStats {
+            textures: 1,
+            ..Default::default()
+        }
+    );
+    assert!(s.pixels_shaded > 300, "{s:?}");
+    assert_eq!((s.vertices_lit, s.blends, s.samples_magnified), (0, 0, 0));
+    assert_eq!(s.samples, s.pixels_shaded);
+    // Gouraud lights every vertex once; a wireframe lights none.
+    let scene = skipping_scene("shading = \"gouraud\"", ONE_LAYER, "");
+    let verts = scene.models[0].model.world_mesh().unwrap().vertices.len() as u64;
+    assert_eq!(run(&scene).1.vertices_lit, verts);
+    let wire = skipping_scene("shading = \"gouraud\"\nmode = \"wireframe\"", ONE_LAYER, "");
+    assert_eq!(run(&wire).1.vertices_lit, 0);
+    // A translucent second layer blends once per pixel; the opaque bottom
+    // layer never does.
+    let two =
+        format!("{ONE_LAYER}[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n");
+    let (built, s, _) = run(&skipping_scene("filter = \"sat\"", &two, ""));
+    assert_eq!(
+        (built.textures, built.sat_tables, built.mip_pyramids),
+        (2, 2, 0)
+    );
+    assert_eq!(s.samples, 2 * s.pixels_shaded);
+    assert_eq!(s.blends, s.pixels_shaded);
+    // A second model behind the camera costs no triangle setup and adds
+    // no texture twice.
+    let behind = format!(
+        "[[model]]\nkind = \"superellipsoid\"\nsegments = [8, 4]\ntransform = [{{ translate = [9, -12, 6] }}]\n{ONE_LAYER}"
+    );
+    let scene = skipping_scene("filter = \"sat\"", ONE_LAYER, &behind);
+    let far = scene.models[1].model.world_mesh().unwrap().triangle_count() as u64;
+    let (built, s2, _) = run(&scene);
+    let (_, s1, _) = run(&skipping_scene("filter = \"sat\"", ONE_LAYER, ""));
+    assert_eq!(built.sat_tables, 1, "one texture, one table");
+    assert_eq!(s2.outside, s1.outside + far, "{s2:?}");
+    assert_eq!((s2.drawn, s2.pixels_shaded), (s1.drawn, s1.pixels_shaded));
+}
+
+#[test]
+fn magnified_pixels_take_no_table() {
+    // So close that every footprint is under a texel: sat's frame is the
+    // bilinear frame, and every sample counts as magnified.
+    let r = Renderer::new(2);
+    let close = |filter: &str| {
+        crate::support::scene(&format!(
+            "[output]\nsize = [64, 48]\n[camera]\neye = [0, -1.3, 0.2]\ntarget = [0, 0, 0.2]\nfov_y_deg = 20\n[render]\nfilter = \"{filter}\"\nshading = \"none\"\n[[model]]\nkind = \"superellipsoid\"\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:64:8\"\n"
+        ))
+    };
+    let frame = |filter: &str| {
+        let p = r.prepare(&close(filter)).unwrap();
+        let mut t = p.new_target().unwrap();
+        let stats = r.render(&p, &mut t, &Control::default()).unwrap();
+        (stats, t.color)
+    };
+    let (sat, sat_frame) = frame("sat");
+    let (_, bilinear_frame) = frame("bilinear");
+    assert!(sat.samples > 1000);
+    assert_eq!(sat.samples_magnified, sat.samples, "{sat:?}");
+    assert_eq!(sat_frame, bilinear_frame);
+}

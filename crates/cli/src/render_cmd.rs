@@ -96,6 +96,19 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
             stats.drawn,
             stats.pixels_shaded
         );
+        let built = prepared.stats();
+        eprintln!(
+            "built: {} textures, {} summed-area tables, {} mip pyramids, {} repeated-integration tables; \
+             {} vertices lit, {} samples ({} magnified, no table), {} blends",
+            built.textures,
+            built.sat_tables,
+            built.mip_pyramids,
+            built.repeated_tables,
+            stats.vertices_lit,
+            stats.samples,
+            stats.samples_magnified,
+            stats.blends
+        );
     }
     Ok(())
 }

@@ -28,6 +28,6 @@ pub use error::{Error, Location, ParamError, Result};
 /// The maths types of the API (`DVec3`, `Mat4`, …), re-exported.
 pub use glam;
 pub use mesh::{Geometry, Mesh, Model, Vertex};
-pub use render::{Control, Prepared, RenderStats, Renderer};
+pub use render::{Control, PrepareStats, Prepared, RenderStats, Renderer};
 pub use scene::Scene;
 pub use target::Target;

@@ -6,7 +6,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::shade::{BandRows, Coverage, Pending, Shade};
+use super::shade::{BandRows, Coverage, Pending, Shade, ShadeCounts};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
 use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
@@ -79,25 +79,31 @@ pub(super) fn render(
         ..RenderStats::default()
     };
 
-    transform_vertices(pool, p, &mut target.scratch.verts);
+    stats.vertices_lit = transform_vertices(pool, p, &mut target.scratch.verts);
     let chunks = build_triangles(pool, p, target, &mut stats);
     if control.cancel.load(Ordering::Relaxed) {
         stats.cancelled = true;
         return Ok(stats);
     }
     bin(p, &mut target.scratch, chunks);
-    stats.pixels_shaded = draw_bands(pool, p, target, control, pass, chunks);
+    let counts = draw_bands(pool, p, target, control, pass, chunks);
+    stats.pixels_shaded = counts.shaded;
+    stats.samples = counts.samples;
+    stats.samples_magnified = counts.magnified;
+    stats.blends = counts.blends;
     stats.cancelled = control.cancel.load(Ordering::Relaxed);
     Ok(stats)
 }
 
-/// Phase 1: every vertex to clip space, with its Gouraud intensity.
-fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) {
+/// Phase 1: every vertex to clip space, with its Gouraud intensity when
+/// the frame shows it; returns the vertices lit.
+fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) -> u64 {
     let total = *p.vertex_start.last().unwrap_or(&0);
     verts.resize(total, ClipVert::default());
     let clip_from_world = p.view.clip_from_world.as_mat4();
     let (light, diffuse, ambient) = p.light;
-    let lit = p.shading == Shading::Gouraud;
+    // A wireframe shows no shading.
+    let lit = p.shading == Shading::Gouraud && p.mode != Mode::Wireframe;
     let out = Shards::new(verts);
     pool.run(total.div_ceil(VERTEX_CHUNK), &|c| {
         let start = c * VERTEX_CHUNK;
@@ -122,6 +128,7 @@ fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) {
             };
         }
     });
+    if lit { total as u64 } else { 0 }
 }
 
 /// Phase 2: classify, clip, project and cull every triangle, chunk by
@@ -266,7 +273,7 @@ fn bin(p: &Prepared, s: &mut crate::target::Scratch, chunks: usize) {
     s.bin_start[0] = 0;
 }
 
-/// Phase 4: every band, in parallel; returns the pixels shaded.
+/// Phase 4: every band, in parallel; returns what the bands did.
 fn draw_bands(
     pool: &Pool,
     p: &Prepared,
@@ -274,7 +281,7 @@ fn draw_bands(
     control: &Control,
     pass: Pass,
     chunks: usize,
-) -> u64 {
+) -> Counts {
     let [w, h] = p.view.size;
     let w_us = w as usize;
     let scratch = &target.scratch;
@@ -282,7 +289,12 @@ fn draw_bands(
     let color = Shards::new(&mut target.color);
     let depth = Shards::new(&mut target.depth);
     let coverage = Shards::new(&mut target.coverage);
-    let shaded = AtomicU64::new(0);
+    let (shaded, samples, magnified, blends) = (
+        AtomicU64::new(0),
+        AtomicU64::new(0),
+        AtomicU64::new(0),
+        AtomicU64::new(0),
+    );
     pool.run(p.bands(), &|b| {
         if control.cancel.load(Ordering::Relaxed) {
             return;
@@ -306,15 +318,18 @@ fn draw_bands(
         let entries =
             &scratch.bin[scratch.bin_start[b] as usize..scratch.bin_start[b + 1] as usize];
         let tris = || entries.iter().map(|&(c, i)| &lists[c as usize][i as usize]);
-        let n = match pass {
-            Pass::Coverage => band(
-                tris(),
-                y0,
-                y1,
-                w,
-                p.perspective,
-                &mut Coverage { rows: &mut rows },
-            ),
+        let c = match pass {
+            Pass::Coverage => Counts {
+                shaded: band(
+                    tris(),
+                    y0,
+                    y1,
+                    w,
+                    p.perspective,
+                    &mut Coverage { rows: &mut rows },
+                ),
+                ..Counts::default()
+            },
             Pass::Shade => match p.filter {
                 Filter::Point => shade_band(p, Point, tris(), y0, y1, &mut rows),
                 Filter::Trilinear => shade_band(p, Trilinear, tris(), y0, y1, &mut rows),
@@ -333,10 +348,27 @@ fn draw_bands(
                 Filter::Auto(level) => shade_band(p, Auto { level }, tris(), y0, y1, &mut rows),
             },
         };
-        shaded.fetch_add(n, Ordering::Relaxed);
+        shaded.fetch_add(c.shaded, Ordering::Relaxed);
+        samples.fetch_add(c.samples, Ordering::Relaxed);
+        magnified.fetch_add(c.magnified, Ordering::Relaxed);
+        blends.fetch_add(c.blends, Ordering::Relaxed);
         control.bands_done.fetch_add(1, Ordering::Relaxed);
     });
-    shaded.into_inner()
+    Counts {
+        shaded: shaded.into_inner(),
+        samples: samples.into_inner(),
+        magnified: magnified.into_inner(),
+        blends: blends.into_inner(),
+    }
+}
+
+/// What a band did (see [`RenderStats`]).
+#[derive(Clone, Copy, Default)]
+struct Counts {
+    shaded: u64,
+    samples: u64,
+    magnified: u64,
+    blends: u64,
 }
 
 fn shade_band<'t, S: Sampler>(
@@ -346,7 +378,7 @@ fn shade_band<'t, S: Sampler>(
     y0: u32,
     y1: u32,
     rows: &mut BandRows<'_>,
-) -> u64 {
+) -> Counts {
     let w = p.view.size[0];
     let wire = p.mode == Mode::Wireframe;
     let mut op = Shade {
@@ -356,9 +388,11 @@ fn shade_band<'t, S: Sampler>(
         depth_test: wire || p.hidden == Hidden::ZBuffer,
         depth_only: wire,
         pending: Pending::new(),
+        counts: ShadeCounts::default(),
     };
     let n = band(tris.clone(), y0, y1, w, p.perspective, &mut op);
     op.flush();
+    let c = op.counts;
     if wire {
         let ink = if p.background.iter().map(|&c| u32::from(c)).sum::<u32>() > 3 * 127 {
             [0; 3]
@@ -369,7 +403,12 @@ fn shade_band<'t, S: Sampler>(
             wire_edges(t, y0, y1, w, ink, p.perspective, op.rows);
         }
     }
-    n
+    Counts {
+        shaded: n,
+        samples: c.samples,
+        magnified: c.magnified,
+        blends: c.blends,
+    }
 }
 
 /// Scan-converts `tris` over rows `y0..y1`.

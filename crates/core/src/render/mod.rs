@@ -48,8 +48,33 @@ pub struct RenderStats {
     pub drawn: u64,
     /// Pixels shaded (passed the depth test).
     pub pixels_shaded: u64,
+    /// Vertices whose Gouraud intensity was computed (0 with shading off).
+    pub vertices_lit: u64,
+    /// Texture samples taken (a pixel takes one per layer).
+    pub samples: u64,
+    /// Of those, footprints under a texel, which every filter serves by
+    /// bilinear reconstruction, reading no table (counted for filters
+    /// that read derivatives; 0 otherwise).
+    pub samples_magnified: u64,
+    /// Layer colours blended over the one below (0 when every pixel's
+    /// layers are one opaque layer).
+    pub blends: u64,
     /// Whether the frame was cancelled (bands not drawn keep the background).
     pub cancelled: bool,
+}
+
+/// What `prepare` built: textures and the tables their filter reads.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PrepareStats {
+    /// Distinct textures loaded or generated (one per source, however
+    /// many layers name it).
+    pub textures: u64,
+    /// Summed-area tables.
+    pub sat_tables: u64,
+    /// Mip pyramids.
+    pub mip_pyramids: u64,
+    /// Repeated-integration tables (one per texture and wrap mode).
+    pub repeated_tables: u64,
 }
 
 /// Progress and cancellation of a frame, shared with another thread.
@@ -125,6 +150,29 @@ impl Prepared {
     #[must_use]
     pub fn textures(&self) -> &[Tables] {
         &self.textures
+    }
+
+    /// What was built, counted from the textures' tables (for another
+    /// filter space, the working values' tables: high and low bytes each).
+    #[must_use]
+    pub fn stats(&self) -> PrepareStats {
+        let mut s = PrepareStats {
+            textures: self.textures.len() as u64,
+            ..PrepareStats::default()
+        };
+        let mut count = |t: &Tables| {
+            s.sat_tables += u64::from(t.sat.is_some());
+            s.mip_pyramids += u64::from(t.mips.is_some());
+            s.repeated_tables += t.repeated.len() as u64;
+        };
+        for t in &self.textures {
+            count(t);
+            if let Some(wide) = &t.wide {
+                count(&wide.high);
+                count(&wide.low);
+            }
+        }
+        s
     }
 }
 

@@ -60,6 +60,15 @@ pub(super) struct Shade<'a, 'b, S> {
     /// Only write depth (the first pass of the wireframe).
     pub depth_only: bool,
     pub pending: Pending,
+    pub counts: ShadeCounts,
+}
+
+/// What the shading of a band counted (see `RenderStats`).
+#[derive(Clone, Copy, Default)]
+pub(super) struct ShadeCounts {
+    pub samples: u64,
+    pub magnified: u64,
+    pub blends: u64,
 }
 
 /// Blends `new` over `below`, keeping `keep`/256 of what lies below.
@@ -106,6 +115,14 @@ impl<S: Sampler> Shade<'_, '_, S> {
             let (w, h) = (tex.texture.width(), tex.texture.height());
             for (fp, frag) in fps.iter_mut().zip(frags) {
                 *fp = footprint(layer, w, h, frag);
+            }
+            self.counts.samples += n as u64;
+            if S::NEEDS_DERIVATIVES {
+                let magnified = fps[..n].iter().filter(|fp| !fp.is_minified()).count();
+                self.counts.magnified += magnified as u64;
+            }
+            if layer.keep != 0 {
+                self.counts.blends += n as u64;
             }
             tex.sample_batch(&self.sampler, layer.wrap, &fps[..n], &mut texel[..n]);
             for (c, &t) in color.iter_mut().zip(&texel[..n]) {
