@@ -9,6 +9,7 @@
 
 mod clip;
 pub mod color_space;
+pub mod colormap;
 pub mod error;
 pub mod io;
 pub mod limits;

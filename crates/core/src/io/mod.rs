@@ -13,11 +13,11 @@ use std::path::{Path, PathBuf};
 use crate::error::{Error, Location, Result};
 use crate::limits::MAX_FILE_BYTES;
 
-/// Reads a UTF-8 text file of at most [`MAX_FILE_BYTES`].
+/// Reads a file of at most [`MAX_FILE_BYTES`].
 ///
 /// # Errors
-/// I/O failure, a file over the limit, or text that is not UTF-8.
-pub fn read_text(path: &Path) -> Result<String> {
+/// I/O failure or a file over the limit.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
     let meta = std::fs::metadata(path).map_err(|e| Error::io(path, "read", e))?;
     if meta.len() > MAX_FILE_BYTES {
         return Err(Error::limit(
@@ -25,7 +25,15 @@ pub fn read_text(path: &Path) -> Result<String> {
             format!("{} bytes; the most read is {MAX_FILE_BYTES}", meta.len()),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, "read", e))?;
+    std::fs::read(path).map_err(|e| Error::io(path, "read", e))
+}
+
+/// Reads a UTF-8 text file of at most [`MAX_FILE_BYTES`].
+///
+/// # Errors
+/// I/O failure, a file over the limit, or text that is not UTF-8.
+pub fn read_text(path: &Path) -> Result<String> {
+    let bytes = read_bytes(path)?;
     String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|&&b| b == b'\n').count() + 1;

@@ -1,0 +1,235 @@
+//! The 8-bit colormap: nearest entries against a scan of every entry,
+//! the thesis's file against corrupt input, the strategies' guarantees.
+
+use txtmp::colormap::{
+    Indexed8, MAGIC, Nearest, fill, from_bytes, read_indexed, to_bytes, uniform, uniform_palette,
+    write_indexed,
+};
+
+use crate::support::Rng;
+
+/// The nearest of the first `used` entries by the definition: least
+/// squared distance, then least index.
+fn brute(clut: &[[u8; 3]; 256], used: usize, c: [u8; 3]) -> u8 {
+    (0..used)
+        .min_by_key(|&k| {
+            let d: i64 = (0..3)
+                .map(|ch| (i64::from(c[ch]) - i64::from(clut[k][ch])).pow(2))
+                .sum();
+            (d, k)
+        })
+        .unwrap() as u8
+}
+
+fn palettes(rng: &mut Rng) -> Vec<([[u8; 3]; 256], usize)> {
+    let mut byte = || rng.range(0.0, 256.0) as u8;
+    let random: [[u8; 3]; 256] = std::array::from_fn(|_| [byte(), byte(), byte()]);
+    // Every entry twice (ties everywhere), a corner cluster (long lists),
+    // one colour everywhere, a few entries in use.
+    let doubled: [[u8; 3]; 256] = std::array::from_fn(|k| random[k / 2]);
+    let cluster: [[u8; 3]; 256] =
+        std::array::from_fn(|k| [(k % 7) as u8, (k / 7 % 6) as u8, (k / 42) as u8]);
+    let same = [[200, 10, 99]; 256];
+    vec![
+        (uniform_palette(), 256),
+        (random, 256),
+        (doubled, 256),
+        (cluster, 256),
+        (same, 256),
+        (random, 1),
+        (random, 17),
+    ]
+}
+
+#[test]
+fn nearest_entries_are_those_of_a_full_scan() {
+    let mut rng = Rng::new(0xc1a7);
+    for (clut, used) in palettes(&mut rng) {
+        let n = Nearest::new(&clut, used);
+        let check = |c: [u8; 3]| {
+            let want = brute(&clut, used, c);
+            assert_eq!(n.find(c), want, "{c:?} with {used} entries");
+            assert_eq!(n.find_by_scan(c), want);
+        };
+        for _ in 0..60_000 {
+            check([0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8));
+        }
+        // A lattice through the whole cube, cell corners included.
+        for r in (0..=255).step_by(15) {
+            for g in (0..=255).step_by(17) {
+                for b in (3..=255).step_by(36) {
+                    check([r as u8, g as u8, b as u8]);
+                }
+            }
+        }
+        // Next to the entries, where ties and near-ties are.
+        for e in &clut[..used] {
+            for d in [-1i16, 0, 1] {
+                check(e.map(|v| (i16::from(v) + d).clamp(0, 255) as u8));
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore = "every one of the 2^24 colours; run with --ignored (about a minute)"]
+fn nearest_entries_for_every_colour() {
+    let mut rng = Rng::new(5);
+    for (clut, used) in palettes(&mut rng).into_iter().take(4) {
+        let n = Nearest::new(&clut, used);
+        for key in 0u32..1 << 24 {
+            let c = [(key >> 16) as u8, (key >> 8) as u8, key as u8];
+            assert_eq!(n.find(c), n.find_by_scan(c), "{c:?}");
+        }
+    }
+}
+
+fn random_indexed(rng: &mut Rng, w: u32, h: u32) -> Indexed8 {
+    let clut: [[u8; 3]; 256] =
+        std::array::from_fn(|_| [0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8));
+    let index = (0..w * h).map(|_| rng.range(0.0, 256.0) as u8).collect();
+    Indexed8::new(w, h, clut, index).unwrap()
+}
+
+#[test]
+fn the_thesis_file_round_trips() {
+    let mut rng = Rng::new(17);
+    let dir = std::env::temp_dir().join(format!("txtmp_colormap_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (w, h) in [(1, 1), (37, 5), (64, 64)] {
+        let img = random_indexed(&mut rng, w, h);
+        let bytes = to_bytes(&img);
+        assert_eq!(&bytes[..8], &MAGIC);
+        assert_eq!(bytes.len(), 788 + (w * h) as usize);
+        assert_eq!(from_bytes(&bytes).unwrap(), img);
+        let path = dir.join(format!("{w}x{h}.txi"));
+        write_indexed(&path, &img).unwrap();
+        assert_eq!(read_indexed(&path).unwrap(), img);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn corrupt_thesis_files_are_clear_errors() {
+    let mut rng = Rng::new(23);
+    let good = to_bytes(&random_indexed(&mut rng, 9, 4));
+    let with = |at: usize, patch: &[u8]| {
+        let mut b = good.clone();
+        b[at..at + patch.len()].copy_from_slice(patch);
+        b
+    };
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (Vec::new(), "wrong magic"),
+        (good[..7].to_vec(), "wrong magic"),
+        (with(0, b"GIF89a"), "wrong magic"),
+        (good[..8].to_vec(), "truncated"),
+        (good[..787].to_vec(), "truncated"),
+        (
+            good[..good.len() - 1].to_vec(),
+            "shorter than the header says",
+        ),
+        ([&good[..], &[0]].concat(), "longer than the header says"),
+        (with(8, &2u16.to_le_bytes()), "version 2"),
+        (
+            with(12, &0u32.to_le_bytes()),
+            "width: limit exceeded: must be from 1 to 16384, got 0",
+        ),
+        (
+            with(16, &16385u32.to_le_bytes()),
+            "height: limit exceeded: must be from 1 to 16384, got 16385",
+        ),
+        // Sizes whose product overflows 32 bits: refused before anything
+        // is allocated.
+        (
+            with(12, &u32::MAX.to_le_bytes()),
+            "got 4294967295",
+        ),
+    ];
+    for (bytes, want) in cases {
+        let e = from_bytes(&bytes).unwrap_err().to_string();
+        assert!(e.contains(want), "{want:?} not in {e:?}");
+    }
+    // A 16384×16384 header on a short file names the sizes it expected.
+    let big = [
+        &with(12, &16384u32.to_le_bytes())[..16],
+        &16384u32.to_le_bytes(),
+        &[0u8; 768],
+    ]
+    .concat();
+    let e = from_bytes(&big).unwrap_err().to_string();
+    assert!(e.contains("16384×16384 = 268435456 bytes, found 0"), "{e}");
+    // A failed read names the file.
+    let path = std::env::temp_dir().join(format!("txtmp_bad_{}.txi", std::process::id()));
+    std::fs::write(&path, b"nonsense").unwrap();
+    let e = read_indexed(&path).unwrap_err().to_string();
+    assert!(
+        e.contains(&path.display().to_string()) && e.contains("wrong magic"),
+        "{e}"
+    );
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn fill_takes_entries_in_scan_order_and_is_lossless_up_to_256_colours() {
+    let mut rng = Rng::new(29);
+    // 256 distinct colours, each repeated, shuffled.
+    let colours: Vec<[u8; 3]> = (0..256u32)
+        .map(|k| [k as u8, (k * 7) as u8, (255 - k) as u8])
+        .collect();
+    let rgb: Vec<[u8; 3]> = (0..4096)
+        .map(|_| colours[rng.range(0.0, 256.0) as usize])
+        .collect();
+    let img = fill(64, 64, &rgb);
+    assert_eq!(img.to_rgb(), rgb, "at most 256 colours: lossless");
+    // Entries in order of first appearance.
+    let mut first: Vec<[u8; 3]> = Vec::new();
+    for c in &rgb {
+        if !first.contains(c) {
+            first.push(*c);
+        }
+    }
+    assert_eq!(&img.clut[..first.len()], &first[..]);
+    // Past 256 colours: the first 256 keep their entries, later ones take
+    // their nearest entry.
+    let many: Vec<[u8; 3]> = (0..3000)
+        .map(|_| [0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8))
+        .collect();
+    let img = fill(100, 30, &many);
+    let mut seen: Vec<[u8; 3]> = Vec::new();
+    for (c, &i) in many.iter().zip(img.index()) {
+        if seen.len() < 256 && !seen.contains(c) {
+            seen.push(*c);
+        }
+        if seen.contains(c) {
+            assert_eq!(img.clut[usize::from(i)], *c);
+        } else {
+            assert_eq!(i, brute(&img.clut, 256, *c), "{c:?}");
+        }
+    }
+}
+
+#[test]
+fn uniform_maps_every_colour_within_half_a_level() {
+    let clut = uniform_palette();
+    let mut sorted = clut.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    assert_eq!(sorted.len(), 256, "256 distinct entries");
+    assert!(clut.contains(&[0; 3]) && clut.contains(&[255; 3]));
+    let mut rng = Rng::new(31);
+    let rgb: Vec<[u8; 3]> = (0..20_000)
+        .map(|_| [0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8))
+        .collect();
+    let img = uniform(200, 100, &rgb);
+    for (c, m) in rgb.iter().zip(img.to_rgb()) {
+        // Half a step: 25.5 for 6 levels, 21.25 for 7 (the nearest entry
+        // in 3-D is at most as far as the per-channel rounding).
+        let d2: i32 = (0..3)
+            .map(|ch| (i32::from(c[ch]) - i32::from(m[ch])).pow(2))
+            .sum();
+        assert!(
+            d2 as f64 <= 25.5f64.powi(2) * 2.0 + 21.25f64.powi(2),
+            "{c:?} -> {m:?}"
+        );
+    }
+}
