@@ -1,6 +1,7 @@
 //! `render` allocates nothing once a target has seen the scene: counted by
-//! a global allocator. One test in this binary, so nothing else allocates
-//! while it counts.
+//! a global allocator. No test harness (`harness = false`): libtest's own
+//! threads would allocate while it counts (its main thread's first wait on
+//! a channel does, at a moment that depends on the load).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::Path;
@@ -30,7 +31,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
+fn main() {
+    render_allocates_nothing_after_the_first_frame();
+    println!("render allocates nothing after the first frame: ok");
+}
+
 fn render_allocates_nothing_after_the_first_frame() {
     let base = "[output]\nsize = [200, 150]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n";
     let torus = "[[model]]\nkind = \"supertoroid\"\nk = 2\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n";
