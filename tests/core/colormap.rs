@@ -2,9 +2,18 @@
 //! the thesis's file against corrupt input, the strategies' guarantees.
 
 use txtmp::colormap::{
-    Indexed8, MAGIC, Nearest, fill, from_bytes, read_indexed, to_bytes, uniform, uniform_palette,
+    Indexed8, MAGIC, Nearest, from_bytes, quantize, read_indexed, to_bytes, uniform_palette,
     write_indexed,
 };
+use txtmp::scene::{Colormap, Dither};
+
+fn fill(w: u32, h: u32, rgb: &[[u8; 3]]) -> Indexed8 {
+    quantize(w, h, rgb, Colormap::Fill, Dither::None, 256)
+}
+
+fn uniform(w: u32, h: u32, rgb: &[[u8; 3]]) -> Indexed8 {
+    quantize(w, h, rgb, Colormap::Uniform, Dither::None, 256)
+}
 
 use crate::support::Rng;
 
@@ -140,10 +149,7 @@ fn corrupt_thesis_files_are_clear_errors() {
         ),
         // Sizes whose product overflows 32 bits: refused before anything
         // is allocated.
-        (
-            with(12, &u32::MAX.to_le_bytes()),
-            "got 4294967295",
-        ),
+        (with(12, &u32::MAX.to_le_bytes()), "got 4294967295"),
     ];
     for (bytes, want) in cases {
         let e = from_bytes(&bytes).unwrap_err().to_string();
@@ -232,4 +238,119 @@ fn uniform_maps_every_colour_within_half_a_level() {
             "{c:?} -> {m:?}"
         );
     }
+}
+
+fn psnr(a: &[[u8; 3]], b: &[[u8; 3]]) -> f64 {
+    let se: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| {
+            (0..3)
+                .map(|c| (f64::from(x[c]) - f64::from(y[c])).powi(2))
+                .sum::<f64>()
+        })
+        .sum();
+    10.0 * (255.0f64.powi(2) * (a.len() * 3) as f64 / se).log10()
+}
+
+/// A smooth image of many colours: two hue ramps and a shading, 128×96.
+fn gradient() -> Vec<[u8; 3]> {
+    (0..96u32)
+        .flat_map(|y| {
+            (0..128u32).map(move |x| {
+                [
+                    (x * 2) as u8,
+                    (y * 255 / 95) as u8,
+                    ((x + y) * 255 / 222) as u8 / 2 + 60,
+                ]
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn adaptive_is_lossless_up_to_256_colours_beats_uniform_and_repeats_itself() {
+    let mut rng = Rng::new(37);
+    let colours: Vec<[u8; 3]> = (0..200)
+        .map(|_| [0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8))
+        .collect();
+    let few: Vec<[u8; 3]> = (0..5000)
+        .map(|_| colours[rng.range(0.0, 200.0) as usize])
+        .collect();
+    let img = quantize(100, 50, &few, Colormap::Adaptive, Dither::None, 256);
+    assert_eq!(img.to_rgb(), few);
+    let rgb = gradient();
+    let adaptive = quantize(128, 96, &rgb, Colormap::Adaptive, Dither::None, 256);
+    let flat = uniform(128, 96, &rgb);
+    let (pa, pu) = (psnr(&rgb, &adaptive.to_rgb()), psnr(&rgb, &flat.to_rgb()));
+    assert!(pa > pu + 6.0, "adaptive {pa:.2} dB, uniform {pu:.2} dB");
+    // Fewer colours cost quality, never more.
+    let sixteen = quantize(128, 96, &rgb, Colormap::Adaptive, Dither::None, 16);
+    assert!(sixteen.index().iter().all(|&i| i < 16));
+    assert!(psnr(&rgb, &sixteen.to_rgb()) < pa);
+    assert_eq!(
+        quantize(128, 96, &rgb, Colormap::Adaptive, Dither::None, 256),
+        adaptive
+    );
+}
+
+#[test]
+fn dithering_keeps_the_mean_of_a_flat_colour_between_entries() {
+    // A flat colour between two entries of a 2-colour palette: mapped
+    // plainly it takes one entry; dithered, the mix of both averages to
+    // about the colour.
+    let mut rgb = vec![[0u8; 3]; 64 * 64];
+    rgb[0] = [60, 60, 60];
+    rgb[1] = [100, 100, 100];
+    for c in &mut rgb[2..] {
+        *c = [84, 84, 84];
+    }
+    let mean = |img: &Indexed8| {
+        img.to_rgb()[2..]
+            .iter()
+            .map(|c| f64::from(c[0]))
+            .sum::<f64>()
+            / (rgb.len() - 2) as f64
+    };
+    let plain = quantize(64, 64, &rgb, Colormap::Fill, Dither::None, 2);
+    assert_eq!(&plain.clut[..2], &[[60; 3], [100; 3]]);
+    assert_eq!(mean(&plain), 100.0);
+    let fs = quantize(64, 64, &rgb, Colormap::Fill, Dither::Fs, 2);
+    assert!((mean(&fs) - 84.0).abs() < 0.5, "fs mean {}", mean(&fs));
+    let ordered = quantize(64, 64, &rgb, Colormap::Fill, Dither::Ordered, 2);
+    let m = mean(&ordered);
+    assert!(m > 60.0 && m < 100.0, "ordered mean {m}");
+    // Both use both entries, and repeat themselves exactly.
+    for (img, d) in [(&fs, Dither::Fs), (&ordered, Dither::Ordered)] {
+        assert!(img.index()[2..].contains(&0) && img.index()[2..].contains(&1));
+        assert_eq!(&quantize(64, 64, &rgb, Colormap::Fill, d, 2), img);
+    }
+    // On a photo-like image, error diffusion lowers the error of the
+    // local mean: blur both and compare.
+    let grad = gradient();
+    let q = |d| quantize(128, 96, &grad, Colormap::Uniform, d, 256).to_rgb();
+    let blur = |img: &[[u8; 3]]| -> Vec<f64> {
+        (1..95)
+            .flat_map(|y| (1..127).map(move |x| (y, x)))
+            .map(|(y, x)| {
+                let mut s = 0.0;
+                for dy in 0..3 {
+                    for dx in 0..3 {
+                        s += f64::from(img[(y + dy - 1) * 128 + x + dx - 1][1]);
+                    }
+                }
+                s / 9.0
+            })
+            .collect()
+    };
+    let truth = blur(&grad);
+    let err = |img: &[[u8; 3]]| {
+        blur(img)
+            .iter()
+            .zip(&truth)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+    };
+    assert!(err(&q(Dither::Fs)) < 0.5 * err(&q(Dither::None)));
+    assert!(err(&q(Dither::Ordered)) < err(&q(Dither::None)));
 }

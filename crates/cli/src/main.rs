@@ -4,6 +4,7 @@ mod mesh_cmd;
 mod quality_cmd;
 mod quality_peer;
 mod quality_plot;
+mod quantize_cmd;
 mod render_cmd;
 
 use std::process::ExitCode;
@@ -21,6 +22,8 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     Mesh(mesh_cmd::MeshArgs),
+    Quantize(quantize_cmd::QuantizeArgs),
+    Convert(quantize_cmd::ConvertArgs),
     Quality(quality_cmd::QualityArgs),
     Render(render_cmd::RenderArgs),
 }
@@ -29,6 +32,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Mesh(args) => mesh_cmd::run(&args),
+        Command::Quantize(args) => quantize_cmd::run_quantize(&args),
+        Command::Convert(args) => quantize_cmd::run_convert(&args),
         Command::Quality(args) => quality_cmd::run(&args),
         Command::Render(args) => render_cmd::run(&args),
     };

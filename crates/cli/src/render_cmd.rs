@@ -4,8 +4,10 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use clap::Args;
+use txtmp_core::colormap::{display, to_png};
 use txtmp_core::io::frame::{FrameFormat, write_frame};
-use txtmp_core::scene::{Filter, FilterSpace};
+use txtmp_core::io::write_atomic;
+use txtmp_core::scene::{Colormap, Dither, Filter, FilterSpace};
 use txtmp_core::{Control, Error, Location, Renderer, Scene};
 
 /// Render a scene file to an image.
@@ -30,6 +32,15 @@ pub struct RenderArgs {
     /// the scene's `render.filter_space`.
     #[arg(long, value_name = "SPACE", value_parser = parse_space)]
     filter_space: Option<FilterSpace>,
+    /// Show the frame as the 8-bit display would (fill, uniform,
+    /// adaptive), overriding the scene's `render.colormap`; a PNG is then
+    /// written indexed.
+    #[arg(long, value_name = "STRATEGY", value_parser = ["none", "fill", "uniform", "adaptive"])]
+    colormap: Option<String>,
+    /// Dithering with the colormap (none, ordered, fs), overriding the
+    /// scene's `render.dither`.
+    #[arg(long, value_name = "DITHER", value_parser = ["none", "ordered", "fs"])]
+    dither: Option<String>,
     /// Threads to render on (0 = all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -69,6 +80,12 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
     if let Some(space) = args.filter_space {
         scene.render.filter_space = space;
     }
+    if let Some(c) = &args.colormap {
+        scene.render.colormap = Colormap::from_name(c).expect("clap checked the name");
+    }
+    if let Some(d) = &args.dither {
+        scene.render.dither = Dither::from_name(d).expect("clap checked the name");
+    }
     let renderer = Renderer::new(args.threads);
     let prepared = renderer
         .prepare(&scene)
@@ -77,7 +94,17 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
     let t1 = Instant::now();
     let stats = renderer.render(&prepared, &mut target, &Control::default())?;
     let t2 = Instant::now();
-    write_frame(&args.output, &target, prepared.view())?;
+    match display(&target, scene.render.colormap, scene.render.dither) {
+        // The 8-bit display: an indexed PNG, or the colours it shows.
+        Some(img) if FrameFormat::of(&args.output)? == FrameFormat::Png => {
+            write_atomic(&args.output, &to_png(&img)?)?;
+        }
+        Some(img) => {
+            target.color = img.to_rgb();
+            write_frame(&args.output, &target, prepared.view())?;
+        }
+        None => write_frame(&args.output, &target, prepared.view())?,
+    }
     if args.verbose {
         let [w, h] = scene.output.size;
         eprintln!(

@@ -555,3 +555,143 @@ fn quality_measures_the_peer_in_the_same_run() {
         "{err}"
     );
 }
+
+#[test]
+fn quantize_writes_indexed_png_and_the_thesis_format_and_reports() {
+    let dir = scratch("cli_quantize");
+    // A true-colour input: a frame txtmp renders.
+    let src = dir.join("frame.png");
+    let scene = workspace("examples/quality/zoneplate_plane.toml");
+    let run = txtmp(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        src.to_str().unwrap(),
+        "--size",
+        "96x64",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let original = image::open(&src).unwrap().to_rgb8();
+    for (strategy, dither) in [("adaptive", "none"), ("uniform", "fs"), ("fill", "ordered")] {
+        let png = dir.join(format!("{strategy}_{dither}.png"));
+        let txi = dir.join(format!("{strategy}_{dither}.txi"));
+        for out in [&png, &txi] {
+            let run = txtmp(&[
+                "quantize",
+                src.to_str().unwrap(),
+                "-o",
+                out.to_str().unwrap(),
+                "--strategy",
+                strategy,
+                "--dither",
+                dither,
+                "--report",
+            ]);
+            assert!(
+                run.status.success(),
+                "{}",
+                String::from_utf8_lossy(&run.stderr)
+            );
+            let report = String::from_utf8_lossy(&run.stdout);
+            assert!(
+                report.contains("PSNR") && report.contains("ΔE00"),
+                "{report}"
+            );
+        }
+        // The PNG is indexed and shows what the .txi holds.
+        let bytes = std::fs::read(&png).unwrap();
+        let indexed = txtmp_core::colormap::from_png(&bytes)
+            .unwrap()
+            .expect("an indexed PNG");
+        let thesis = txtmp_core::colormap::read_indexed(&txi).unwrap();
+        assert_eq!(indexed, thesis);
+        assert_eq!((indexed.width(), indexed.height()), original.dimensions());
+    }
+    // The zone plate is grey: at most 256 colours, so adaptive is lossless
+    // and convert round-trips through the thesis's format.
+    let txi = dir.join("grey.txi");
+    let back = dir.join("back.png");
+    assert!(
+        txtmp(&["convert", src.to_str().unwrap(), txi.to_str().unwrap()])
+            .status
+            .success()
+    );
+    assert!(
+        txtmp(&["convert", txi.to_str().unwrap(), back.to_str().unwrap()])
+            .status
+            .success()
+    );
+    assert_eq!(image::open(&back).unwrap().to_rgb8(), original);
+    // Bad input: a corrupt .txi names the file; an unknown output format
+    // is refused before any work.
+    let bad = dir.join("bad.txi");
+    std::fs::write(&bad, b"TXMP8\x1a\n\0\x01").unwrap();
+    let run = txtmp(&["convert", bad.to_str().unwrap(), back.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success() && err.contains("bad.txi") && err.contains("truncated"),
+        "{err}"
+    );
+    let run = txtmp(&[
+        "quantize",
+        src.to_str().unwrap(),
+        "-o",
+        dir.join("x.gif").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success() && err.contains(".gif"), "{err}");
+}
+
+#[test]
+fn render_shows_the_frame_through_the_colormap() {
+    let dir = scratch("cli_render_colormap");
+    let scene = workspace("examples/quality/photo_plane.toml");
+    let (full, eight) = (dir.join("full.png"), dir.join("eight.png"));
+    let s = scene.to_str().unwrap();
+    assert!(
+        txtmp(&["render", s, "-o", full.to_str().unwrap(), "--size", "80x60"])
+            .status
+            .success()
+    );
+    let run = txtmp(&[
+        "render",
+        s,
+        "-o",
+        eight.to_str().unwrap(),
+        "--size",
+        "80x60",
+        "--colormap",
+        "uniform",
+        "--dither",
+        "fs",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let indexed = txtmp_core::colormap::from_png(&std::fs::read(&eight).unwrap())
+        .unwrap()
+        .unwrap();
+    assert_eq!(indexed.clut, txtmp_core::colormap::uniform_palette());
+    // The same frame, quantized by the library, gives the same indices.
+    let frame: Vec<[u8; 3]> = image::open(&full)
+        .unwrap()
+        .to_rgb8()
+        .pixels()
+        .map(|p| p.0)
+        .collect();
+    let want = txtmp_core::colormap::quantize(
+        80,
+        60,
+        &frame,
+        txtmp_core::scene::Colormap::Uniform,
+        txtmp_core::scene::Dither::Fs,
+        256,
+    );
+    assert_eq!(indexed.index(), want.index());
+}

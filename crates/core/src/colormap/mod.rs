@@ -1,16 +1,26 @@
 //! The 8-bit display of the thesis (§2, §2.1): every image went through a
 //! 256-entry colour lookup table (CLUT). [`Indexed8`] is such an image;
 //! [`Nearest`] finds the true nearest entry of a colour; the strategies
-//! fill a CLUT for an image; `file.rs` holds the thesis's image file.
+//! (`fill`, `uniform`, `adaptive`) choose a CLUT for an image and
+//! [`quantize`] maps it, with or without dithering; `file.rs` holds the
+//! thesis's image file.
 //! Integer arithmetic throughout: results are identical on every run.
 
+mod adaptive;
+mod difference;
 mod file;
+mod map;
 mod nearest;
+mod png_indexed;
 mod strategy;
 
+pub use adaptive::{ROUNDS, palette as adaptive_palette};
+pub use difference::{ciede2000, lab, psnr_and_delta_e};
 pub use file::{MAGIC, VERSION, from_bytes, read_indexed, to_bytes, write_indexed};
+pub use map::{AMPLITUDE, display, quantize};
 pub use nearest::Nearest;
-pub use strategy::{UNIFORM_LEVELS, fill, uniform, uniform_palette};
+pub use png_indexed::{from_png, to_png};
+pub use strategy::{UNIFORM_LEVELS, fill_palette, uniform_palette};
 
 /// An indexed image: 256 RGB8 CLUT entries and one index per pixel.
 ///

@@ -1,16 +1,17 @@
 //! The true nearest CLUT entry of a colour: least squared RGB distance,
 //! ties to the lowest index — exact, by Heckbert's locally sorted search.
 //!
-//! The RGB cube is cut into 32³ cells of 8³ colours. A cell keeps, in
-//! index order, the entries whose least distance to the cell is at most
-//! the least over all entries of their greatest distance to it: any
-//! colour in the cell is at most that far from that entry, so its nearest
-//! entry (and every entry tied with it) is on the list. A lookup scans
-//! one short list with integer distances. The thesis hashed colours to
+//! The RGB cube is cut into 16³ cells of 16³ colours. A cell keeps the
+//! entries whose least distance to the cell is at most the least over all
+//! entries of their greatest distance to it: any colour in the cell is at
+//! most that far from that entry, so its nearest entry (and every entry
+//! tied with it) is on the list. The list is sorted by that least
+//! distance, so a lookup stops at the first entry that cannot come
+//! within the best distance found; ties go to the lower index. The thesis hashed colours to
 //! the same end; this finds the same entries as a scan of all 256.
 
 /// Cells per axis.
-const CELLS: usize = 32;
+const CELLS: usize = 16;
 /// Colour values per cell per axis.
 const SIDE: i32 = 256 / CELLS as i32;
 
@@ -22,7 +23,8 @@ pub struct Nearest {
     used: usize,
     /// Start of each cell's candidates in `list`, plus the end.
     start: Vec<u32>,
-    list: Vec<u8>,
+    /// Per cell, (least squared distance to the cell, entry), ascending.
+    list: Vec<(i32, u8)>,
 }
 
 /// Squared distance between two colours.
@@ -42,40 +44,36 @@ impl Nearest {
     pub fn new(clut: &[[u8; 3]; 256], used: usize) -> Self {
         assert!((1..=256).contains(&used), "a CLUT of 1 to 256 entries");
         let entries = &clut[..used];
+        // Per axis, per cell along it and per value: the least and the
+        // greatest squared offset of the cell's values from the value.
+        let mut near = vec![[0i32; 256]; CELLS];
+        let mut far = vec![[0i32; 256]; CELLS];
+        for k in 0..CELLS {
+            let (lo, hi) = (k as i32 * SIDE, k as i32 * SIDE + SIDE - 1);
+            for v in 0..256i32 {
+                let d = (lo - v).max(v - hi).max(0);
+                near[k][v as usize] = d * d;
+                let f = (v - lo).abs().max((hi - v).abs());
+                far[k][v as usize] = f * f;
+            }
+        }
         let mut start = Vec::with_capacity(CELLS * CELLS * CELLS + 1);
         let mut list = Vec::new();
         for cell in 0..CELLS * CELLS * CELLS {
-            let lo = [cell / (CELLS * CELLS), cell / CELLS % CELLS, cell % CELLS]
-                .map(|k| k as i32 * SIDE);
-            let hi = lo.map(|v| v + SIDE - 1);
-            // Per axis, the least and greatest squared offset of the cell
-            // from a value.
-            let near = |c: usize, v: i32| {
-                let d = if v < lo[c] {
-                    lo[c] - v
-                } else if v > hi[c] {
-                    v - hi[c]
-                } else {
-                    0
-                };
-                d * d
+            let [kr, kg, kb] = [cell / (CELLS * CELLS), cell / CELLS % CELLS, cell % CELLS];
+            let sum = |t: &[[i32; 256]], e: &[u8; 3]| {
+                t[kr][usize::from(e[0])] + t[kg][usize::from(e[1])] + t[kb][usize::from(e[2])]
             };
-            let far = |c: usize, v: i32| {
-                let d = (v - lo[c]).abs().max((hi[c] - v).abs());
-                d * d
-            };
-            let bound = entries
-                .iter()
-                .map(|e| (0..3).map(|c| far(c, i32::from(e[c]))).sum::<i32>())
-                .min()
-                .unwrap_or(0);
-            start.push(list.len() as u32);
+            let bound = entries.iter().map(|e| sum(&far, e)).min().unwrap_or(0);
+            let first = list.len();
+            start.push(first as u32);
             for (k, e) in entries.iter().enumerate() {
-                let least: i32 = (0..3).map(|c| near(c, i32::from(e[c]))).sum();
+                let least = sum(&near, e);
                 if least <= bound {
-                    list.push(k as u8);
+                    list.push((least, k as u8));
                 }
             }
+            list[first..].sort_unstable();
         }
         start.push(list.len() as u32);
         Self {
@@ -102,10 +100,14 @@ impl Nearest {
         let (a, b) = (self.start[cell] as usize, self.start[cell + 1] as usize);
         let p = c.map(i32::from);
         let mut best = (i32::MAX, 0u8);
-        for &k in &self.list[a..b] {
+        for &(least, k) in &self.list[a..b] {
+            // Every later entry is at least `least` away (a tie may still
+            // come at equal distance).
+            if least > best.0 {
+                break;
+            }
             let d = dist2(p, self.clut[usize::from(k)]);
-            // The list is in index order: strict < keeps the lowest tie.
-            if d < best.0 {
+            if d < best.0 || (d == best.0 && k < best.1) {
                 best = (d, k);
             }
         }

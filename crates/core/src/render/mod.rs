@@ -205,18 +205,11 @@ impl Renderer {
     ///
     /// # Errors
     /// A size out of range, a texture that cannot be loaded, or an option
-    /// this release does not implement yet (mappings other than `uv`, the
-    /// colormap).
+    /// this release does not implement yet (mappings other than `uv`).
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         crate::target::check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
         let opts = &scene.render;
-        if opts.colormap != crate::scene::Colormap::None {
-            return Err(Error::unsupported(
-                Location::field("render.colormap"),
-                "the 8-bit colormap is not implemented yet",
-            ));
-        }
         let mut sources: Vec<&TextureSource> = Vec::new();
         let mut textures: Vec<Tables> = Vec::new();
         let mut models = Vec::with_capacity(scene.models.len());
