@@ -2,10 +2,9 @@
 //! cuts of the colour cube (Wu 1991, on a 32³ histogram of moments), then
 //! Lloyd (k-means) rounds on the image's distinct colours at full
 //! precision, each colour moved to its nearest entry and each entry to
-//! the mean of its colours. Deterministic: fixed order, f64 sums of
+//! the mean of its colours. (Gathering colours in 6-bit buckets first is
+//! a third faster but loses 0.1 dB, which drops chelsea below pngquant.) Deterministic: fixed order, f64 sums of
 //! integers (exact below 2⁵³).
-
-use std::collections::HashMap;
 
 use super::Nearest;
 
@@ -182,16 +181,30 @@ fn wu(colours: &[([u8; 3], u32)], k: usize) -> Vec<[u8; 3]> {
 }
 
 /// The image's distinct colours with their counts, in order of first
-/// appearance.
+/// appearance: an open-addressing table keyed by the 24-bit colour, at
+/// most half full.
 fn distinct(rgb: &[[u8; 3]]) -> Vec<([u8; 3], u32)> {
-    let mut seen: HashMap<[u8; 3], usize> = HashMap::new();
+    let slots = (2 * rgb.len()).next_power_of_two().clamp(1024, 1 << 25);
+    let (mask, shift) = (slots - 1, 64 - slots.trailing_zeros());
+    // Slot: colour + 1 (0 empty) and its place in `out`.
+    let mut table = vec![(0u32, 0u32); slots];
     let mut out: Vec<([u8; 3], u32)> = Vec::new();
     for &c in rgb {
-        match seen.get(&c) {
-            Some(&i) => out[i].1 += 1,
-            None => {
-                seen.insert(c, out.len());
-                out.push((c, 1));
+        let key = (u32::from(c[0]) << 16 | u32::from(c[1]) << 8 | u32::from(c[2])) + 1;
+        // Fibonacci hashing: the product's high bits.
+        let mut h = (u64::from(key).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> shift) as usize;
+        loop {
+            match table[h] {
+                (0, _) => {
+                    table[h] = (key, out.len() as u32);
+                    out.push((c, 1));
+                    break;
+                }
+                (k, i) if k == key => {
+                    out[i as usize].1 += 1;
+                    break;
+                }
+                _ => h = (h + 1) & mask,
             }
         }
     }
