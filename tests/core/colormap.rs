@@ -354,3 +354,66 @@ fn dithering_keeps_the_mean_of_a_flat_colour_between_entries() {
     assert!(err(&q(Dither::Fs)) < 0.5 * err(&q(Dither::None)));
     assert!(err(&q(Dither::Ordered)) < err(&q(Dither::None)));
 }
+
+#[test]
+fn indexed_pngs_of_every_bit_depth_read_back() {
+    // Written by the png crate directly at 1, 2, 4 and 8 bits per index,
+    // rows of an odd width so that the last byte of a row is partial.
+    let (w, h) = (13u32, 5u32);
+    for bits in [1u8, 2, 4, 8] {
+        let colours = 1usize << bits;
+        let index: Vec<u8> = (0..w * h)
+            .map(|i| ((i * 7 + i / w) as usize % colours) as u8)
+            .collect();
+        let palette: Vec<u8> = (0..colours)
+            .flat_map(|k| [k as u8, 255 - k as u8, 17])
+            .collect();
+        // Pack the indices, most significant bits first.
+        let per_byte = 8 / usize::from(bits);
+        let mut data = Vec::new();
+        for row in index.chunks(w as usize) {
+            for group in row.chunks(per_byte) {
+                let mut byte = 0u8;
+                for (k, &i) in group.iter().enumerate() {
+                    byte |= i << (8 - usize::from(bits) * (k + 1));
+                }
+                data.push(byte);
+            }
+        }
+        let mut bytes = Vec::new();
+        {
+            let mut enc = png::Encoder::new(&mut bytes, w, h);
+            enc.set_color(png::ColorType::Indexed);
+            enc.set_depth(png::BitDepth::from_u8(bits).unwrap());
+            enc.set_palette(palette.clone());
+            enc.write_header().unwrap().write_image_data(&data).unwrap();
+        }
+        let img = txtmp::colormap::from_png(&bytes).unwrap().expect("indexed");
+        assert_eq!(img.index(), &index[..], "{bits} bits");
+        for k in 0..colours {
+            assert_eq!(img.clut[k], [k as u8, 255 - k as u8, 17]);
+        }
+        assert!(
+            img.clut[colours..].iter().all(|e| *e == [0; 3]),
+            "unused entries are black"
+        );
+        // Written back by txtmp and read again: the same image.
+        let again = txtmp::colormap::to_png(&img).unwrap();
+        assert_eq!(txtmp::colormap::from_png(&again).unwrap().unwrap(), img);
+    }
+    // An RGB PNG is not indexed; garbage is an error.
+    let mut rgb = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut rgb, 2, 2);
+        enc.set_color(png::ColorType::Rgb);
+        enc.write_header()
+            .unwrap()
+            .write_image_data(&[9; 12])
+            .unwrap();
+    }
+    assert!(txtmp::colormap::from_png(&rgb).unwrap().is_none());
+    let e = txtmp::colormap::from_png(b"\x89PNG nonsense")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("cannot decode"), "{e}");
+}
