@@ -82,13 +82,11 @@ fn load(path: &Path) -> txtmp_core::Result<Image> {
 }
 
 fn save(path: &Path, img: &Indexed8) -> txtmp_core::Result<()> {
-    match extension(path).as_str() {
-        "txi" => write_indexed(path, img),
-        "png" => write_atomic(path, &to_png(img)?),
-        other => Err(Error::unsupported(
-            Location::file(path),
-            format!("output format \".{other}\"; write .png (indexed) or .txi"),
-        )),
+    check_output(path)?;
+    if extension(path) == "txi" {
+        write_indexed(path, img)
+    } else {
+        write_atomic(path, &to_png(img)?)
     }
 }
 

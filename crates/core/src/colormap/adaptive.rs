@@ -7,6 +7,7 @@
 //! integers (exact below 2⁵³).
 
 use super::Nearest;
+use crate::texture::pack;
 
 /// Lloyd rounds after Wu's cuts.
 pub const ROUNDS: usize = 4;
@@ -190,7 +191,7 @@ fn distinct(rgb: &[[u8; 3]]) -> Vec<([u8; 3], u32)> {
     let mut table = vec![(0u32, 0u32); slots];
     let mut out: Vec<([u8; 3], u32)> = Vec::new();
     for &c in rgb {
-        let key = (u32::from(c[0]) << 16 | u32::from(c[1]) << 8 | u32::from(c[2])) + 1;
+        let key = pack(c) + 1;
         // Fibonacci hashing: the product's high bits.
         let mut h = (u64::from(key).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> shift) as usize;
         loop {

@@ -11,6 +11,8 @@
 //!
 //! Mapping the pixels is `map.rs`'s.
 
+use crate::texture::pack;
+
 /// Levels per channel of the uniform cube: R, G, B.
 pub const UNIFORM_LEVELS: [u32; 3] = [6, 7, 6];
 
@@ -42,8 +44,8 @@ pub fn uniform_palette() -> [[u8; 3]; 256] {
 /// Slots of the colour hash: a power of two over twice 256.
 const SLOTS: usize = 1024;
 
-fn hash(c: [u8; 3]) -> usize {
-    let key = u32::from(c[0]) << 16 | u32::from(c[1]) << 8 | u32::from(c[2]);
+/// The slot of a colour's key (its packed word + 1, so that 0 is empty).
+fn hash(key: u32) -> usize {
     (key.wrapping_mul(0x9e37_79b1) >> 22) as usize
 }
 
@@ -62,8 +64,8 @@ pub fn fill_palette(rgb: &[[u8; 3]], colors: usize) -> ([[u8; 3]; 256], usize) {
         if used == colors {
             break;
         }
-        let key = (u32::from(c[0]) << 16 | u32::from(c[1]) << 8 | u32::from(c[2])) + 1;
-        let mut h = hash(c);
+        let key = pack(c) + 1;
+        let mut h = hash(key);
         while slots[h] != 0 && slots[h] != key {
             h = (h + 1) % SLOTS;
         }
