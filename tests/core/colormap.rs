@@ -54,27 +54,38 @@ fn palettes(rng: &mut Rng) -> Vec<([[u8; 3]; 256], usize)> {
 fn nearest_entries_are_those_of_a_full_scan() {
     let mut rng = Rng::new(0xc1a7);
     for (clut, used) in palettes(&mut rng) {
-        let n = Nearest::new(&clut, used);
-        let check = |c: [u8; 3]| {
-            let want = brute(&clut, used, c);
-            assert_eq!(n.find(c), want, "{c:?} with {used} entries");
-            assert_eq!(n.find_by_scan(c), want);
-        };
-        for _ in 0..60_000 {
-            check([0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8));
-        }
+        let mut colours: Vec<[u8; 3]> = (0..60_000)
+            .map(|_| [0; 3].map(|_: u8| rng.range(0.0, 256.0) as u8))
+            .collect();
         // A lattice through the whole cube, cell corners included.
         for r in (0..=255).step_by(15) {
             for g in (0..=255).step_by(17) {
                 for b in (3..=255).step_by(36) {
-                    check([r as u8, g as u8, b as u8]);
+                    colours.push([r as u8, g as u8, b as u8]);
                 }
             }
         }
         // Next to the entries, where ties and near-ties are.
         for e in &clut[..used] {
             for d in [-1i16, 0, 1] {
-                check(e.map(|v| (i16::from(v) + d).clamp(0, 255) as u8));
+                colours.push(e.map(|v| (i16::from(v) + d).clamp(0, 255) as u8));
+            }
+        }
+        let want: Vec<u8> = colours.iter().map(|&c| brute(&clut, used, c)).collect();
+        // Every cell prepared; then only those of a few colours, so that
+        // most lookups fall in cells not prepared.
+        let few: Vec<[u8; 3]> = colours[..50].to_vec();
+        for n in [
+            Nearest::new(&clut, used),
+            Nearest::for_colours(&clut, used, few.iter().copied(), false),
+            Nearest::for_colours(&clut, used, few.iter().copied(), true),
+        ] {
+            let mut batch = vec![0u8; colours.len()];
+            n.find_into(&colours, &mut batch);
+            for ((&c, &w), &got) in colours.iter().zip(&want).zip(&batch) {
+                assert_eq!(n.find(c), w, "{c:?} with {used} entries");
+                assert_eq!(got, w, "{c:?} with {used} entries, batched");
+                assert_eq!(n.find_by_scan(c), w);
             }
         }
     }
@@ -86,9 +97,17 @@ fn nearest_entries_for_every_colour() {
     let mut rng = Rng::new(5);
     for (clut, used) in palettes(&mut rng).into_iter().take(4) {
         let n = Nearest::new(&clut, used);
-        for key in 0u32..1 << 24 {
-            let c = [(key >> 16) as u8, (key >> 8) as u8, key as u8];
-            assert_eq!(n.find(c), n.find_by_scan(c), "{c:?}");
+        let mut row = vec![[0u8; 3]; 256];
+        let mut got = vec![0u8; 256];
+        for key in 0u32..1 << 16 {
+            for (b, c) in row.iter_mut().enumerate() {
+                *c = [(key >> 8) as u8, key as u8, b as u8];
+            }
+            n.find_into(&row, &mut got);
+            for (c, &k) in row.iter().zip(&got) {
+                assert_eq!(n.find(*c), n.find_by_scan(*c), "{c:?}");
+                assert_eq!(k, n.find_by_scan(*c), "{c:?} batched");
+            }
         }
     }
 }

@@ -2,11 +2,13 @@
 //! cuts of the colour cube (Wu 1991, on a 32³ histogram of moments), then
 //! Lloyd (k-means) rounds on the image's distinct colours at full
 //! precision, each colour moved to its nearest entry and each entry to
-//! the mean of its colours. (Gathering colours in 6-bit buckets first is
-//! a third faster but loses 0.1 dB, which drops chelsea below pngquant.) Deterministic: fixed order, f64 sums of
-//! integers (exact below 2⁵³).
+//! the mean of its colours (integer sums, rounded half up), the nearest
+//! entries found on the coarse grid, prepared only where the colours are.
+//! (Gathering colours in 6-bit buckets first is a third faster but loses
+//! 0.1 dB, which drops chelsea below pngquant.) Deterministic: fixed
+//! order, integer arithmetic after Wu's f64 moments.
 
-use super::Nearest;
+use super::nearest::{Cells, Grid, Nearest};
 use crate::texture::pack;
 
 /// Lloyd rounds after Wu's cuts.
@@ -229,20 +231,26 @@ pub fn palette(rgb: &[[u8; 3]], k: usize) -> ([[u8; 3]; 256], usize) {
     let start = wu(&colours, k);
     let used = start.len();
     clut[..used].copy_from_slice(&start);
+    let (only, cells) = (
+        colours.iter().map(|c| c.0).collect::<Vec<_>>(),
+        Cells::of(Grid::COARSE, colours.iter().map(|c| c.0), false),
+    );
+    let mut nearest = vec![0u8; only.len()];
     for _ in 0..ROUNDS {
-        let nearest = Nearest::new(&clut, used);
-        let mut sums = vec![[0f64; 4]; used];
-        for &(c, count) in &colours {
-            let s = &mut sums[usize::from(nearest.find(c))];
-            let k = f64::from(count);
-            s[0] += k;
+        Nearest::with_cells(&clut, used, &cells).find_into(&only, &mut nearest);
+        let mut sums = vec![[0u64; 4]; used];
+        for (&k, &(c, count)) in nearest.iter().zip(&colours) {
+            let s = &mut sums[usize::from(k)];
+            let n = u64::from(count);
+            s[0] += n;
             for ch in 0..3 {
-                s[ch + 1] += k * f64::from(c[ch]);
+                s[ch + 1] += n * u64::from(c[ch]);
             }
         }
         for (e, s) in clut.iter_mut().zip(&sums) {
-            if s[0] > 0.0 {
-                *e = [1, 2, 3].map(|ch| (s[ch] / s[0]).round().clamp(0.0, 255.0) as u8);
+            if s[0] > 0 {
+                // The mean, rounded half up.
+                *e = [1, 2, 3].map(|ch| ((2 * s[ch] + s[0]) / (2 * s[0])) as u8);
             }
         }
     }

@@ -55,9 +55,14 @@ pub fn quantize(
         Colormap::Adaptive => adaptive_palette(rgb, colors),
         Colormap::None => panic!("quantize needs a colormap strategy"),
     };
-    let nearest = Nearest::new(&clut, used);
+    // Dithered colours stray from the image's: prepare the cells around.
+    let nearest = Nearest::for_colours(&clut, used, rgb.iter().copied(), dither != Dither::None);
     let index = match dither {
-        Dither::None => rgb.iter().map(|&c| nearest.find(c)).collect(),
+        Dither::None => {
+            let mut index = vec![0; rgb.len()];
+            nearest.find_into(rgb, &mut index);
+            index
+        }
         Dither::Ordered => ordered(width, rgb, &nearest),
         Dither::Fs => floyd_steinberg(width, rgb, &nearest, &clut),
     };
@@ -83,23 +88,42 @@ pub fn display(target: &Target, strategy: Colormap, dither: Dither) -> Option<In
 
 fn ordered(width: u32, rgb: &[[u8; 3]], nearest: &Nearest) -> Vec<u8> {
     let w = width as usize;
-    rgb.iter()
-        .enumerate()
-        .map(|(i, c)| {
-            let t = BAYER[i / w % 8][i % w % 8];
+    let mut index = vec![0; rgb.len()];
+    let mut row = vec![[0u8; 3]; w];
+    for (y, (src, out)) in rgb.chunks(w).zip(index.chunks_mut(w)).enumerate() {
+        for (x, (d, c)) in row.iter_mut().zip(src).enumerate() {
+            let t = BAYER[y % 8][x % 8];
             // (2t − 63)/128 · AMPLITUDE, rounded: in (−A/2, A/2).
             let off = ((2 * t - 63) * AMPLITUDE + 64).div_euclid(128);
-            nearest.find(c.map(|v| (i32::from(v) + off).clamp(0, 255) as u8))
-        })
-        .collect()
+            *d = c.map(|v| (i32::from(v) + off).clamp(0, 255) as u8);
+        }
+        nearest.find_into(&row, out);
+    }
+    index
 }
 
+/// Floyd–Steinberg, its lookups compiled for AVX2 when the CPU has it.
 fn floyd_steinberg(
     width: u32,
     rgb: &[[u8; 3]],
     nearest: &Nearest,
     clut: &[[u8; 3]; 256],
 ) -> Vec<u8> {
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn fs_avx2(width: u32, rgb: &[[u8; 3]], n: &Nearest, clut: &[[u8; 3]; 256]) -> Vec<u8> {
+        fs(width, rgb, n, clut)
+    }
+    if super::nearest::avx2() {
+        // SAFETY: the CPU has AVX2.
+        #[cfg(target_arch = "x86_64")]
+        return unsafe { fs_avx2(width, rgb, nearest, clut) };
+    }
+    fs(width, rgb, nearest, clut)
+}
+
+#[inline(always)]
+fn fs(width: u32, rgb: &[[u8; 3]], nearest: &Nearest, clut: &[[u8; 3]; 256]) -> Vec<u8> {
     let w = width as usize;
     let mut index = vec![0u8; rgb.len()];
     // Errors in 1/16 units for this row and the next, with a pixel of
