@@ -109,15 +109,25 @@ pub fn run_quantize(args: &QuantizeArgs) -> txtmp_core::Result<()> {
     };
     let strategy = Colormap::from_name(&args.strategy).expect("clap checked the name");
     let dither = Dither::from_name(&args.dither).expect("clap checked the name");
-    let t = Instant::now();
-    let img = quantize(w, h, &rgb, strategy, dither, usize::from(args.colors));
-    let elapsed = t.elapsed().as_secs_f64();
+    let run = || quantize(w, h, &rgb, strategy, dither, usize::from(args.colors));
+    let img = run();
     save(&args.output, &img)?;
     if args.report {
+        // The time: median of five more runs (the first warms the caches;
+        // every run gives the same indices).
+        let mut times: Vec<f64> = (0..5)
+            .map(|_| {
+                let t = Instant::now();
+                std::hint::black_box(run());
+                t.elapsed().as_secs_f64()
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        let elapsed = times[2];
         let (psnr, de) = psnr_and_delta_e(&rgb, &img.to_rgb());
         let mp = f64::from(w) * f64::from(h) / 1e6;
         println!(
-            "{} {}×{}: {} colours, {} dither: PSNR {psnr:.2} dB, mean ΔE00 {de:.3}, {:.1} ms ({:.1} ms/MP)",
+            "{} {}×{}: {} colours, {} dither: PSNR {psnr:.2} dB, mean ΔE00 {de:.3}, {:.1} ms ({:.1} ms/MP, median of 5)",
             args.input.display(),
             w,
             h,

@@ -9,7 +9,7 @@
 //! order, integer arithmetic after Wu's f64 moments.
 
 use super::nearest::{Cells, Grid, Nearest};
-use crate::texture::pack;
+use crate::texture::{pack, unpack};
 
 /// Lloyd rounds after Wu's cuts.
 pub const ROUNDS: usize = 4;
@@ -17,12 +17,11 @@ pub const ROUNDS: usize = 4;
 /// Bins per axis of Wu's histogram (5 bits), plus the zero border.
 const B: usize = 33;
 
-/// Cumulative moments over the histogram, `B³` each.
+/// Cumulative moments over the histogram, `B³` each: (w, Σr, Σg, Σb) per
+/// bin side by side (one cache line a corner), and Σ|x|². All are sums of
+/// integers below 2⁵³, so every sum and difference of them is exact.
 struct Moments {
-    w: Vec<f64>,
-    r: Vec<f64>,
-    g: Vec<f64>,
-    b: Vec<f64>,
+    m: Vec<Four>,
     q: Vec<f64>,
 }
 
@@ -38,16 +37,48 @@ struct Cube {
     hi: [usize; 3],
 }
 
+/// Prefix sums of a `B³` table along each axis: within each row (b),
+/// then row onto row (g), then plane onto plane (r).
+fn cumulate<T: Copy + std::ops::AddAssign>(table: &mut [T]) {
+    for row in table.chunks_exact_mut(B) {
+        for b in 1..B {
+            let prev = row[b - 1];
+            row[b] += prev;
+        }
+    }
+    add_onto_next(table, B);
+    add_onto_next(table, B * B);
+}
+
+/// Adds each run of `len` items of `table` onto the next, within each
+/// `B · len` group (so that runs do not cross a plane).
+fn add_onto_next<T: Copy + std::ops::AddAssign>(table: &mut [T], len: usize) {
+    for group in table.chunks_exact_mut(B * len) {
+        for k in 1..B {
+            let (done, rest) = group.split_at_mut(k * len);
+            for (x, &prev) in rest[..len].iter_mut().zip(&done[(k - 1) * len..]) {
+                *x += prev;
+            }
+        }
+    }
+}
+
+/// Four moments, added lane by lane.
+#[derive(Clone, Copy, Default)]
+struct Four([f64; 4]);
+
+impl std::ops::AddAssign for Four {
+    fn add_assign(&mut self, o: Self) {
+        for k in 0..4 {
+            self.0[k] += o.0[k];
+        }
+    }
+}
+
 impl Moments {
     fn new(colours: &[([u8; 3], u32)]) -> Self {
         let n = B * B * B;
-        let mut m = Self {
-            w: vec![0.0; n],
-            r: vec![0.0; n],
-            g: vec![0.0; n],
-            b: vec![0.0; n],
-            q: vec![0.0; n],
-        };
+        let (mut m, mut q) = (vec![Four::default(); n], vec![0.0; n]);
         for &(c, count) in colours {
             let i = at(
                 usize::from(c[0] >> 3) + 1,
@@ -55,42 +86,18 @@ impl Moments {
                 usize::from(c[2] >> 3) + 1,
             );
             let (k, [r, g, b]) = (f64::from(count), c.map(f64::from));
-            m.w[i] += k;
-            m.r[i] += k * r;
-            m.g[i] += k * g;
-            m.b[i] += k * b;
-            m.q[i] += k * (r * r + g * g + b * b);
+            m[i] += Four([k, k * r, k * g, k * b]);
+            q[i] += k * (r * r + g * g + b * b);
         }
-        // Prefix sums along each axis.
-        for table in [&mut m.w, &mut m.r, &mut m.g, &mut m.b, &mut m.q] {
-            for r in 1..B {
-                for g in 1..B {
-                    for b in 1..B {
-                        table[at(r, g, b)] += table[at(r, g, b - 1)];
-                    }
-                }
-            }
-            for r in 1..B {
-                for b in 1..B {
-                    for g in 1..B {
-                        table[at(r, g, b)] += table[at(r, g - 1, b)];
-                    }
-                }
-            }
-            for g in 1..B {
-                for b in 1..B {
-                    for r in 1..B {
-                        table[at(r, g, b)] += table[at(r - 1, g, b)];
-                    }
-                }
-            }
-        }
-        m
+        cumulate(&mut m);
+        cumulate(&mut q);
+        Self { m, q }
     }
 
-    /// Σ of a table over the cube.
-    fn vol(t: &[f64], c: &Cube) -> f64 {
+    /// Σ of the squares over the cube.
+    fn vol_q(&self, c: &Cube) -> f64 {
         let ([r0, g0, b0], [r1, g1, b1]) = (c.lo, c.hi);
+        let t = &self.q;
         t[at(r1, g1, b1)] - t[at(r1, g1, b0)] - t[at(r1, g0, b1)] + t[at(r1, g0, b0)]
             - t[at(r0, g1, b1)]
             + t[at(r0, g1, b0)]
@@ -98,14 +105,39 @@ impl Moments {
             - t[at(r0, g0, b0)]
     }
 
+    /// The four moments (w, r, g, b) of the cube's bins up to `pos` along
+    /// `axis` from the histogram's start (the cube's other two sides).
+    #[inline]
+    fn slab(&self, c: &Cube, axis: usize, pos: usize) -> [f64; 4] {
+        let ([r0, g0, b0], [r1, g1, b1]) = (c.lo, c.hi);
+        let [p, n0, n1, m0] = match axis {
+            0 => [
+                at(pos, g1, b1),
+                at(pos, g1, b0),
+                at(pos, g0, b1),
+                at(pos, g0, b0),
+            ],
+            1 => [
+                at(r1, pos, b1),
+                at(r1, pos, b0),
+                at(r0, pos, b1),
+                at(r0, pos, b0),
+            ],
+            _ => [
+                at(r1, g1, pos),
+                at(r1, g0, pos),
+                at(r0, g1, pos),
+                at(r0, g0, pos),
+            ],
+        };
+        let t = &self.m;
+        [0, 1, 2, 3].map(|k| t[p].0[k] - t[n0].0[k] - t[n1].0[k] + t[m0].0[k])
+    }
+
     /// The four moments (w, r, g, b) of a cube.
     fn sums(&self, c: &Cube) -> [f64; 4] {
-        [
-            Self::vol(&self.w, c),
-            Self::vol(&self.r, c),
-            Self::vol(&self.g, c),
-            Self::vol(&self.b, c),
-        ]
+        let (top, bottom) = (self.slab(c, 0, c.hi[0]), self.slab(c, 0, c.lo[0]));
+        [0, 1, 2, 3].map(|k| top[k] - bottom[k])
     }
 
     /// Σ |x − mean|² over the cube's colours.
@@ -114,18 +146,18 @@ impl Moments {
         if w <= 0.0 {
             return 0.0;
         }
-        Self::vol(&self.q, c) - (r * r + g * g + b * b) / w
+        self.vol_q(c) - (r * r + g * g + b * b) / w
     }
 
     /// The best cut of `c` along `axis`: the position and the score
     /// Σ over both halves of |Σx|²/w (larger is less variance).
     fn best_cut(&self, c: &Cube, axis: usize) -> Option<(usize, f64)> {
         let whole = self.sums(c);
+        let bottom = self.slab(c, axis, c.lo[axis]);
         let mut best: Option<(usize, f64)> = None;
         for cut in c.lo[axis] + 1..c.hi[axis] {
-            let mut half = *c;
-            half.hi[axis] = cut;
-            let low = self.sums(&half);
+            let top = self.slab(c, axis, cut);
+            let low = [0, 1, 2, 3].map(|k| top[k] - bottom[k]);
             let high = [0, 1, 2, 3].map(|k| whole[k] - low[k]);
             if low[0] <= 0.0 || high[0] <= 0.0 {
                 continue;
@@ -183,35 +215,62 @@ fn wu(colours: &[([u8; 3], u32)], k: usize) -> Vec<[u8; 3]> {
         .collect()
 }
 
-/// The image's distinct colours with their counts, in order of first
-/// appearance: an open-addressing table keyed by the 24-bit colour, at
-/// most half full.
+/// The image's distinct colours with their counts, in ascending order of
+/// their packed words: the packed colours radix-sorted, 12 bits a pass
+/// (no table to hash into, two sequential passes), then each run counted.
 fn distinct(rgb: &[[u8; 3]]) -> Vec<([u8; 3], u32)> {
-    let slots = (2 * rgb.len()).next_power_of_two().clamp(1024, 1 << 25);
-    let (mask, shift) = (slots - 1, 64 - slots.trailing_zeros());
-    // Slot: colour + 1 (0 empty) and its place in `out`.
-    let mut table = vec![(0u32, 0u32); slots];
-    let mut out: Vec<([u8; 3], u32)> = Vec::new();
-    for &c in rgb {
-        let key = pack(c) + 1;
-        // Fibonacci hashing: the product's high bits.
-        let mut h = (u64::from(key).wrapping_mul(0x9e37_79b9_7f4a_7c15) >> shift) as usize;
-        loop {
-            match table[h] {
-                (0, _) => {
-                    table[h] = (key, out.len() as u32);
-                    out.push((c, 1));
-                    break;
-                }
-                (k, i) if k == key => {
-                    out[i as usize].1 += 1;
-                    break;
-                }
-                _ => h = (h + 1) & mask,
-            }
+    const BUCKETS: usize = 1 << 12;
+    let (mut low, mut high) = (vec![0usize; BUCKETS], vec![0usize; BUCKETS]);
+    let mut keys: Vec<u32> = rgb
+        .iter()
+        .map(|&c| {
+            let key = pack(c);
+            low[key as usize % BUCKETS] += 1;
+            high[key as usize / BUCKETS] += 1;
+            key
+        })
+        .collect();
+    // Bucket counts to first places.
+    for counts in [&mut low, &mut high] {
+        let mut at = 0;
+        for c in counts.iter_mut() {
+            (*c, at) = (at, at + *c);
         }
     }
-    out
+    let mut by_low = vec![0u32; keys.len()];
+    for &key in &keys {
+        let place = &mut low[key as usize % BUCKETS];
+        by_low[*place] = key;
+        *place += 1;
+    }
+    for &key in &by_low {
+        let place = &mut high[key as usize / BUCKETS];
+        keys[*place] = key;
+        *place += 1;
+    }
+    // Runs counted without a branch, in place: a new colour moves on to
+    // the next place (in `keys`; its count in `by_low`).
+    let Some(&first) = keys.first() else {
+        return Vec::new();
+    };
+    let (mut at, mut last) = (0, first);
+    by_low[0] = 0;
+    for i in 0..keys.len() {
+        let key = keys[i];
+        let new = usize::from(key != last);
+        at += new;
+        last = key;
+        keys[at] = key;
+        // All ones to keep the count, zero to start one (saturating: a
+        // colour seen 2³² times counts as 2³² − 1).
+        let keep = (new as u32).wrapping_sub(1);
+        by_low[at] = (by_low[at] & keep).saturating_add(1);
+    }
+    keys[..=at]
+        .iter()
+        .zip(&by_low)
+        .map(|(&key, &n)| (unpack(key), n))
+        .collect()
 }
 
 /// A palette for `rgb` of at most `k` (1–256) entries, and how many it
@@ -255,4 +314,41 @@ pub fn palette(rgb: &[[u8; 3]], k: usize) -> ([[u8; 3]; 256], usize) {
         }
     }
     (clut, used)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::distinct;
+    use std::collections::BTreeMap;
+
+    /// Distinct colours and counts equal a count in an ordered map, on
+    /// runs, repeats and colours that differ in one channel only.
+    #[test]
+    fn distinct_colours_are_counted_exactly() {
+        let mut x = 0x2545_f491u32;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x
+        };
+        let mut rgb: Vec<[u8; 3]> = (0..50_000)
+            .map(|_| {
+                let v = next();
+                [v as u8, (v >> 8) as u8 & 0x0f, (v >> 16) as u8 & 0x3f]
+            })
+            .collect();
+        rgb.extend([[7, 7, 7]; 300]);
+        rgb.extend([[0, 0, 0], [255, 255, 255], [0, 0, 1], [1, 0, 0]]);
+        let mut want: BTreeMap<u32, u32> = BTreeMap::new();
+        for c in &rgb {
+            *want.entry(crate::texture::pack(*c)).or_default() += 1;
+        }
+        let got = distinct(&rgb);
+        assert_eq!(got.len(), want.len());
+        for ((c, n), (&key, &m)) in got.iter().zip(&want) {
+            assert_eq!((crate::texture::pack(*c), *n), (key, m));
+        }
+        assert!(distinct(&[]).is_empty());
+    }
 }

@@ -5,17 +5,31 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::{Block, Nearest};
+use super::{Block, Grid, Nearest};
 
 #[target_feature(enable = "avx2")]
 pub(super) fn find_all(n: &Nearest, colours: &[[u8; 3]], out: &mut [u8]) {
+    // The grid as a constant: fixed shifts.
+    if n.grid == Grid::FINE {
+        find_on::<{ Grid::FINE.bits }>(n, colours, out);
+    } else {
+        find_on::<{ Grid::COARSE.bits }>(n, colours, out);
+    }
+}
+
+#[target_feature(enable = "avx2")]
+fn find_on<const BITS: u32>(n: &Nearest, colours: &[[u8; 3]], out: &mut [u8]) {
+    let grid = Grid { bits: BITS };
     let low = _mm256_set1_epi32(0xffff);
     for (o, &c) in out.iter_mut().zip(colours) {
-        let (a, b) = n.range[n.grid.cell_of(c)];
-        let (blocks, least) = (
-            &n.blocks[a as usize..b as usize],
-            &n.least[a as usize..b as usize],
-        );
+        // SAFETY: `range` has a pair per cell of the grid, each a
+        // non-empty range of `blocks` and `least` (which have the same
+        // length): `Nearest::with_cells` and `build::prepare` make them so.
+        let (blocks, least) = unsafe {
+            let &(a, b) = n.range.get_unchecked(grid.cell_of(c));
+            let (a, b) = (a as usize, b as usize);
+            (n.blocks.get_unchecked(a..b), n.least.get_unchecked(a..b))
+        };
         // (r, g) and (b, 0) in every 32-bit lane.
         let rg = _mm256_set1_epi32(i32::from(c[0]) | i32::from(c[1]) << 16);
         let b0 = _mm256_set1_epi32(i32::from(c[2]));

@@ -117,15 +117,17 @@ fn box_keys(lo: [i32; 3], side: i32, from: &Columns, keys: &mut [u32; 256]) -> u
     let m = from.r.len().min(256);
     let (r, g, b, k) = (&from.r[..m], &from.g[..m], &from.b[..m], &from.k[..m]);
     let mut bound = i32::MAX;
-    let mut least = [0i32; 256];
     for e in 0..m {
         bound = bound.min(far(r[e], 0) + far(g[e], 1) + far(b[e], 2));
-        least[e] = near(r[e], 0) + near(g[e], 1) + near(b[e], 2);
+        let least = near(r[e], 0) + near(g[e], 1) + near(b[e], 2);
+        keys[e] = (least as u32) << 8 | k[e];
     }
-    let mut n = 0;
+    // Keep those within the bound, in place (a key moves only down).
+    let (bound, mut n) = ((bound as u32) << 8 | 255, 0);
     for e in 0..m {
-        keys[n & 255] = (least[e] as u32) << 8 | k[e];
-        n += usize::from(least[e] <= bound);
+        let key = keys[e];
+        keys[n & 255] = key;
+        n += usize::from(key <= bound);
     }
     n
 }
