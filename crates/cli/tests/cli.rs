@@ -694,4 +694,39 @@ fn render_shows_the_frame_through_the_colormap() {
         256,
     );
     assert_eq!(indexed.index(), want.index());
+    // The adaptive palette and its indices do not depend on the threads.
+    let files: Vec<Vec<u8>> = ["1", "2", "3"]
+        .iter()
+        .map(|threads| {
+            let out = dir.join(format!("adaptive{threads}.png"));
+            let o = out.to_str().unwrap();
+            let args = [
+                "render",
+                s,
+                "-o",
+                o,
+                "--size",
+                "80x60",
+                "--threads",
+                threads,
+            ];
+            let run = txtmp(
+                &[
+                    &args[..],
+                    &["--colormap", "adaptive", "--dither", "ordered"],
+                ]
+                .concat(),
+            );
+            assert!(
+                run.status.success(),
+                "{}",
+                String::from_utf8_lossy(&run.stderr)
+            );
+            std::fs::read(&out).unwrap()
+        })
+        .collect();
+    assert!(
+        files.iter().all(|f| *f == files[0]),
+        "the same bytes for 1, 2 and 3 threads"
+    );
 }
