@@ -825,9 +825,12 @@ fn auto_batches_route_each_footprint_to_its_filter() {
     // and put back in order: the same as one footprint at a time.
     let mut rng = Rng::new(79);
     let tex = random_texture(&mut rng, 64, 48);
-    let fps = footprints(&mut rng);
-    let mut out = vec![[0u8; 3]; fps.len()];
-    for level in 0..=4 {
+    let mixed = footprints(&mut rng);
+    // Sorted by width, whole chunks choose one filter (a path of its own).
+    let mut sorted = mixed.clone();
+    sorted.sort_by(|a, b| a.width().total_cmp(&b.width()));
+    let mut out = vec![[0u8; 3]; mixed.len()];
+    for (level, fps) in (0..=4).flat_map(|l| [(l, &mixed), (l, &sorted)]) {
         let tables = Tables::for_filter(tex.clone(), Filter::Auto(level));
         let auto = Auto { level };
         for wrap in WRAPS {

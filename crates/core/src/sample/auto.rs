@@ -14,13 +14,16 @@
 //! | 1 | trilinear when near-isotropic, else `sat` |
 //! | 2 | `sat` |
 //! | 3 | `sat` when its box fits; else `super:4` when near-isotropic, else `jitter:4` |
-//! | 4 | as 3, but `sat-adaptive` for unfitting footprints past [`STRONG`] : 1 and [`WIDE`] texels long |
+//! | 4 | `super:4`; past [`STRONG`] : 1 and [`WIDE`] texels long, `sat` when its box fits, else `sat-adaptive` |
 //!
 //! Trilinear's isotropic level over-blurs anisotropic footprints; the
 //! SAT's box is exact for aligned ones and over-blurs rotated ones;
 //! supersamples follow any shape at a fixed cost — a regular grid is the
 //! cheaper, jittered ones do not alias with regular textures along long
-//! footprints; Glassner's strips pay off on long, wide footprints. Levels 0 and 2 equal `bilinear` and
+//! footprints (but blur more elsewhere); Glassner's strips pay off on
+//! long, wide footprints. Level 4 is the best error the harness found at
+//! the least time: `super:4` beats the SAT's box wherever footprints are
+//! short, long thin ones need the strips. Levels 0 and 2 equal `bilinear` and
 //! `sat` (those fall back to bilinear when magnified), and the renderer
 //! uses them so. The tables built are those of the filters a level can
 //! pick. The harness (`txtmp quality`) measures each level against the
@@ -40,10 +43,10 @@ use crate::scene::Wrap;
 pub const ANISOTROPIC: f32 = 2.0;
 
 /// The least box fit (footprint area over bounding-box area) for which
-/// levels 3 and 4 keep `sat`.
+/// levels 3 and 4 take `sat`.
 pub const FITS: f32 = 0.75;
 
-/// Anisotropy from which level 4 takes `sat-adaptive` …
+/// Anisotropy from which level 4 takes `sat` or `sat-adaptive` …
 pub const STRONG: f32 = 8.0;
 
 /// … for footprints at least this many texels long.
@@ -66,6 +69,17 @@ enum Choice {
     Adaptive,
 }
 
+impl Choice {
+    const ALL: [Self; 6] = [
+        Self::Bilinear,
+        Self::Trilinear,
+        Self::Sat,
+        Self::Super,
+        Self::Jitter,
+        Self::Adaptive,
+    ];
+}
+
 const SUPER: Super = Super { n: 4 };
 const JITTER: Jitter = Jitter { n: 4 };
 
@@ -80,15 +94,22 @@ impl Auto {
         match self.level {
             1 if anisotropy(fp) <= ANISOTROPIC => Choice::Trilinear,
             1 | 2 => Choice::Sat,
-            _ if box_fit(fp) >= FITS => Choice::Sat,
-            level => {
-                let a = anisotropy(fp);
-                if a <= ANISOTROPIC {
+            3 => {
+                if box_fit(fp) >= FITS {
+                    Choice::Sat
+                } else if anisotropy(fp) <= ANISOTROPIC {
                     Choice::Super
-                } else if level == 4 && a > STRONG && fp.width() >= WIDE {
-                    Choice::Adaptive
                 } else {
                     Choice::Jitter
+                }
+            }
+            _ => {
+                if anisotropy(fp) <= STRONG || fp.width() < WIDE {
+                    Choice::Super
+                } else if box_fit(fp) >= FITS {
+                    Choice::Sat
+                } else {
+                    Choice::Adaptive
                 }
             }
         }
@@ -144,22 +165,26 @@ impl Sampler for Auto {
         const CHUNK: usize = 64;
         for (fps, out) in fps.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
             let mut choice = [Choice::Bilinear; CHUNK];
+            let mut seen = 0u8;
             for (c, fp) in choice.iter_mut().zip(fps) {
                 *c = self.choose(fp);
+                seen |= 1 << *c as u8;
+            }
+            if seen.count_ones() == 1 {
+                // One filter for the whole chunk (the common case in a
+                // coherent region): no sorting out.
+                batch(choice[0], tex, wrap, fps, out);
+                continue;
             }
             let choice = &choice[..fps.len()];
             // One filter at a time over the footprints that chose it.
             let mut part = [Footprint::default(); CHUNK];
             let mut got = [[0u8; 3]; CHUNK];
             let mut index = [0usize; CHUNK];
-            for which in [
-                Choice::Bilinear,
-                Choice::Trilinear,
-                Choice::Sat,
-                Choice::Super,
-                Choice::Jitter,
-                Choice::Adaptive,
-            ] {
+            for which in Choice::ALL
+                .into_iter()
+                .filter(|&c| seen & 1 << c as u8 != 0)
+            {
                 let mut n = 0;
                 for (i, (c, fp)) in choice.iter().zip(fps).enumerate() {
                     if *c == which {
@@ -168,23 +193,25 @@ impl Sampler for Auto {
                         n += 1;
                     }
                 }
-                if n == 0 {
-                    continue;
-                }
                 let (p, g) = (&part[..n], &mut got[..n]);
-                match which {
-                    Choice::Bilinear => Bilinear.sample_batch(tex, wrap, p, g),
-                    Choice::Trilinear => Trilinear.sample_batch(tex, wrap, p, g),
-                    Choice::Sat => Sat.sample_batch(tex, wrap, p, g),
-                    Choice::Super => SUPER.sample_batch(tex, wrap, p, g),
-                    Choice::Jitter => JITTER.sample_batch(tex, wrap, p, g),
-                    Choice::Adaptive => SatAdaptive.sample_batch(tex, wrap, p, g),
-                }
+                batch(which, tex, wrap, p, g);
                 for (&i, g) in index[..n].iter().zip(g.iter()) {
                     out[i] = *g;
                 }
             }
         }
+    }
+}
+
+/// The footprints `fps` through the chosen filter's batch path.
+fn batch(which: Choice, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+    match which {
+        Choice::Bilinear => Bilinear.sample_batch(tex, wrap, fps, out),
+        Choice::Trilinear => Trilinear.sample_batch(tex, wrap, fps, out),
+        Choice::Sat => Sat.sample_batch(tex, wrap, fps, out),
+        Choice::Super => SUPER.sample_batch(tex, wrap, fps, out),
+        Choice::Jitter => JITTER.sample_batch(tex, wrap, fps, out),
+        Choice::Adaptive => SatAdaptive.sample_batch(tex, wrap, fps, out),
     }
 }
 
@@ -225,52 +252,14 @@ mod tests {
         let aniso_aligned = fp([4.0, 0.0], [0.0, 24.0]);
         let aniso_rotated = rot(4.0, 12.0);
         let long_rotated = rot(4.0, 40.0);
+        let long_aligned = fp([4.0, 0.0], [0.0, 64.0]);
+        use Choice::{Adaptive, Bilinear, Jitter, Sat, Super, Trilinear};
         let cases = [
-            (0, [Choice::Bilinear; 6]),
-            (
-                1,
-                [
-                    Choice::Bilinear,
-                    Choice::Trilinear,
-                    Choice::Trilinear,
-                    Choice::Sat,
-                    Choice::Sat,
-                    Choice::Sat,
-                ],
-            ),
-            (
-                2,
-                [
-                    Choice::Bilinear,
-                    Choice::Sat,
-                    Choice::Sat,
-                    Choice::Sat,
-                    Choice::Sat,
-                    Choice::Sat,
-                ],
-            ),
-            (
-                3,
-                [
-                    Choice::Bilinear,
-                    Choice::Sat,
-                    Choice::Super,
-                    Choice::Sat,
-                    Choice::Jitter,
-                    Choice::Jitter,
-                ],
-            ),
-            (
-                4,
-                [
-                    Choice::Bilinear,
-                    Choice::Sat,
-                    Choice::Super,
-                    Choice::Sat,
-                    Choice::Jitter,
-                    Choice::Adaptive,
-                ],
-            ),
+            (0, [Bilinear; 7]),
+            (1, [Bilinear, Trilinear, Trilinear, Sat, Sat, Sat, Sat]),
+            (2, [Bilinear, Sat, Sat, Sat, Sat, Sat, Sat]),
+            (3, [Bilinear, Sat, Super, Sat, Jitter, Jitter, Sat]),
+            (4, [Bilinear, Super, Super, Super, Super, Adaptive, Sat]),
         ];
         let fps = [
             magnified,
@@ -279,6 +268,7 @@ mod tests {
             aniso_aligned,
             aniso_rotated,
             long_rotated,
+            long_aligned,
         ];
         for (level, want) in cases {
             for (k, (f, w)) in fps.iter().zip(want).enumerate() {
