@@ -28,7 +28,8 @@ pub struct QualityArgs {
     /// Threads to render on (0 = all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
-    /// Timed frames per run (after one warm-up); the median is reported.
+    /// Timed frames per filter (each right after an untimed one); the
+    /// median is reported.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
     frames: u32,
     /// Samples per pixel side of the dense reference.
@@ -133,8 +134,11 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
         };
         drop(base);
         // Every filter prepared and warmed up, then timed in interleaved
-        // rounds (one frame each per round), so that the machine's drift
-        // touches all alike; the median of each filter's frames counts.
+        // rounds, so that the machine's drift touches all alike: in each
+        // round a filter renders twice and the second frame is timed (the
+        // first brings its tables back into cache after the others ran:
+        // otherwise a filter's time depends on which ran before it). The
+        // median of each filter's timed frames counts.
         let mut runs = Vec::with_capacity(filters.len());
         for filter in &filters {
             let mut s = scene.clone();
@@ -153,6 +157,7 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
             let done = k * filters.len() + round * filters.len() / args.frames as usize;
             progress(done, total, &format!("{name}: timing round {}", round + 1));
             for (prepared, target, _, times) in &mut runs {
+                renderer.render(prepared, target, &Control::default())?;
                 let t = Instant::now();
                 renderer.render(prepared, target, &Control::default())?;
                 times.push(t.elapsed().as_secs_f64());
@@ -347,7 +352,8 @@ type Column<'a> = (&'a dyn Fn(&Row) -> f64, bool, usize);
 
 fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> String {
     let mut out = format!(
-        "# txtmp quality report\n\nMedian of {frames} frames after a warm-up, {threads} threads. \
+        "# txtmp quality report\n\nMedian of {frames} timed frames, each right after an untimed \
+         one of the same filter, {threads} threads. \
          Errors in 8-bit units over the pixels the reference covers; the best \
          value of each column is in bold.\n"
     );

@@ -50,7 +50,7 @@ pub const FITS: f32 = 0.75;
 pub const STRONG: f32 = 8.0;
 
 /// … for footprints at least this many texels long.
-pub const WIDE: f32 = 16.0;
+pub const WIDE: f32 = 32.0;
 
 /// The `auto` filter at one level (0 = fastest … 4 = best).
 #[derive(Clone, Copy, Debug)]
