@@ -91,6 +91,29 @@ fn nearest_entries_are_those_of_a_full_scan() {
     }
 }
 
+/// A tie at the far corner of a cell: (7, 7, 7) is 147 from both (0, 0, 0)
+/// (inside the cell of 0..=7, whose greatest distance from it bounds the
+/// cell's list at 147) and (14, 14, 14) (outside, least distance to the
+/// cell exactly 147). The lower index must win, so the entry outside must
+/// be on the list although it is only just within the bound.
+#[test]
+fn a_tie_at_a_cells_corner_goes_to_the_lower_index() {
+    let mut clut = [[255u8; 3]; 256];
+    clut[0] = [14, 14, 14];
+    clut[1] = [0, 0, 0];
+    let c = [7u8; 3];
+    for used in [2, 256] {
+        let n = Nearest::new(&clut, used);
+        assert_eq!(brute(&clut, used, c), 0);
+        assert_eq!(n.find(c), 0, "{used} entries");
+        let mut out = [9u8; 1];
+        n.find_into(&[c], &mut out);
+        assert_eq!(out[0], 0, "{used} entries, batched");
+        let sparse = Nearest::for_colours(&clut, used, [c], false);
+        assert_eq!(sparse.find(c), 0, "{used} entries, sparse");
+    }
+}
+
 #[test]
 #[ignore = "every one of the 2^24 colours; run with --ignored (about a minute)"]
 fn nearest_entries_for_every_colour() {
