@@ -290,10 +290,8 @@ pub fn palette(rgb: &[[u8; 3]], k: usize) -> ([[u8; 3]; 256], usize) {
     let start = wu(&colours, k);
     let used = start.len();
     clut[..used].copy_from_slice(&start);
-    let (only, cells) = (
-        colours.iter().map(|c| c.0).collect::<Vec<_>>(),
-        Cells::of(Grid::COARSE, colours.iter().map(|c| c.0), false),
-    );
+    let only: Vec<[u8; 3]> = colours.iter().map(|c| c.0).collect();
+    let cells = Cells::of(Grid::COARSE, only.iter().copied(), false);
     let mut nearest = vec![0u8; only.len()];
     for _ in 0..ROUNDS {
         Nearest::with_cells(&clut, used, &cells).find_into(&only, &mut nearest);

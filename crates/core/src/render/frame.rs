@@ -6,7 +6,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::shade::{BandRows, Coverage, Pending, Shade, ShadeCounts};
+use super::shade::{BandRows, Counts, Coverage, Pending, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
 use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
@@ -362,15 +362,6 @@ fn draw_bands(
     }
 }
 
-/// What a band did (see [`RenderStats`]).
-#[derive(Clone, Copy, Default)]
-struct Counts {
-    shaded: u64,
-    samples: u64,
-    magnified: u64,
-    blends: u64,
-}
-
 fn shade_band<'t, S: Sampler>(
     p: &Prepared,
     sampler: S,
@@ -388,11 +379,14 @@ fn shade_band<'t, S: Sampler>(
         depth_test: wire || p.hidden == Hidden::ZBuffer,
         depth_only: wire,
         pending: Pending::new(),
-        counts: ShadeCounts::default(),
+        counts: Counts::default(),
     };
-    let n = band(tris.clone(), y0, y1, w, p.perspective, &mut op);
+    let shaded = band(tris.clone(), y0, y1, w, p.perspective, &mut op);
     op.flush();
-    let c = op.counts;
+    let counts = Counts {
+        shaded,
+        ..op.counts
+    };
     if wire {
         let ink = if p.background.iter().map(|&c| u32::from(c)).sum::<u32>() > 3 * 127 {
             [0; 3]
@@ -403,12 +397,7 @@ fn shade_band<'t, S: Sampler>(
             wire_edges(t, y0, y1, w, ink, p.perspective, op.rows);
         }
     }
-    Counts {
-        shaded: n,
-        samples: c.samples,
-        magnified: c.magnified,
-        blends: c.blends,
-    }
+    counts
 }
 
 /// Scan-converts `tris` over rows `y0..y1`.

@@ -60,12 +60,14 @@ pub(super) struct Shade<'a, 'b, S> {
     /// Only write depth (the first pass of the wireframe).
     pub depth_only: bool,
     pub pending: Pending,
-    pub counts: ShadeCounts,
+    pub counts: Counts,
 }
 
-/// What the shading of a band counted (see `RenderStats`).
+/// What a band did (see `RenderStats`): the shading counts its samples,
+/// the magnified ones and its blends; the band adds the pixels shaded.
 #[derive(Clone, Copy, Default)]
-pub(super) struct ShadeCounts {
+pub(super) struct Counts {
+    pub shaded: u64,
     pub samples: u64,
     pub magnified: u64,
     pub blends: u64,
