@@ -802,6 +802,8 @@ fn table_filter_batches_equal_single_samples() {
         })
         .collect();
     let tri = Tables::for_filter(sat.texture.clone(), Filter::Trilinear);
+    let mut sorted = fps.clone();
+    sorted.sort_by(|a, b| a.width().total_cmp(&b.width()));
     let mut out = vec![[0u8; 3]; fps.len()];
     for wrap in WRAPS {
         Trilinear.sample_batch(&tri, wrap, &fps, &mut out);
@@ -812,9 +814,15 @@ fn table_filter_batches_equal_single_samples() {
                 "trilinear {wrap:?} {fp:?}"
             );
         }
-        Sat.sample_batch(&sat, wrap, &fps, &mut out);
-        for (fp, got) in fps.iter().zip(&out) {
-            assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");
+        // Sorted by size, whole runs of eight are magnified (or not); odd
+        // lengths leave a remainder after the runs of eight.
+        for set in [&fps, &sorted] {
+            for len in [set.len(), 13, 7] {
+                Sat.sample_batch(&sat, wrap, &set[..len], &mut out[..len]);
+                for (fp, got) in set[..len].iter().zip(&out) {
+                    assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");
+                }
+            }
         }
     }
 }

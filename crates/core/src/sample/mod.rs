@@ -26,6 +26,8 @@ mod mip;
 mod pieces;
 mod repeated;
 mod sat;
+#[cfg(target_arch = "x86_64")]
+mod sat8;
 mod sat_fast;
 mod supersample;
 mod wide;

@@ -16,7 +16,8 @@
 //! common case) the one-pass path of `sat_fast.rs` serves it, and a
 //! rectangle across seams or edges as up to four such pieces; otherwise
 //! (wider than the texture, or sums past 2³¹) the general path splits it
-//! at wrap seams and works in f64.
+//! at wrap seams and works in f64. Batches go eight at a time through
+//! `sat8.rs` where the CPU has AVX2.
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
@@ -329,6 +330,16 @@ impl Sampler for Sat {
             }
             return;
         };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2")
+            && (u64::from(table.width) + 1) * (u64::from(table.height) + 1) < 1 << 31
+        {
+            let scalar = |fp: &Footprint| self.sample(tables, wrap, fp);
+            // SAFETY: the CPU has AVX2 (checked just now), and the table
+            // has under 2³¹ entries.
+            unsafe { super::sat8::sample_batch8(table, &tables.texture, wrap, fps, out, scalar) };
+            return;
+        }
         let tex = &tables.texture;
         for (f, o) in fps.chunks(GROUP).zip(out.chunks_mut(GROUP)) {
             // Per footprint: magnified, planned (and prefetched), or left

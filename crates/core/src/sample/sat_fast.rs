@@ -32,12 +32,12 @@ pub(super) struct Split {
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Plan {
     /// Entry offsets of rows k0, k0 + 1, k1, k1 + 1.
-    rows: [u32; 4],
+    pub(super) rows: [u32; 4],
     /// Columns i0, i0 + 1, i1, i1 + 1.
-    cols: [u32; 4],
-    wx: [f32; 3],
-    wy: [f32; 3],
-    area: f32,
+    pub(super) cols: [u32; 4],
+    pub(super) wx: [f32; 3],
+    pub(super) wy: [f32; 3],
+    pub(super) area: f32,
 }
 
 impl SumTable {

@@ -1,0 +1,490 @@
+//! The `sat` filter eight footprints at a time with AVX2, taken when the
+//! CPU has it (detected at run time). Plans are made lane by lane with the
+//! operations of [`SumTable::plan`] and weighed two footprints to a vector
+//! with those of `weigh` in `sat_fast.rs`, so every colour equals the
+//! scalar path's bit for bit. The next eight are planned (and their table
+//! lines asked for) before these are weighed. Eight magnified lanes go to
+//! the bilinear batch; other lanes without a plan (magnified, across a
+//! seam, too large) to the scalar path.
+
+#[allow(clippy::wildcard_imports)]
+use std::arch::x86_64::*;
+
+use super::{Footprint, MAX_FOOTPRINT, SumTable, bilinear_many};
+use crate::scene::Wrap;
+use crate::texture::Texture;
+
+/// Four floats of footprint j from float `at` on.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn four_of(fps: &[Footprint; 8], j: usize, at: usize) -> __m128 {
+    debug_assert!(at <= 2);
+    // SAFETY: a footprint is six f32, so floats at..at + 4 for at ≤ 2 are
+    // in bounds; loadu has no alignment need.
+    unsafe { _mm_loadu_ps(std::ptr::from_ref(&fps[j]).cast::<f32>().add(at)) }
+}
+
+/// Fields at..at + 4 of the eight footprints, one vector a field.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn four_fields(fps: &[Footprint; 8], at: usize) -> [__m256; 4] {
+    // Footprints 0..3 in the low halves, 4..7 in the high.
+    let a = [
+        _mm256_set_m128(four_of(fps, 4, at), four_of(fps, 0, at)),
+        _mm256_set_m128(four_of(fps, 5, at), four_of(fps, 1, at)),
+        _mm256_set_m128(four_of(fps, 6, at), four_of(fps, 2, at)),
+        _mm256_set_m128(four_of(fps, 7, at), four_of(fps, 3, at)),
+    ];
+    let (lo01, lo23) = (
+        _mm256_unpacklo_ps(a[0], a[1]),
+        _mm256_unpacklo_ps(a[2], a[3]),
+    );
+    let (hi01, hi23) = (
+        _mm256_unpackhi_ps(a[0], a[1]),
+        _mm256_unpackhi_ps(a[2], a[3]),
+    );
+    [
+        _mm256_shuffle_ps::<0x44>(lo01, lo23),
+        _mm256_shuffle_ps::<0xEE>(lo01, lo23),
+        _mm256_shuffle_ps::<0x44>(hi01, hi23),
+        _mm256_shuffle_ps::<0xEE>(hi01, hi23),
+    ]
+}
+
+/// The six fields of eight footprints as vectors (s, t, d_dx, d_dy): two
+/// 16-byte loads a footprint and a transpose (`Footprint` is `repr(C)`).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn fields(fps: &[Footprint; 8]) -> [__m256; 6] {
+    let [s, t, dx0, dx1] = four_fields(fps, 0);
+    let [_, _, dy0, dy1] = four_fields(fps, 2);
+    [s, t, dx0, dx1, dy0, dy1]
+}
+
+#[target_feature(enable = "avx2")]
+#[inline]
+fn abs(v: __m256) -> __m256 {
+    _mm256_andnot_ps(_mm256_set1_ps(-0.0), v)
+}
+
+/// Lanes whose value is finite (NaN is not).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn finite(v: __m256) -> __m256 {
+    _mm256_cmp_ps::<_CMP_LT_OQ>(abs(v), _mm256_set1_ps(f32::INFINITY))
+}
+
+/// [`super::clean`] per lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn clean(v: __m256) -> __m256 {
+    let m = _mm256_set1_ps(MAX_FOOTPRINT);
+    let clamped = _mm256_min_ps(_mm256_max_ps(v, _mm256_set1_ps(-MAX_FOOTPRINT)), m);
+    _mm256_and_ps(finite(v), clamped)
+}
+
+/// `floor_rough` of `sat_fast.rs` per lane: the truncation's indefinite
+/// value stands for out-of-range and NaN lanes as there.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn floor_rough(x: __m256) -> __m256 {
+    let f = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(x));
+    _mm256_sub_ps(
+        f,
+        _mm256_and_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(f, x), _mm256_set1_ps(1.0)),
+    )
+}
+
+/// Half the bounding box's side along one axis from the two derivatives'
+/// components on it, at least half a texel, as [`Footprint::half_box`].
+#[target_feature(enable = "avx2")]
+#[inline]
+fn half(a: __m256, b: __m256) -> __m256 {
+    let h = _mm256_mul_ps(
+        _mm256_set1_ps(0.5),
+        _mm256_add_ps(abs(clean(a)), abs(clean(b))),
+    );
+    _mm256_max_ps(h, _mm256_set1_ps(0.5))
+}
+
+/// Whether a derivative is longer than a texel (squared length finite and
+/// over 1), as [`Footprint::is_minified`].
+#[target_feature(enable = "avx2")]
+#[inline]
+fn wide(d0: __m256, d1: __m256) -> __m256 {
+    let l2 = _mm256_add_ps(_mm256_mul_ps(d0, d0), _mm256_mul_ps(d1, d1));
+    _mm256_and_ps(
+        _mm256_cmp_ps::<_CMP_GT_OQ>(l2, _mm256_set1_ps(1.0)),
+        finite(l2),
+    )
+}
+
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lanes_f(v: __m256) -> [f32; 8] {
+    let mut a = [0f32; 8];
+    // SAFETY: `a` is eight f32, 32 bytes; storeu has no alignment need.
+    unsafe { _mm256_storeu_ps(a.as_mut_ptr(), v) };
+    a
+}
+
+#[target_feature(enable = "avx2")]
+#[inline]
+fn lanes_i(v: __m256i) -> [u32; 8] {
+    let mut a = [0u32; 8];
+    // SAFETY: `a` is eight u32, 32 bytes; storeu has no alignment need.
+    unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
+    a
+}
+
+/// Eight plans side by side; lane j is planned when bit j of `mask` is
+/// set, and reads entry `at[4r + c][j]` (rows k0, k0 + 1, k1, k1 + 1 by
+/// columns i0, i0 + 1, i1, i1 + 1) with weight `weight[3r' + c'][j]`
+/// (wx[c'] · wy[r'] of `Plan`).
+pub(super) struct Plans8 {
+    pub(super) mask: i32,
+    /// Bit j set when lane j is minified.
+    pub(super) minified: i32,
+    pub(super) at: [[u32; 8]; 16],
+    pub(super) weight: [[f32; 8]; 9],
+    pub(super) area: [f32; 8],
+}
+
+impl Plans8 {
+    pub(super) const NONE: Self = Self {
+        mask: 0,
+        minified: 0,
+        at: [[0; 8]; 16],
+        weight: [[0.0; 8]; 9],
+        area: [0.0; 8],
+    };
+}
+
+/// The plans of eight footprints' bounding boxes into `p`, planned in the
+/// lanes that are minified and take the one-pass path: there equal to
+/// [`SumTable::plan`]. Needs a table of under 2³¹ entries.
+#[target_feature(enable = "avx2")]
+pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut Plans8) {
+    debug_assert!((u64::from(table.width) + 1) * (u64::from(table.height) + 1) < 1 << 31);
+    let [s, t, dx0, dx1, dy0, dy1] = fields(fps);
+    let minified = _mm256_and_ps(
+        _mm256_or_ps(wide(dx0, dx1), wide(dy0, dy1)),
+        _mm256_and_ps(finite(s), finite(t)),
+    );
+    let (hx, hy) = (half(dx0, dy0), half(dx1, dy1));
+    let (w, h) = (table.width as f32, table.height as f32);
+    let (wv, hv) = (_mm256_set1_ps(w), _mm256_set1_ps(h));
+    let (mut x0, mut x1) = (_mm256_sub_ps(s, hx), _mm256_add_ps(s, hx));
+    let (mut y0, mut y1) = (_mm256_sub_ps(t, hy), _mm256_add_ps(t, hy));
+    if wrap == Wrap::Repeat {
+        let qx = _mm256_mul_ps(floor_rough(_mm256_div_ps(x0, wv)), wv);
+        let qy = _mm256_mul_ps(floor_rough(_mm256_div_ps(y0, hv)), hv);
+        (x0, x1) = (_mm256_sub_ps(x0, qx), _mm256_sub_ps(x1, qx));
+        (y0, y1) = (_mm256_sub_ps(y0, qy), _mm256_sub_ps(y1, qy));
+    }
+    let zero = _mm256_setzero_ps();
+    let inside = _mm256_and_ps(
+        _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GE_OQ>(x0, zero),
+            _mm256_cmp_ps::<_CMP_GE_OQ>(y0, zero),
+        ),
+        _mm256_and_ps(
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_LE_OQ>(x1, wv),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(y1, hv),
+            ),
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GT_OQ>(x1, x0),
+                _mm256_cmp_ps::<_CMP_GT_OQ>(y1, y0),
+            ),
+        ),
+    );
+    p.minified = _mm256_movemask_ps(minified);
+    let mask = _mm256_movemask_ps(_mm256_and_ps(minified, inside));
+    if mask == 0 {
+        p.mask = 0;
+        return;
+    }
+    // Meaningful in the lanes inside only (truncation of 0..=8192-ish).
+    let one = _mm256_set1_epi32(1);
+    let i0 = _mm256_cvttps_epi32(x0);
+    let i1 = _mm256_min_epi32(
+        _mm256_cvttps_epi32(x1),
+        _mm256_set1_epi32(table.width as i32 - 1),
+    );
+    let k0 = _mm256_cvttps_epi32(y0);
+    let k1 = _mm256_min_epi32(
+        _mm256_cvttps_epi32(y1),
+        _mm256_set1_epi32(table.height as i32 - 1),
+    );
+    // span · 255 < 2³¹ ⟺ span ≤ 8 421 504.
+    let span = _mm256_mullo_epi32(
+        _mm256_sub_epi32(_mm256_add_epi32(i1, one), i0),
+        _mm256_sub_epi32(_mm256_add_epi32(k1, one), k0),
+    );
+    let small = _mm256_cmpgt_epi32(_mm256_set1_epi32(8_421_505), span);
+    let mask = mask & _mm256_movemask_ps(_mm256_castsi256_ps(small));
+    if mask == 0 {
+        p.mask = 0;
+        return;
+    }
+    let (a0, a1) = (
+        _mm256_sub_ps(x0, _mm256_cvtepi32_ps(i0)),
+        _mm256_sub_ps(x1, _mm256_cvtepi32_ps(i1)),
+    );
+    let (b0, b1) = (
+        _mm256_sub_ps(y0, _mm256_cvtepi32_ps(k0)),
+        _mm256_sub_ps(y1, _mm256_cvtepi32_ps(k1)),
+    );
+    let stride = _mm256_set1_epi32(table.width as i32 + 1);
+    let (r0, r1) = (k0, _mm256_add_epi32(k0, one));
+    let (r2, r3) = (k1, _mm256_add_epi32(k1, one));
+    let rows = [
+        _mm256_mullo_epi32(r0, stride),
+        _mm256_mullo_epi32(r1, stride),
+        _mm256_mullo_epi32(r2, stride),
+        _mm256_mullo_epi32(r3, stride),
+    ];
+    let cols = [i0, _mm256_add_epi32(i0, one), i1, _mm256_add_epi32(i1, one)];
+    let sign = _mm256_set1_ps(-0.0);
+    let one_f = _mm256_set1_ps(1.0);
+    let wx = [_mm256_xor_ps(a0, sign), _mm256_sub_ps(one_f, a1), a1];
+    let wy = [_mm256_xor_ps(b0, sign), _mm256_sub_ps(one_f, b1), b1];
+    p.mask = mask;
+    for (e, at) in p.at.iter_mut().enumerate() {
+        *at = lanes_i(_mm256_add_epi32(rows[e / 4], cols[e % 4]));
+    }
+    for (e, weight) in p.weight.iter_mut().enumerate() {
+        *weight = lanes_f(_mm256_mul_ps(wx[e % 3], wy[e / 3]));
+    }
+    p.area = lanes_f(_mm256_mul_ps(_mm256_sub_ps(x1, x0), _mm256_sub_ps(y1, y0)));
+}
+
+/// Asks the cache for the entries the planned lanes will read.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn prefetch(sums: &[[u32; 4]], p: &Plans8) {
+    for j in 0..8 {
+        if p.mask >> j & 1 == 1 {
+            for at in &p.at {
+                let e: *const [u32; 4] = sums.as_ptr().wrapping_add(at[j] as usize);
+                // A prefetch only hints; it reads nothing and cannot fault.
+                _mm_prefetch::<_MM_HINT_T0>(e.cast::<i8>());
+            }
+        }
+    }
+}
+
+/// Entry `e` of planned lanes a (low half) and b (high half) of `p`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn entries(sums: &[[u32; 4]], p: &Plans8, e: usize, a: usize, b: usize) -> __m256i {
+    let (ea, eb) = (p.at[e][a] as usize, p.at[e][b] as usize);
+    debug_assert!(ea < sums.len() && eb < sums.len());
+    // SAFETY: a planned lane's entries lie in the table (its box is inside
+    // the texture, so columns ≤ width and rows ≤ height); loadu has no
+    // alignment need.
+    unsafe {
+        let base = sums.as_ptr();
+        _mm256_inserti128_si256::<1>(
+            _mm256_castsi128_si256(_mm_loadu_si128(base.add(ea).cast::<__m128i>())),
+            _mm_loadu_si128(base.add(eb).cast::<__m128i>()),
+        )
+    }
+}
+
+/// Row r's entries at columns 1..4 less the one at column 0, lanes a, b.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn row_less_first(sums: &[[u32; 4]], p: &Plans8, r: usize, a: usize, b: usize) -> [__m256i; 3] {
+    let first = entries(sums, p, 4 * r, a, b);
+    [
+        _mm256_sub_epi32(entries(sums, p, 4 * r + 1, a, b), first),
+        _mm256_sub_epi32(entries(sums, p, 4 * r + 2, a, b), first),
+        _mm256_sub_epi32(entries(sums, p, 4 * r + 3, a, b), first),
+    ]
+}
+
+/// Lane `pick`'s values of `v` (lanes a four times, then b four times).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn spread(v: &[f32; 8], pick: __m256i) -> __m256 {
+    // SAFETY: `v` is eight f32, 32 bytes; loadu has no alignment need.
+    _mm256_permutevar8x32_ps(unsafe { _mm256_loadu_ps(v.as_ptr()) }, pick)
+}
+
+/// The rounded colours of planned lanes a and b of `p` (a = b is fine):
+/// `weigh` of `sat_fast.rs` and `mean_of`, per lane, two lanes a vector.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn colour_pair(sums: &[[u32; 4]], p: &Plans8, a: usize, b: usize) -> [[u8; 3]; 2] {
+    let pick = _mm256_setr_epi32(
+        a as i32, a as i32, a as i32, a as i32, b as i32, b as i32, b as i32, b as i32,
+    );
+    let bottom = row_less_first(sums, p, 0, a, b);
+    let mut acc = _mm256_setzero_ps();
+    for r in 0..3 {
+        let this = row_less_first(sums, p, r + 1, a, b);
+        for c in 0..3 {
+            // Exact box sum [i0, cx) × [k0, cy), under 2³¹.
+            let d = _mm256_cvtepi32_ps(_mm256_sub_epi32(this[c], bottom[c]));
+            acc = _mm256_add_ps(acc, _mm256_mul_ps(spread(&p.weight[3 * r + c], pick), d));
+        }
+    }
+    let m = _mm256_add_ps(
+        _mm256_div_ps(acc, spread(&p.area, pick)),
+        _mm256_set1_ps(0.5),
+    );
+    let m = _mm256_min_ps(_mm256_max_ps(m, _mm256_setzero_ps()), _mm256_set1_ps(255.0));
+    let v = lanes_i(_mm256_cvttps_epi32(m));
+    [
+        [v[0] as u8, v[1] as u8, v[2] as u8],
+        [v[4] as u8, v[5] as u8, v[6] as u8],
+    ]
+}
+
+/// Plans eight footprints and asks for their entries.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn plan_ahead(table: &SumTable, wrap: Wrap, fps: &[Footprint], p: &mut Plans8) {
+    let f: &[Footprint; 8] = fps.try_into().unwrap_or_else(|_| unreachable!());
+    plans8(table, wrap, f, p);
+    prefetch(&table.sums, p);
+}
+
+/// `out[i]` = the `sat` colour of `fps[i]`: planned lanes here, eight
+/// magnified ones by the bilinear batch, the others (and the last few) by
+/// `scalar`. Needs a table of under 2³¹ entries.
+#[target_feature(enable = "avx2")]
+pub(super) fn sample_batch8(
+    table: &SumTable,
+    tex: &Texture,
+    wrap: Wrap,
+    fps: &[Footprint],
+    out: &mut [[u8; 3]],
+    scalar: impl Fn(&Footprint) -> [u8; 3],
+) {
+    let n = fps.len().min(out.len());
+    let (fps, out) = (&fps[..n], &mut out[..n]);
+    let sums = &table.sums[..];
+    let chunks = n / 8;
+    let mut slots = [Plans8::NONE, Plans8::NONE];
+    if chunks > 0 {
+        plan_ahead(table, wrap, &fps[..8], &mut slots[0]);
+    }
+    for k in 0..chunks {
+        let [a, b] = &mut slots;
+        let (p, next) = if k % 2 == 0 { (&*a, b) } else { (&*b, a) };
+        if k + 1 < chunks {
+            plan_ahead(table, wrap, &fps[8 * k + 8..8 * k + 16], next);
+        }
+        let (f, o) = (&fps[8 * k..8 * k + 8], &mut out[8 * k..8 * k + 8]);
+        if p.minified == 0 {
+            bilinear_many(tex, wrap, f, o);
+            continue;
+        }
+        for ja in [0, 2, 4, 6] {
+            let jb = ja + 1;
+            let (pa, pb) = (p.mask >> ja & 1 == 1, p.mask >> jb & 1 == 1);
+            if pa || pb {
+                let [ca, cb] =
+                    colour_pair(sums, p, if pa { ja } else { jb }, if pb { jb } else { ja });
+                o[ja] = if pa { ca } else { scalar(&f[ja]) };
+                o[jb] = if pb { cb } else { scalar(&f[jb]) };
+            } else {
+                o[ja] = scalar(&f[ja]);
+                o[jb] = scalar(&f[jb]);
+            }
+        }
+    }
+    for (o, fp) in out[8 * chunks..].iter_mut().zip(&fps[8 * chunks..]) {
+        *o = scalar(fp);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Plans8, plans8};
+    use crate::sample::{Footprint, SumTable, xorshift};
+    use crate::scene::Wrap;
+    use crate::texture::Texture;
+
+    #[test]
+    fn eight_lane_plans_equal_the_scalar_ones() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || xorshift(&mut x);
+        let texels: Vec<[u8; 3]> = (0..257 * 193).map(|_| [7, 100, 250]).collect();
+        let table = SumTable::new(&Texture::from_top_rows(257, 193, &texels).unwrap());
+        let odd = [
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+            0.0,
+            -0.0,
+            1.0,
+            1e7,
+            -3e9,
+            0.5,
+        ];
+        let value = |r: u64, scale: f32| -> f32 {
+            if r.is_multiple_of(13) {
+                odd[(r >> 8) as usize % odd.len()]
+            } else {
+                ((r >> 16) % 100_000) as f32 / 100_000.0 * scale - scale * 0.25
+            }
+        };
+        let (mut planned, mut none) = (0, 0);
+        for round in 0..4000 {
+            let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][round % 3];
+            let fps: [Footprint; 8] = std::array::from_fn(|_| {
+                let scale = [2.0, 10.0, 60.0][(next() % 3) as usize];
+                Footprint {
+                    s: value(next(), 400.0),
+                    t: value(next(), 300.0),
+                    d_dx: [value(next(), scale), value(next(), scale)],
+                    d_dy: [value(next(), scale), value(next(), scale)],
+                }
+            });
+            // SAFETY: the CPU has AVX2 (checked above); the table is small.
+            let mut p = Plans8::NONE;
+            unsafe { plans8(&table, wrap, &fps, &mut p) };
+            for (j, fp) in fps.iter().enumerate() {
+                let scalar = table.plan(wrap, fp).filter(|_| fp.is_minified());
+                let Some(b) = scalar else {
+                    assert_eq!(
+                        p.mask >> j & 1,
+                        0,
+                        "{fp:?} {wrap:?}: planned, not so in scalar"
+                    );
+                    none += 1;
+                    continue;
+                };
+                assert_eq!(
+                    p.mask >> j & 1,
+                    1,
+                    "{fp:?} {wrap:?}: not planned, {b:?} in scalar"
+                );
+                planned += 1;
+                for r in 0..4 {
+                    for c in 0..4 {
+                        assert_eq!(p.at[4 * r + c][j], b.rows[r] + b.cols[c], "{fp:?}");
+                    }
+                }
+                for r in 0..3 {
+                    for c in 0..3 {
+                        let w = b.wx[c] * b.wy[r];
+                        assert_eq!(p.weight[3 * r + c][j].to_bits(), w.to_bits(), "{fp:?}");
+                    }
+                }
+                assert_eq!(p.area[j].to_bits(), b.area.to_bits(), "{fp:?}");
+            }
+        }
+        assert!(
+            planned > 5000 && none > 5000,
+            "{planned} planned, {none} not"
+        );
+    }
+}
