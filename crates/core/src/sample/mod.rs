@@ -39,7 +39,7 @@ pub(crate) use bilinear::{bilinear, bilinear_many, bilinear_mean};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
 pub use repeated::{MAX_WIDTH, Repeated, RepeatedTable, pad};
-pub use sat::{Sat, SumTable};
+pub use sat::{PAD, Sat, SumTable};
 pub use supersample::{Jitter, Super};
 pub use wide::Wide;
 

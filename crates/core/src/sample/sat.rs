@@ -8,12 +8,16 @@
 //! rest of the box is bounded, which pins the multiple of 2³² — so every
 //! box sum is exact, bit for bit, for textures up to 8192² (and far beyond).
 //!
+//! For repeat, the table runs on past the right and top edges by up to
+//! [`PAD`] texels of the repeated texture, so a box that crosses a seam by
+//! less than that is one box of the table, not four.
+//!
 //! The filter averages the footprint's bounding rectangle (at least one
 //! texel each way) with fractional, sub-texel edges: the exact area
 //! integral of the piecewise-constant texture over the rectangle, from
 //! integer box sums and the texels at its corners, divided once. When the
-//! rectangle lies inside the texture and its sums stay under 2³¹ (the
-//! common case) the one-pass path of `sat_fast.rs` serves it, and a
+//! rectangle lies inside the texture (or, for repeat, ends in the padding)
+//! and its sums stay under 2³¹ (the common case) the one-pass path of `sat_fast.rs` serves it, and a
 //! rectangle across seams or edges as up to four such pieces; otherwise
 //! (wider than the texture, or sums past 2³¹) the general path splits it
 //! at wrap seams and works in f64. Batches go eight at a time through
@@ -28,13 +32,20 @@ use crate::texture::Texture;
 /// Block side of the coarse table.
 const BLOCK: u32 = 64;
 
+/// Texels of the repeated texture the table runs on past the right and top
+/// edges (at most the texture's own width or height).
+pub const PAD: u32 = 256;
+
 /// A summed-area table of an RGB8 texture.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SumTable {
     pub(super) width: u32,
     pub(super) height: u32,
-    /// (width + 1) × (height + 1) entries, row k = sums over rows [0, k);
-    /// the fourth lane is 0 (four lanes make one 16-byte load).
+    /// Texels of the repeated texture past the right and the top edge.
+    pub(super) pad: [u32; 2],
+    /// (width + pad + 1) × (height + pad + 1) entries of the repeated
+    /// texture, row k = sums over rows [0, k); the fourth lane is 0 (four
+    /// lanes make one 16-byte load).
     pub(super) sums: Vec<[u32; 4]>,
     /// Exact sums over whole blocks: (bw + 1) × (bh + 1) entries.
     coarse: Vec<[u64; 3]>,
@@ -46,16 +57,21 @@ impl SumTable {
     #[must_use]
     pub fn new(tex: &Texture) -> Self {
         let (w, h) = (tex.width(), tex.height());
-        let stride = w as usize + 1;
-        let mut sums = vec![[0u32; 4]; stride * (h as usize + 1)];
-        for k in 0..h as usize {
-            let mut row = [0u32; 3];
-            for i in 0..w as usize {
-                let t = tex.texel(i as u32, k as u32);
-                for c in 0..3 {
-                    row[c] = row[c].wrapping_add(u32::from(t[c]));
-                    let above = sums[k * stride + i + 1][c];
-                    sums[(k + 1) * stride + i + 1][c] = above.wrapping_add(row[c]);
+        let pad = [PAD.min(w), PAD.min(h)];
+        let stride = (w + pad[0]) as usize + 1;
+        let mut sums = vec![[0u32; 4]; stride * (h + pad[1]) as usize + stride];
+        let words = tex.words();
+        for k in 0..(h + pad[1]) as usize {
+            // The texture's row k mod h, then its first pad texels again.
+            let src = &words[(k % h as usize) * w as usize..][..w as usize];
+            let texels = src.iter().chain(&src[..pad[0] as usize]);
+            let (above, this) = sums[k * stride..(k + 2) * stride].split_at_mut(stride);
+            let mut row = [0u32; 4];
+            for ((t, up), out) in texels.zip(&above[1..]).zip(&mut this[1..]) {
+                let [r, g, b, _] = t.to_le_bytes();
+                for (c, v) in [r, g, b].into_iter().enumerate() {
+                    row[c] = row[c].wrapping_add(u32::from(v));
+                    out[c] = up[c].wrapping_add(row[c]);
                 }
             }
         }
@@ -84,15 +100,22 @@ impl SumTable {
         Self {
             width: w,
             height: h,
+            pad,
             sums,
             coarse,
             coarse_width: bw,
         }
     }
 
+    /// Entries a row.
+    #[inline]
+    pub(super) fn stride(&self) -> u32 {
+        self.width + self.pad[0] + 1
+    }
+
     #[inline]
     fn at(&self, i: u32, k: u32) -> [u32; 4] {
-        self.sums[k as usize * (self.width as usize + 1) + i as usize]
+        self.sums[k as usize * self.stride() as usize + i as usize]
     }
 
     /// The exact sum of texels [x0, x1) × [y0, y1) (rows from the bottom)
@@ -331,9 +354,7 @@ impl Sampler for Sat {
             return;
         };
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2")
-            && (u64::from(table.width) + 1) * (u64::from(table.height) + 1) < 1 << 31
-        {
+        if std::arch::is_x86_feature_detected!("avx2") && table.sums.len() < 1 << 31 {
             let scalar = |fp: &Footprint| self.sample(tables, wrap, fp);
             // SAFETY: the CPU has AVX2 (checked just now), and the table
             // has under 2³¹ entries.

@@ -165,7 +165,7 @@ impl Plans8 {
 /// [`SumTable::plan`]. Needs a table of under 2³¹ entries.
 #[target_feature(enable = "avx2")]
 pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut Plans8) {
-    debug_assert!((u64::from(table.width) + 1) * (u64::from(table.height) + 1) < 1 << 31);
+    debug_assert!(table.sums.len() < 1 << 31);
     let [s, t, dx0, dx1, dy0, dy1] = fields(fps);
     let minified = _mm256_and_ps(
         _mm256_or_ps(wide(dx0, dx1), wide(dy0, dy1)),
@@ -176,12 +176,19 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     let (wv, hv) = (_mm256_set1_ps(w), _mm256_set1_ps(h));
     let (mut x0, mut x1) = (_mm256_sub_ps(s, hx), _mm256_add_ps(s, hx));
     let (mut y0, mut y1) = (_mm256_sub_ps(t, hy), _mm256_add_ps(t, hy));
+    // Where boxes must end: the texture, or for repeat its padding.
+    let mut ends = [table.width, table.height];
     if wrap == Wrap::Repeat {
         let qx = _mm256_mul_ps(floor_rough(_mm256_div_ps(x0, wv)), wv);
         let qy = _mm256_mul_ps(floor_rough(_mm256_div_ps(y0, hv)), hv);
         (x0, x1) = (_mm256_sub_ps(x0, qx), _mm256_sub_ps(x1, qx));
         (y0, y1) = (_mm256_sub_ps(y0, qy), _mm256_sub_ps(y1, qy));
+        ends = [table.width + table.pad[0], table.height + table.pad[1]];
     }
+    let (wv, hv) = (
+        _mm256_set1_ps(ends[0] as f32),
+        _mm256_set1_ps(ends[1] as f32),
+    );
     let zero = _mm256_setzero_ps();
     let inside = _mm256_and_ps(
         _mm256_and_ps(
@@ -210,12 +217,12 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     let i0 = _mm256_cvttps_epi32(x0);
     let i1 = _mm256_min_epi32(
         _mm256_cvttps_epi32(x1),
-        _mm256_set1_epi32(table.width as i32 - 1),
+        _mm256_set1_epi32(ends[0] as i32 - 1),
     );
     let k0 = _mm256_cvttps_epi32(y0);
     let k1 = _mm256_min_epi32(
         _mm256_cvttps_epi32(y1),
-        _mm256_set1_epi32(table.height as i32 - 1),
+        _mm256_set1_epi32(ends[1] as i32 - 1),
     );
     // span · 255 < 2³¹ ⟺ span ≤ 8 421 504.
     let span = _mm256_mullo_epi32(
@@ -236,7 +243,7 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
         _mm256_sub_ps(y0, _mm256_cvtepi32_ps(k0)),
         _mm256_sub_ps(y1, _mm256_cvtepi32_ps(k1)),
     );
-    let stride = _mm256_set1_epi32(table.width as i32 + 1);
+    let stride = _mm256_set1_epi32(table.stride() as i32);
     let (r0, r1) = (k0, _mm256_add_epi32(k0, one));
     let (r2, r3) = (k1, _mm256_add_epi32(k1, one));
     let rows = [

@@ -1,6 +1,6 @@
-//! The summed-area table's one-pass path: a box inside the texture (after
-//! whole periods for repeat) whose enclosing whole-texel box sums to under
-//! 2³¹. A [`Plan`] names the sixteen entries around the four fractional
+//! The summed-area table's one-pass path: a box inside the texture (for
+//! repeat: after whole periods, and ending in the texture or its padding)
+//! whose enclosing whole-texel box sums to under 2³¹. A [`Plan`] names the sixteen entries around the four fractional
 //! corners and the edge weights; evaluating it weights nine exact box sums
 //! in f32 (SSE2 on x86-64, lane by lane elsewhere, the same operations in
 //! the same order).
@@ -54,29 +54,31 @@ impl SumTable {
     #[inline(always)]
     pub(super) fn plan_box(&self, wrap: Wrap, x0: f32, x1: f32, y0: f32, y1: f32) -> Option<Plan> {
         let (w, h) = (self.width as f32, self.height as f32);
-        // Repeat: move the box by whole periods to start inside.
-        let (x0, x1, y0, y1) = if wrap == Wrap::Repeat {
+        // Repeat: move the box by whole periods to start inside; it may
+        // end in the padding.
+        if wrap == Wrap::Repeat {
             let (qx, qy) = (floor_rough(x0 / w) * w, floor_rough(y0 / h) * h);
-            (x0 - qx, x1 - qx, y0 - qy, y1 - qy)
+            let ends = [self.width + self.pad[0], self.height + self.pad[1]];
+            self.plan_inside(x0 - qx, x1 - qx, y0 - qy, y1 - qy, ends)
         } else {
-            (x0, x1, y0, y1)
-        };
-        self.plan_inside(x0, x1, y0, y1)
+            self.plan_inside(x0, x1, y0, y1, [self.width, self.height])
+        }
     }
 
-    /// The plan for a box inside the texture, or `None` if it is not, is
-    /// too thin for f32 or sums too much for the one-pass path.
+    /// The plan for a box inside [0, ends[0]] × [0, ends[1]] (the texture,
+    /// or for repeat the texture and its padding), or `None` if it is not
+    /// inside, is too thin for f32 or sums too much for the one-pass path.
     #[inline(always)]
-    fn plan_inside(&self, x0: f32, x1: f32, y0: f32, y1: f32) -> Option<Plan> {
-        let (w, h) = (self.width as f32, self.height as f32);
+    fn plan_inside(&self, x0: f32, x1: f32, y0: f32, y1: f32, ends: [u32; 2]) -> Option<Plan> {
+        let (w, h) = (ends[0] as f32, ends[1] as f32);
         // Inside, and wide enough that f32 still separates the edges
         // (far from the origin it may not).
         if !(x0 >= 0.0 && y0 >= 0.0 && x1 <= w && y1 <= h && x1 > x0 && y1 > y0) {
             return None;
         }
-        // The last cell holds an edge at W.
-        let (i0, i1) = (truncate(x0), truncate(x1).min(self.width - 1));
-        let (k0, k1) = (truncate(y0), truncate(y1).min(self.height - 1));
+        // The last cell holds an edge at the end.
+        let (i0, i1) = (truncate(x0), truncate(x1).min(ends[0] - 1));
+        let (k0, k1) = (truncate(y0), truncate(y1).min(ends[1] - 1));
         let span = u64::from(i1 + 1 - i0) * u64::from(k1 + 1 - k0);
         if span * 255 >= 1 << 31 {
             return None;
@@ -85,7 +87,7 @@ impl SumTable {
         let (b0, b1) = (y0 - k0 as f32, y1 - k1 as f32);
         // Entry offsets fit u32 for tables under 2³² entries (larger ones
         // take the general path).
-        let stride = self.width + 1;
+        let stride = self.stride();
         let row = |k: u32| k.checked_mul(stride);
         Some(Plan {
             rows: [row(k0)?, row(k0 + 1)?, row(k1)?, row(k1 + 1)?],
@@ -138,6 +140,7 @@ impl SumTable {
     ) -> Option<Split> {
         let mut px = [(0.0, 0.0, 0.0); MAX_PIECES];
         let mut py = [(0.0, 0.0, 0.0); MAX_PIECES];
+        let ends = [self.width, self.height];
         let nx = pieces(x0, x1, self.width, wrap, &mut px);
         let ny = pieces(y0, y1, self.height, wrap, &mut py);
         if nx * ny > MAX_SPLIT || nx * ny == 0 {
@@ -152,7 +155,7 @@ impl SumTable {
         for &(ax, bx, wx) in &px[..nx] {
             for &(ay, by, wy) in &py[..ny] {
                 split.plans[n] =
-                    Some(self.plan_inside(ax as f32, bx as f32, ay as f32, by as f32)?);
+                    Some(self.plan_inside(ax as f32, bx as f32, ay as f32, by as f32, ends)?);
                 split.weights[n] = (wx * wy) as f32;
                 n += 1;
             }
@@ -213,12 +216,12 @@ fn floor_rough(x: f32) -> f32 {
     f - f32::from(u8::from(f > x))
 }
 
-/// `x as u32` for x in [0, 8192], known in range.
+/// `x as u32` for x in [0, 2³²), known in range.
 #[inline(always)]
 fn truncate(x: f32) -> u32 {
-    debug_assert!((0.0..=8192.0).contains(&x));
-    // SAFETY: callers pass x in [0, width] or [0, height], finite and
-    // under 2³² (the inside test of `plan_inside` comes first).
+    debug_assert!((0.0..4.0e9).contains(&x));
+    // SAFETY: callers pass x in [0, width + pad] or [0, height + pad],
+    // finite and under 2³² (the inside test of `plan_inside` comes first).
     unsafe { x.to_int_unchecked::<u32>() }
 }
 
