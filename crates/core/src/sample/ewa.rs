@@ -8,12 +8,16 @@
 //! so that the minor axis spans about one texel there — so a sample costs
 //! about `2·MAX_ANISOTROPY` texels at most. Texels inside the ellipse are
 //! weighted by a Gaussian `e^(−α r²) − e^(−α)` (α = 2) from a lookup
-//! table of [`WEIGHTS`] entries indexed by r².
+//! table of [`WEIGHTS`] entries indexed by r². The walk takes eight
+//! columns of a row at a step, each lane summing on its own, the lanes
+//! added at the end (`ewa8.rs` does the same with AVX2 where the CPU has
+//! it, to the same bits).
 
 use std::sync::OnceLock;
 
 use super::{Footprint, Sampler, Tables, Unrounded, clean, floor_index, wrap_index};
 use crate::scene::Wrap;
+use crate::texture::Texture;
 
 /// Largest major/minor axis ratio filtered as is.
 pub const MAX_ANISOTROPY: f32 = 16.0;
@@ -24,7 +28,7 @@ pub const WEIGHTS: usize = 128;
 /// Falloff of the Gaussian.
 const ALPHA: f32 = 2.0;
 
-fn weights() -> &'static [f32; WEIGHTS] {
+pub(super) fn weights() -> &'static [f32; WEIGHTS] {
     static TABLE: OnceLock<[f32; WEIGHTS]> = OnceLock::new();
     TABLE.get_or_init(|| {
         std::array::from_fn(|i| {
@@ -32,6 +36,106 @@ fn weights() -> &'static [f32; WEIGHTS] {
             (-ALPHA * r2).exp() - (-ALPHA).exp()
         })
     })
+}
+
+/// Columns of a box wrapped ahead of the walk (wider boxes wrap each
+/// texel as it goes).
+pub(super) const COLUMNS: usize = 128;
+
+/// Texels a step of the walk: lanes of one row, summed lane by lane.
+pub(super) const LANES: usize = 8;
+
+/// One footprint's ellipse at its level: `a u² + b u v + c v² < 1` with
+/// u = i − s, v = k − t, over texel columns and rows (inclusive).
+pub(super) struct Walk {
+    pub(super) a: f32,
+    pub(super) b: f32,
+    pub(super) c: f32,
+    pub(super) s: f32,
+    pub(super) t: f32,
+    pub(super) cols: (i32, i32),
+    pub(super) rows: (i32, i32),
+}
+
+/// A walk's columns: the steps of [`LANES`] it takes, and whether each
+/// column is in `wrapped` (wrapped once, the last repeated to fill the
+/// final step); `None` if the box is empty.
+#[inline(always)]
+pub(super) fn columns(
+    e: &Walk,
+    width: u32,
+    wrap: Wrap,
+    wrapped: &mut [u32; COLUMNS + LANES],
+) -> Option<(usize, bool)> {
+    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
+    let span = i64::from(i1) - i64::from(i0) + 1;
+    if span <= 0 || k1 < k0 {
+        return None;
+    }
+    let steps = (span as usize).div_ceil(LANES);
+    let listed = span as usize <= COLUMNS;
+    if listed {
+        for (n, col) in wrapped[..steps * LANES].iter_mut().enumerate() {
+            *col = wrap_index((i0 + n as i32).min(i1), width, wrap);
+        }
+    }
+    Some((steps, listed))
+}
+
+/// Σ w·texel and Σ w over the texels of the box inside the ellipse.
+fn walk(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just now).
+        return unsafe { super::ewa8::walk8(e, tex, wrap) };
+    }
+    walk_lanes(e, tex, wrap)
+}
+
+/// The walk, [`LANES`] columns of a row at a step, each lane with its own
+/// sums, added up lane by lane at the end (a fixed order, so every build
+/// gives the same bits). Lanes past the box or outside the ellipse weigh
+/// zero.
+pub(super) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+    let table = weights();
+    let (width, words) = (tex.width(), tex.words());
+    let mut wrapped = [0u32; COLUMNS + LANES];
+    let Some((steps, listed)) = columns(e, width, wrap, &mut wrapped) else {
+        return ([0.0; 3], 0.0);
+    };
+    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
+    let mut acc = [[0f32; LANES]; 4];
+    for k in k0..=k1 {
+        let v = k as f32 - e.t;
+        let row =
+            &words[wrap_index(k, tex.height(), wrap) as usize * width as usize..][..width as usize];
+        let cvv = e.c * v * v;
+        for step in 0..steps {
+            let first = i0 + (step * LANES) as i32;
+            for l in 0..LANES {
+                let i = first + l as i32;
+                let u = i as f32 - e.s;
+                let r2 = e.a * u * u + e.b * u * v + cvv;
+                let w = table[((r2 * (WEIGHTS - 1) as f32) as usize).min(WEIGHTS - 1)];
+                let w = if r2 < 1.0 && i <= i1 { w } else { 0.0 };
+                let col = if listed {
+                    wrapped[step * LANES + l]
+                } else {
+                    wrap_index(i.min(i1), width, wrap)
+                };
+                let texel = row[col as usize];
+                acc[0][l] += w * (texel & 0xff) as f32;
+                acc[1][l] += w * (texel >> 8 & 0xff) as f32;
+                acc[2][l] += w * (texel >> 16 & 0xff) as f32;
+                acc[3][l] += w;
+            }
+        }
+    }
+    let total = |a: &[f32; LANES]| a.iter().fold(0.0, |s, v| s + v);
+    (
+        [total(&acc[0]), total(&acc[1]), total(&acc[2])],
+        total(&acc[3]),
+    )
 }
 
 /// The EWA filter.
@@ -104,24 +208,16 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
     let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
     let (i0, i1) = (floor_index(s - du) + 1, floor_index(s + du));
     let (k0, k1) = (floor_index(t - dv) + 1, floor_index(t + dv));
-    let table = weights();
-    let (mut sum, mut total) = ([0f32; 3], 0f32);
-    for k in k0..=k1 {
-        let v = k as f32 - t;
-        let kk = wrap_index(k, tex.height(), wrap);
-        for i in i0..=i1 {
-            let u = i as f32 - s;
-            let r2 = a * u * u + b * u * v + c * v * v;
-            if r2 < 1.0 {
-                let w = table[((r2 * (WEIGHTS - 1) as f32) as usize).min(WEIGHTS - 1)];
-                let texel = tex.texel(wrap_index(i, tex.width(), wrap), kk);
-                for ch in 0..3 {
-                    sum[ch] += w * f32::from(texel[ch]);
-                }
-                total += w;
-            }
-        }
-    }
+    let box_ = Walk {
+        a,
+        b,
+        c,
+        s,
+        t,
+        cols: (i0, i1),
+        rows: (k0, k1),
+    };
+    let (sum, total) = walk(&box_, tex, wrap);
     if total <= 0.0 {
         return Unrounded::Bilinear(tex, s + 0.5, t + 0.5);
     }

@@ -22,6 +22,8 @@ mod bilinear;
 #[cfg(target_arch = "x86_64")]
 mod bilinear8;
 mod ewa;
+#[cfg(target_arch = "x86_64")]
+mod ewa8;
 mod mip;
 mod pieces;
 mod repeated;

@@ -1,0 +1,169 @@
+//! The EWA walk with AVX2, taken when the CPU has it (detected at run
+//! time): eight columns of a row a step, lane by lane the operations of
+//! `walk_lanes` in `ewa.rs`, so the sums are the same bit for bit. Weights
+//! are gathered from the table; a step inside the texture loads its eight
+//! texels at once, others gather them by wrapped column.
+
+#[allow(clippy::wildcard_imports)]
+use std::arch::x86_64::*;
+
+use super::ewa::{COLUMNS, LANES, WEIGHTS, Walk, columns, weights};
+use super::wrap_index;
+use crate::scene::Wrap;
+use crate::texture::Texture;
+
+/// Σ w·texel and Σ w over the texels of the box inside the ellipse.
+#[target_feature(enable = "avx2")]
+pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+    let table = weights();
+    let (width, words) = (tex.width(), tex.words());
+    let mut wrapped = [0u32; COLUMNS + LANES];
+    let Some((steps, listed)) = columns(e, width, wrap, &mut wrapped) else {
+        return ([0.0; 3], 0.0);
+    };
+    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let (a, b, s) = (
+        _mm256_set1_ps(e.a),
+        _mm256_set1_ps(e.b),
+        _mm256_set1_ps(e.s),
+    );
+    let (one, scale) = (_mm256_set1_ps(1.0), _mm256_set1_ps((WEIGHTS - 1) as f32));
+    let (last_weight, last_col) = (
+        _mm256_set1_epi32((WEIGHTS - 1) as i32),
+        _mm256_set1_epi32(i1),
+    );
+    let byte = _mm256_set1_epi32(0xff);
+    let mut acc = [_mm256_setzero_ps(); 4];
+    for k in k0..=k1 {
+        let v = k as f32 - e.t;
+        let row =
+            &words[wrap_index(k, tex.height(), wrap) as usize * width as usize..][..width as usize];
+        let vv = _mm256_set1_ps(v);
+        let cvv = _mm256_set1_ps(e.c * v * v);
+        for step in 0..steps {
+            let first = i0 + (step * LANES) as i32;
+            let i = _mm256_add_epi32(_mm256_set1_epi32(first), lane);
+            let u = _mm256_sub_ps(_mm256_cvtepi32_ps(i), s);
+            let r2 = _mm256_add_ps(
+                _mm256_add_ps(
+                    _mm256_mul_ps(_mm256_mul_ps(a, u), u),
+                    _mm256_mul_ps(_mm256_mul_ps(b, u), vv),
+                ),
+                cvv,
+            );
+            // The scalar index saturates at 0 and 127; lanes it would put
+            // elsewhere (r² past 2³¹/127) weigh zero below anyway.
+            let index = _mm256_min_epi32(
+                _mm256_max_epi32(
+                    _mm256_cvttps_epi32(_mm256_mul_ps(r2, scale)),
+                    _mm256_setzero_si256(),
+                ),
+                last_weight,
+            );
+            // SAFETY: indices are in [0, WEIGHTS), the table's length.
+            let w = unsafe { _mm256_i32gather_ps::<4>(table.as_ptr(), index) };
+            let keep = _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_LT_OQ>(r2, one),
+                _mm256_castsi256_ps(_mm256_xor_si256(
+                    _mm256_cmpgt_epi32(i, last_col),
+                    _mm256_set1_epi32(-1),
+                )),
+            );
+            let w = _mm256_and_ps(w, keep);
+            let texels = if first >= 0 && first as i64 + LANES as i64 <= i64::from(width) {
+                // Eight columns inside the row, unwrapped: every mode reads
+                // them as they are (lanes past i1 weigh zero).
+                // SAFETY: first..first + 8 lies in the row.
+                unsafe { _mm256_loadu_si256(row.as_ptr().add(first as usize).cast::<__m256i>()) }
+            } else {
+                let cols: [u32; LANES] = if listed {
+                    wrapped[step * LANES..][..LANES]
+                        .try_into()
+                        .unwrap_or_else(|_| unreachable!())
+                } else {
+                    std::array::from_fn(|l| wrap_index((first + l as i32).min(i1), width, wrap))
+                };
+                // SAFETY: `cols` is eight u32; wrapped columns are under
+                // the width, the row's length.
+                unsafe {
+                    let cols = _mm256_loadu_si256(cols.as_ptr().cast::<__m256i>());
+                    _mm256_i32gather_epi32::<4>(row.as_ptr().cast::<i32>(), cols)
+                }
+            };
+            let r = _mm256_cvtepi32_ps(_mm256_and_si256(texels, byte));
+            let g = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<8>(texels), byte));
+            let bl = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<16>(texels), byte));
+            acc[0] = _mm256_add_ps(acc[0], _mm256_mul_ps(w, r));
+            acc[1] = _mm256_add_ps(acc[1], _mm256_mul_ps(w, g));
+            acc[2] = _mm256_add_ps(acc[2], _mm256_mul_ps(w, bl));
+            acc[3] = _mm256_add_ps(acc[3], w);
+        }
+    }
+    let total = |v: __m256| {
+        let mut a = [0f32; LANES];
+        // SAFETY: `a` is eight f32, 32 bytes; storeu has no alignment need.
+        unsafe { _mm256_storeu_ps(a.as_mut_ptr(), v) };
+        a.iter().fold(0.0, |s, v| s + v)
+    };
+    ([total(acc[0]), total(acc[1]), total(acc[2])], total(acc[3]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::walk8;
+    use crate::sample::ewa::{Walk, ellipse, walk_lanes};
+    use crate::sample::xorshift;
+    use crate::scene::Wrap;
+    use crate::texture::Texture;
+
+    /// The AVX2 walk gives the portable walk's sums bit for bit: boxes
+    /// inside, across seams and edges of every wrap, wider than the list
+    /// of wrapped columns, and empty.
+    #[test]
+    fn the_vector_walk_equals_the_lane_walk() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || xorshift(&mut x);
+        let texels: Vec<[u8; 3]> = (0..61 * 37)
+            .map(|_| [0; 3].map(|_: u8| next() as u8))
+            .collect();
+        let tex = Texture::from_top_rows(61, 37, &texels).unwrap();
+        let mut unit = || (next() >> 11) as f32 / (1u64 << 53) as f32;
+        let mut weighed = 0;
+        for round in 0..6000 {
+            let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][round % 3];
+            let (major, ratio, angle) = (
+                0.3 * 10f32.powf(2.5 * unit()),
+                1.0 + 30.0 * unit() * unit(),
+                std::f32::consts::TAU * unit(),
+            );
+            let (cs, sn) = (angle.cos(), angle.sin());
+            let (a, b, c) = ellipse(
+                [major * cs, major * sn],
+                [-major / ratio * sn, major / ratio * cs],
+            );
+            let (s, t) = (200.0 * unit() - 70.0, 150.0 * unit() - 55.0);
+            let det = 4.0 * a * c - b * b;
+            let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
+            let walk = Walk {
+                a,
+                b,
+                c,
+                s,
+                t,
+                cols: ((s - du).floor() as i32 + 1, (s + du).floor() as i32),
+                rows: ((t - dv).floor() as i32 + 1, (t + dv).floor() as i32),
+            };
+            let want = walk_lanes(&walk, &tex, wrap);
+            // SAFETY: the CPU has AVX2 (checked above).
+            let got = unsafe { walk8(&walk, &tex, wrap) };
+            let bits = |(s, t): ([f32; 3], f32)| (s.map(f32::to_bits), t.to_bits());
+            assert_eq!(bits(got), bits(want), "{wrap:?} {s} {t} {major} {ratio}");
+            weighed += usize::from(want.1 > 0.0);
+        }
+        assert!(weighed > 5000, "{weighed} walks weighed texels");
+    }
+}
