@@ -218,7 +218,7 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
         ("sat-adaptive", false, true),
         ("ri3", true, false),
         ("auto:0", false, false),
-        ("auto:0.25", true, true),
+        ("auto:0.25", false, true),
         ("auto:0.5", false, true),
         ("auto:0.75", false, true),
         ("auto:1", false, true),

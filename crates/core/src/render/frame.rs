@@ -344,7 +344,7 @@ fn draw_bands(
                 Filter::Bilinear => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
                 // Levels 0 and 2 are bilinear and sat (see sample/auto.rs).
                 Filter::Auto(0) => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
-                Filter::Auto(2) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
+                Filter::Auto(1 | 2) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
                 Filter::Auto(level) => shade_band(p, Auto { level }, tris(), y0, y1, &mut rows),
             },
         };

@@ -11,21 +11,22 @@
 //! | level | takes |
 //! |---|---|
 //! | 0 | bilinear |
-//! | 1 | trilinear when near-isotropic, else `sat` |
-//! | 2 | `sat` |
+//! | 1, 2 | `sat` |
 //! | 3 | `sat` when its box fits; else `super:4` when near-isotropic, else `jitter:4` |
 //! | 4 | `super:4`; past [`STRONG`] : 1 and [`WIDE`] texels long, `sat` when its box fits, else `sat-adaptive` |
 //!
-//! Trilinear's isotropic level over-blurs anisotropic footprints; the
-//! SAT's box is exact for aligned ones and over-blurs rotated ones;
+//! Level 1 once took trilinear for near-isotropic footprints; since the
+//! SAT's batch went to eight lanes it is faster than trilinear on every
+//! harness scene, with less error, so level 1 is `sat` too. The SAT's
+//! box is exact for aligned footprints and over-blurs rotated ones;
 //! supersamples follow any shape at a fixed cost — a regular grid is the
 //! cheaper, jittered ones do not alias with regular textures along long
 //! footprints (but blur more elsewhere); Glassner's strips pay off on
 //! long, wide footprints. Level 4 is the best error the harness found at
 //! the least time: `super:4` beats the SAT's box wherever footprints are
-//! short, long thin ones need the strips. Levels 0 and 2 equal `bilinear` and
-//! `sat` (those fall back to bilinear when magnified), and the renderer
-//! uses them so. The tables built are those of the filters a level can
+//! short, long thin ones need the strips. Level 0 equals `bilinear`, and
+//! levels 1 and 2 `sat` (which falls back to bilinear when magnified),
+//! and the renderer uses them so. The tables built are those of the filters a level can
 //! pick. The harness (`txtmp quality`) measures each level against the
 //! fixed filters' time–error frontier.
 //!
@@ -33,8 +34,7 @@
 //! path, and put back in order: on stack arrays, nothing allocated.
 
 use super::{
-    Bilinear, Footprint, Jitter, Sampler, Sat, SatAdaptive, Super, Tables, Trilinear, bilinear,
-    bilinear_mean,
+    Bilinear, Footprint, Jitter, Sampler, Sat, SatAdaptive, Super, Tables, bilinear, bilinear_mean,
 };
 use crate::scene::Wrap;
 
@@ -62,7 +62,6 @@ pub struct Auto {
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Choice {
     Bilinear,
-    Trilinear,
     Sat,
     Super,
     Jitter,
@@ -70,9 +69,8 @@ enum Choice {
 }
 
 impl Choice {
-    const ALL: [Self; 6] = [
+    const ALL: [Self; 5] = [
         Self::Bilinear,
-        Self::Trilinear,
         Self::Sat,
         Self::Super,
         Self::Jitter,
@@ -92,7 +90,6 @@ impl Auto {
             return Choice::Bilinear;
         }
         match self.level {
-            1 if anisotropy(fp) <= ANISOTROPIC => Choice::Trilinear,
             1 | 2 => Choice::Sat,
             3 => {
                 if box_fit(fp) >= FITS {
@@ -142,7 +139,6 @@ impl Sampler for Auto {
     fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         match self.choose(fp) {
             Choice::Bilinear => bilinear(&tex.texture, wrap, fp.s, fp.t),
-            Choice::Trilinear => Trilinear.sample(tex, wrap, fp),
             Choice::Sat => Sat.sample(tex, wrap, fp),
             Choice::Super => SUPER.sample(tex, wrap, fp),
             Choice::Jitter => JITTER.sample(tex, wrap, fp),
@@ -153,7 +149,6 @@ impl Sampler for Auto {
     fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
         match self.choose(fp) {
             Choice::Bilinear => bilinear_mean(&tex.texture, wrap, fp.s, fp.t),
-            Choice::Trilinear => Trilinear.mean(tex, wrap, fp),
             Choice::Sat => Sat.mean(tex, wrap, fp),
             Choice::Super => SUPER.mean(tex, wrap, fp),
             Choice::Jitter => JITTER.mean(tex, wrap, fp),
@@ -207,7 +202,6 @@ impl Sampler for Auto {
 fn batch(which: Choice, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
     match which {
         Choice::Bilinear => Bilinear.sample_batch(tex, wrap, fps, out),
-        Choice::Trilinear => Trilinear.sample_batch(tex, wrap, fps, out),
         Choice::Sat => Sat.sample_batch(tex, wrap, fps, out),
         Choice::Super => SUPER.sample_batch(tex, wrap, fps, out),
         Choice::Jitter => JITTER.sample_batch(tex, wrap, fps, out),
@@ -253,10 +247,10 @@ mod tests {
         let aniso_rotated = rot(4.0, 12.0);
         let long_rotated = rot(4.0, 40.0);
         let long_aligned = fp([4.0, 0.0], [0.0, 64.0]);
-        use Choice::{Adaptive, Bilinear, Jitter, Sat, Super, Trilinear};
+        use Choice::{Adaptive, Bilinear, Jitter, Sat, Super};
         let cases = [
             (0, [Bilinear; 7]),
-            (1, [Bilinear, Trilinear, Trilinear, Sat, Sat, Sat, Sat]),
+            (1, [Bilinear, Sat, Sat, Sat, Sat, Sat, Sat]),
             (2, [Bilinear, Sat, Sat, Sat, Sat, Sat, Sat]),
             (3, [Bilinear, Sat, Super, Sat, Jitter, Jitter, Sat]),
             (4, [Bilinear, Super, Super, Super, Super, Adaptive, Sat]),

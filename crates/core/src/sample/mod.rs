@@ -74,7 +74,7 @@ pub struct Tables {
 fn needs_mips(filter: Filter) -> bool {
     matches!(
         filter,
-        Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..) | Filter::Auto(1)
+        Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..)
     )
 }
 
