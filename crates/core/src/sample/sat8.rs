@@ -212,7 +212,7 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
         p.mask = 0;
         return;
     }
-    // Meaningful in the lanes inside only (truncation of 0..=8192-ish).
+    // Meaningful in the lanes inside only (truncations of [0, end]).
     let one = _mm256_set1_epi32(1);
     let i0 = _mm256_cvttps_epi32(x0);
     let i1 = _mm256_min_epi32(
@@ -289,8 +289,8 @@ fn entries(sums: &[[u32; 4]], p: &Plans8, e: usize, a: usize, b: usize) -> __m25
     let (ea, eb) = (p.at[e][a] as usize, p.at[e][b] as usize);
     debug_assert!(ea < sums.len() && eb < sums.len());
     // SAFETY: a planned lane's entries lie in the table (its box is inside
-    // the texture, so columns ≤ width and rows ≤ height); loadu has no
-    // alignment need.
+    // the texture or, for repeat, its padding, so columns ≤ width + pad and
+    // rows ≤ height + pad); loadu has no alignment need.
     unsafe {
         let base = sums.as_ptr();
         _mm256_inserti128_si256::<1>(
