@@ -188,17 +188,19 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
         };
         minor = want;
     }
-    let lod = minor.max(1.0).log2().min((mips.len() - 1) as f32).max(0.0);
-    let level = lod.floor() as usize;
+    // floor(log2) of the minor axis from its exponent, without a libm
+    // call (the max makes it ≥ 1; `clean` keeps it finite).
+    let octave = (minor.max(1.0).to_bits() >> 23) as usize - 127;
+    let level = octave.min(mips.len() - 1);
     let (tex, [sx, sy]) = mips.scaled_level(base, level);
     let (mut dx, mut dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
     // Past the coarsest level a footprint covers the texture more than
     // twice over: shrink it to that, keeping its shape, so the cost stays
     // bounded (a 1×1 level averages everything anyway).
     let limit = 2.0 * tex.width().max(tex.height()) as f32;
-    let long = len(dx).max(len(dy));
-    if long > limit {
-        let k = limit / long;
+    let long2 = (dx[0] * dx[0] + dx[1] * dx[1]).max(dy[0] * dy[0] + dy[1] * dy[1]);
+    if long2 > limit * limit {
+        let k = limit / long2.sqrt();
         dx = dx.map(|v| v * k);
         dy = dy.map(|v| v * k);
     }
