@@ -26,8 +26,8 @@
 //! the least time: `super:4` beats the SAT's box wherever footprints are
 //! short, long thin ones need the strips. Level 0 equals `bilinear`, and
 //! levels 1 and 2 `sat` (which falls back to bilinear when magnified),
-//! and the renderer uses them so. The tables built are those of the filters a level can
-//! pick. The harness (`txtmp quality`) measures each level against the
+//! and the renderer uses them so. The tables built are those of the
+//! filters a level can pick. The harness (`txtmp quality`) measures each level against the
 //! fixed filters' time–error frontier.
 //!
 //! A batch is split by choice, each part through its filter's own batch

@@ -210,7 +210,7 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
     let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
     let (i0, i1) = (floor_index(s - du) + 1, floor_index(s + du));
     let (k0, k1) = (floor_index(t - dv) + 1, floor_index(t + dv));
-    let box_ = Walk {
+    let ellipse_box = Walk {
         a,
         b,
         c,
@@ -219,7 +219,7 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
         cols: (i0, i1),
         rows: (k0, k1),
     };
-    let (sum, total) = walk(&box_, tex, wrap);
+    let (sum, total) = walk(&ellipse_box, tex, wrap);
     if total <= 0.0 {
         return Unrounded::Bilinear(tex, s + 0.5, t + 0.5);
     }

@@ -17,8 +17,9 @@
 //! integral of the piecewise-constant texture over the rectangle, from
 //! integer box sums and the texels at its corners, divided once. When the
 //! rectangle lies inside the texture (or, for repeat, ends in the padding)
-//! and its sums stay under 2³¹ (the common case) the one-pass path of `sat_fast.rs` serves it, and a
-//! rectangle across seams or edges as up to four such pieces; otherwise
+//! and its sums stay under 2³¹ (the common case) the one-pass path of
+//! `sat_fast.rs` serves it, and a rectangle across seams or edges as up to
+//! four such pieces; otherwise
 //! (wider than the texture, or sums past 2³¹) the general path splits it
 //! at wrap seams and works in f64. Batches go eight at a time through
 //! `sat8.rs` where the CPU has AVX2.

@@ -172,19 +172,19 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
         _mm256_and_ps(finite(s), finite(t)),
     );
     let (hx, hy) = (half(dx0, dy0), half(dx1, dy1));
-    let (w, h) = (table.width as f32, table.height as f32);
-    let (wv, hv) = (_mm256_set1_ps(w), _mm256_set1_ps(h));
     let (mut x0, mut x1) = (_mm256_sub_ps(s, hx), _mm256_add_ps(s, hx));
     let (mut y0, mut y1) = (_mm256_sub_ps(t, hy), _mm256_add_ps(t, hy));
-    // Where boxes must end: the texture, or for repeat its padding.
-    let mut ends = [table.width, table.height];
     if wrap == Wrap::Repeat {
-        let qx = _mm256_mul_ps(floor_rough(_mm256_div_ps(x0, wv)), wv);
-        let qy = _mm256_mul_ps(floor_rough(_mm256_div_ps(y0, hv)), hv);
+        let (pw, ph) = (
+            _mm256_set1_ps(table.width as f32),
+            _mm256_set1_ps(table.height as f32),
+        );
+        let qx = _mm256_mul_ps(floor_rough(_mm256_div_ps(x0, pw)), pw);
+        let qy = _mm256_mul_ps(floor_rough(_mm256_div_ps(y0, ph)), ph);
         (x0, x1) = (_mm256_sub_ps(x0, qx), _mm256_sub_ps(x1, qx));
         (y0, y1) = (_mm256_sub_ps(y0, qy), _mm256_sub_ps(y1, qy));
-        ends = [table.width + table.pad[0], table.height + table.pad[1]];
     }
+    let ends = table.ends(wrap);
     let (wv, hv) = (
         _mm256_set1_ps(ends[0] as f32),
         _mm256_set1_ps(ends[1] as f32),
@@ -393,14 +393,14 @@ pub(super) fn sample_batch8(
         for ja in [0, 2, 4, 6] {
             let jb = ja + 1;
             let (pa, pb) = (p.mask >> ja & 1 == 1, p.mask >> jb & 1 == 1);
-            if pa || pb {
-                let [ca, cb] =
-                    colour_pair(sums, p, if pa { ja } else { jb }, if pb { jb } else { ja });
-                o[ja] = if pa { ca } else { scalar(&f[ja]) };
-                o[jb] = if pb { cb } else { scalar(&f[jb]) };
-            } else {
-                o[ja] = scalar(&f[ja]);
-                o[jb] = scalar(&f[jb]);
+            // A lone planned lane is weighed twice over (a = b).
+            let pair = (pa || pb)
+                .then(|| colour_pair(sums, p, if pa { ja } else { jb }, if pb { jb } else { ja }));
+            for (j, planned, half) in [(ja, pa, 0), (jb, pb, 1)] {
+                o[j] = match pair {
+                    Some(c) if planned => c[half],
+                    _ => scalar(&f[j]),
+                };
             }
         }
     }

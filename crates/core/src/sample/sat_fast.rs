@@ -1,8 +1,8 @@
 //! The summed-area table's one-pass path: a box inside the texture (for
 //! repeat: after whole periods, and ending in the texture or its padding)
-//! whose enclosing whole-texel box sums to under 2³¹. A [`Plan`] names the sixteen entries around the four fractional
-//! corners and the edge weights; evaluating it weights nine exact box sums
-//! in f32 (SSE2 on x86-64, lane by lane elsewhere, the same operations in
+//! whose enclosing whole-texel box sums to under 2³¹. A [`Plan`] names the
+//! sixteen entries around the four fractional corners and the edge
+//! weights; evaluating it weights nine exact box sums in f32 (SSE2 on x86-64, lane by lane elsewhere, the same operations in
 //! the same order).
 //!
 //! The integral is Σ wx·wy·S over the 4×4 entries at columns i0, i0 + 1,
@@ -54,14 +54,24 @@ impl SumTable {
     #[inline(always)]
     pub(super) fn plan_box(&self, wrap: Wrap, x0: f32, x1: f32, y0: f32, y1: f32) -> Option<Plan> {
         let (w, h) = (self.width as f32, self.height as f32);
-        // Repeat: move the box by whole periods to start inside; it may
-        // end in the padding.
-        if wrap == Wrap::Repeat {
+        // Repeat: move the box by whole periods to start inside.
+        let (x0, x1, y0, y1) = if wrap == Wrap::Repeat {
             let (qx, qy) = (floor_rough(x0 / w) * w, floor_rough(y0 / h) * h);
-            let ends = [self.width + self.pad[0], self.height + self.pad[1]];
-            self.plan_inside(x0 - qx, x1 - qx, y0 - qy, y1 - qy, ends)
+            (x0 - qx, x1 - qx, y0 - qy, y1 - qy)
         } else {
-            self.plan_inside(x0, x1, y0, y1, [self.width, self.height])
+            (x0, x1, y0, y1)
+        };
+        self.plan_inside(x0, x1, y0, y1, self.ends(wrap))
+    }
+
+    /// Where a box (started inside the texture) must end to be read as
+    /// one: the texture's far edges, or for repeat those of its padding.
+    #[inline(always)]
+    pub(super) fn ends(&self, wrap: Wrap) -> [u32; 2] {
+        if wrap == Wrap::Repeat {
+            [self.width + self.pad[0], self.height + self.pad[1]]
+        } else {
+            [self.width, self.height]
         }
     }
 
