@@ -156,7 +156,9 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
         for round in 0..args.frames as usize {
             let done = k * filters.len() + round * filters.len() / args.frames as usize;
             progress(done, total, &format!("{name}: timing round {}", round + 1));
-            for (prepared, target, _, times) in &mut runs {
+            let n = runs.len();
+            for j in 0..n {
+                let (prepared, target, _, times) = &mut runs[(j + round) % n];
                 renderer.render(prepared, target, &Control::default())?;
                 let t = Instant::now();
                 renderer.render(prepared, target, &Control::default())?;
