@@ -779,9 +779,10 @@ fn batches_equal_single_samples() {
     }
 }
 
-/// The batch paths of the SAT (plan a group, prefetch, evaluate) and of
-/// trilinear (runs of one level pair through the bilinear batch) give
-/// their one-at-a-time results, magnified, minified and across seams.
+/// The batch paths of the SAT (plan a group, prefetch, evaluate), of
+/// trilinear (runs of one level pair through the bilinear batch) and of
+/// EWA (set up eight at a time) give their one-at-a-time results,
+/// magnified, minified and across seams.
 #[test]
 fn table_filter_batches_equal_single_samples() {
     let mut rng = Rng::new(73);
@@ -821,6 +822,10 @@ fn table_filter_batches_equal_single_samples() {
                 Sat.sample_batch(&sat, wrap, &set[..len], &mut out[..len]);
                 for (fp, got) in set[..len].iter().zip(&out) {
                     assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");
+                }
+                Ewa.sample_batch(&tri, wrap, &set[..len], &mut out[..len]);
+                for (fp, got) in set[..len].iter().zip(&out) {
+                    assert_eq!(*got, Ewa.sample(&tri, wrap, fp), "ewa {wrap:?} {fp:?}");
                 }
             }
         }

@@ -13,7 +13,7 @@
 //! a whole are at least one texel across, so thin footprints do not alias.
 
 use super::sat::Way;
-use super::{Footprint, Sampler, Tables, Unrounded, clean};
+use super::{Footprint, Sampler, Tables, Unrounded, clean, round_byte};
 use crate::scene::Wrap;
 
 /// Most strips per footprint.
@@ -70,7 +70,7 @@ impl Sampler for SatAdaptive {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        adaptive(tables, wrap, fp).rounded(wrap, |v| v.round().clamp(0.0, 255.0) as u8)
+        adaptive(tables, wrap, fp).rounded(wrap, round_byte)
     }
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {

@@ -11,11 +11,13 @@
 //! table of [`WEIGHTS`] entries indexed by r². The walk takes eight
 //! columns of a row at a step, each lane summing on its own, the lanes
 //! added at the end (`ewa8.rs` does the same with AVX2 where the CPU has
-//! it, to the same bits).
+//! it, to the same bits). Batches are set up eight footprints at a time
+//! in `ewa_batch8.rs`, again to the same bits.
 
 use std::sync::OnceLock;
 
-use super::{Footprint, Sampler, Tables, Unrounded, clean, floor_index, wrap_index};
+use super::mip::MipPyramid;
+use super::{Footprint, Sampler, Tables, Unrounded, clean, floor_index, round_byte, wrap_index};
 use crate::scene::Wrap;
 use crate::texture::Texture;
 
@@ -157,21 +159,40 @@ impl Sampler for Ewa {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        ewa(tables, wrap, fp).rounded(wrap, |v| v.round().clamp(0.0, 255.0) as u8)
+        ewa(tables, wrap, fp).rounded(wrap, round_byte)
     }
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
         ewa(tables, wrap, fp).mean(wrap)
+    }
+
+    fn sample_batch(&self, tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2 (checked just now).
+            unsafe { super::ewa_batch8::sample_batch8(tables, wrap, fps, out) };
+            return;
+        }
+        for (o, fp) in out.iter_mut().zip(fps) {
+            *o = self.sample(tables, wrap, fp);
+        }
     }
 }
 
 /// The weighted mean over the footprint's ellipse.
 fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
     let base = &tables.texture;
-    let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
     let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
         return Unrounded::Bilinear(base, fp.s, fp.t);
     };
+    let (level, e) = setup(mips, base, fp);
+    let tex = mips.level(base, level);
+    mean(tex, &e, walk(&e, tex, wrap))
+}
+
+/// A minified footprint's level and its ellipse there.
+pub(super) fn setup(mips: &MipPyramid, base: &Texture, fp: &Footprint) -> (usize, Walk) {
+    let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
     // The derivatives as the ellipse's axes, longer first (PBRT's
     // convention); cap the eccentricity by lengthening the shorter.
     let len = |d: [f32; 2]| (d[0] * d[0] + d[1] * d[1]).sqrt();
@@ -188,16 +209,13 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
         };
         minor = want;
     }
-    // floor(log2) of the minor axis from its exponent, without a libm
-    // call (the max makes it ≥ 1; `clean` keeps it finite).
-    let octave = (minor.max(1.0).to_bits() >> 23) as usize - 127;
-    let level = octave.min(mips.len() - 1);
+    let level = level_of(minor, mips.len());
     let (tex, [sx, sy]) = mips.scaled_level(base, level);
     let (mut dx, mut dy) = ([dx[0] * sx, dx[1] * sy], [dy[0] * sx, dy[1] * sy]);
     // Past the coarsest level a footprint covers the texture more than
     // twice over: shrink it to that, keeping its shape, so the cost stays
     // bounded (a 1×1 level averages everything anyway).
-    let limit = 2.0 * tex.width().max(tex.height()) as f32;
+    let limit = limit_of(tex);
     let long2 = (dx[0] * dx[0] + dx[1] * dx[1]).max(dy[0] * dy[0] + dy[1] * dy[1]);
     if long2 > limit * limit {
         let k = limit / long2.sqrt();
@@ -210,7 +228,7 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
     let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
     let (i0, i1) = (floor_index(s - du) + 1, floor_index(s + du));
     let (k0, k1) = (floor_index(t - dv) + 1, floor_index(t + dv));
-    let ellipse_box = Walk {
+    let e = Walk {
         a,
         b,
         c,
@@ -219,9 +237,31 @@ fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
         cols: (i0, i1),
         rows: (k0, k1),
     };
-    let (sum, total) = walk(&ellipse_box, tex, wrap);
+    (level, e)
+}
+
+/// The level whose texels the minor axis spans once or twice: floor(log2)
+/// of its length from the float's exponent, without a libm call (the max
+/// makes it ≥ 1; `clean` keeps it finite), at most the coarsest of
+/// `levels`.
+#[inline]
+pub(super) fn level_of(minor: f32, levels: usize) -> usize {
+    let octave = (minor.max(1.0).to_bits() >> 23) as usize - 127;
+    octave.min(levels - 1)
+}
+
+/// The longest axis a footprint keeps at level `tex`: twice its size.
+#[inline]
+pub(super) fn limit_of(tex: &Texture) -> f32 {
+    2.0 * tex.width().max(tex.height()) as f32
+}
+
+/// The colour from a walk's sums over `tex`, or bilinear at the ellipse's
+/// centre when no texel weighed anything.
+#[inline]
+pub(super) fn mean<'a>(tex: &'a Texture, e: &Walk, (sum, total): ([f32; 3], f32)) -> Unrounded<'a> {
     if total <= 0.0 {
-        return Unrounded::Bilinear(tex, s + 0.5, t + 0.5);
+        return Unrounded::Bilinear(tex, e.s + 0.5, e.t + 0.5);
     }
     Unrounded::Mean(sum.map(|v| f64::from(v / total)))
 }

@@ -26,7 +26,7 @@
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
-use super::{Footprint, Sampler, Tables, bilinear, bilinear_mean};
+use super::{Footprint, Sampler, Tables, bilinear, bilinear_mean, round_byte};
 use crate::scene::Wrap;
 use crate::texture::Texture;
 
@@ -322,7 +322,7 @@ fn general_mean(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> 
 
 /// [`general_mean`], rounded.
 fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-    general_mean(table, tex, wrap, fp).map(|v| v.round().clamp(0.0, 255.0) as u8)
+    general_mean(table, tex, wrap, fp).map(round_byte)
 }
 
 impl Sampler for Sat {

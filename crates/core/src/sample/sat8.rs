@@ -10,78 +10,10 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::{Footprint, MAX_FOOTPRINT, SumTable, bilinear_many};
+use super::lanes8::{abs, clean, fields, lanes_f, lanes_i, minified};
+use super::{Footprint, SumTable, bilinear_many};
 use crate::scene::Wrap;
 use crate::texture::Texture;
-
-/// Four floats of footprint j from float `at` on.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn four_of(fps: &[Footprint; 8], j: usize, at: usize) -> __m128 {
-    debug_assert!(at <= 2);
-    // SAFETY: a footprint is six f32, so floats at..at + 4 for at ≤ 2 are
-    // in bounds; loadu has no alignment need.
-    unsafe { _mm_loadu_ps(std::ptr::from_ref(&fps[j]).cast::<f32>().add(at)) }
-}
-
-/// Fields at..at + 4 of the eight footprints, one vector a field.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn four_fields(fps: &[Footprint; 8], at: usize) -> [__m256; 4] {
-    // Footprints 0..3 in the low halves, 4..7 in the high.
-    let a = [
-        _mm256_set_m128(four_of(fps, 4, at), four_of(fps, 0, at)),
-        _mm256_set_m128(four_of(fps, 5, at), four_of(fps, 1, at)),
-        _mm256_set_m128(four_of(fps, 6, at), four_of(fps, 2, at)),
-        _mm256_set_m128(four_of(fps, 7, at), four_of(fps, 3, at)),
-    ];
-    let (lo01, lo23) = (
-        _mm256_unpacklo_ps(a[0], a[1]),
-        _mm256_unpacklo_ps(a[2], a[3]),
-    );
-    let (hi01, hi23) = (
-        _mm256_unpackhi_ps(a[0], a[1]),
-        _mm256_unpackhi_ps(a[2], a[3]),
-    );
-    [
-        _mm256_shuffle_ps::<0x44>(lo01, lo23),
-        _mm256_shuffle_ps::<0xEE>(lo01, lo23),
-        _mm256_shuffle_ps::<0x44>(hi01, hi23),
-        _mm256_shuffle_ps::<0xEE>(hi01, hi23),
-    ]
-}
-
-/// The six fields of eight footprints as vectors (s, t, d_dx, d_dy): two
-/// 16-byte loads a footprint and a transpose (`Footprint` is `repr(C)`).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn fields(fps: &[Footprint; 8]) -> [__m256; 6] {
-    let [s, t, dx0, dx1] = four_fields(fps, 0);
-    let [_, _, dy0, dy1] = four_fields(fps, 2);
-    [s, t, dx0, dx1, dy0, dy1]
-}
-
-#[target_feature(enable = "avx2")]
-#[inline]
-fn abs(v: __m256) -> __m256 {
-    _mm256_andnot_ps(_mm256_set1_ps(-0.0), v)
-}
-
-/// Lanes whose value is finite (NaN is not).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn finite(v: __m256) -> __m256 {
-    _mm256_cmp_ps::<_CMP_LT_OQ>(abs(v), _mm256_set1_ps(f32::INFINITY))
-}
-
-/// [`super::clean`] per lane.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn clean(v: __m256) -> __m256 {
-    let m = _mm256_set1_ps(MAX_FOOTPRINT);
-    let clamped = _mm256_min_ps(_mm256_max_ps(v, _mm256_set1_ps(-MAX_FOOTPRINT)), m);
-    _mm256_and_ps(finite(v), clamped)
-}
 
 /// `floor_rough` of `sat_fast.rs` per lane: the truncation's indefinite
 /// value stands for out-of-range and NaN lanes as there.
@@ -105,36 +37,6 @@ fn half(a: __m256, b: __m256) -> __m256 {
         _mm256_add_ps(abs(clean(a)), abs(clean(b))),
     );
     _mm256_max_ps(h, _mm256_set1_ps(0.5))
-}
-
-/// Whether a derivative is longer than a texel (squared length finite and
-/// over 1), as [`Footprint::is_minified`].
-#[target_feature(enable = "avx2")]
-#[inline]
-fn wide(d0: __m256, d1: __m256) -> __m256 {
-    let l2 = _mm256_add_ps(_mm256_mul_ps(d0, d0), _mm256_mul_ps(d1, d1));
-    _mm256_and_ps(
-        _mm256_cmp_ps::<_CMP_GT_OQ>(l2, _mm256_set1_ps(1.0)),
-        finite(l2),
-    )
-}
-
-#[target_feature(enable = "avx2")]
-#[inline]
-fn lanes_f(v: __m256) -> [f32; 8] {
-    let mut a = [0f32; 8];
-    // SAFETY: `a` is eight f32, 32 bytes; storeu has no alignment need.
-    unsafe { _mm256_storeu_ps(a.as_mut_ptr(), v) };
-    a
-}
-
-#[target_feature(enable = "avx2")]
-#[inline]
-fn lanes_i(v: __m256i) -> [u32; 8] {
-    let mut a = [0u32; 8];
-    // SAFETY: `a` is eight u32, 32 bytes; storeu has no alignment need.
-    unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
-    a
 }
 
 /// Eight plans side by side; lane j is planned when bit j of `mask` is
@@ -167,10 +69,7 @@ impl Plans8 {
 pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut Plans8) {
     debug_assert!(table.sums.len() < 1 << 31);
     let [s, t, dx0, dx1, dy0, dy1] = fields(fps);
-    let minified = _mm256_and_ps(
-        _mm256_or_ps(wide(dx0, dx1), wide(dy0, dy1)),
-        _mm256_and_ps(finite(s), finite(t)),
-    );
+    let minified = minified([s, t, dx0, dx1, dy0, dy1]);
     let (hx, hy) = (half(dx0, dy0), half(dx1, dy1));
     let (mut x0, mut x1) = (_mm256_sub_ps(s, hx), _mm256_add_ps(s, hx));
     let (mut y0, mut y1) = (_mm256_sub_ps(t, hy), _mm256_add_ps(t, hy));
