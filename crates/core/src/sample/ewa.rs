@@ -10,7 +10,7 @@
 //! weighted by a Gaussian `e^(−α r²) − e^(−α)` (α = 2) from a lookup
 //! table of [`WEIGHTS`] entries indexed by r². The walk takes eight
 //! columns of a row at a step, each lane summing on its own, the lanes
-//! added at the end (`ewa8.rs` does the same with AVX2 where the CPU has
+//! added pairwise at the end (`ewa8.rs` does the same with AVX2 where the CPU has
 //! it, to the same bits). Batches are set up eight footprints at a time
 //! in `ewa_batch8.rs`, again to the same bits.
 
@@ -95,7 +95,7 @@ fn walk(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
 }
 
 /// The walk, [`LANES`] columns of a row at a step, each lane with its own
-/// sums, added up lane by lane at the end (a fixed order, so every build
+/// sums, added up pairwise at the end (a fixed order, so every build
 /// gives the same bits). Lanes past the box or outside the ellipse weigh
 /// zero.
 pub(super) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
@@ -133,7 +133,10 @@ pub(super) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32)
             }
         }
     }
-    let total = |a: &[f32; LANES]| a.iter().fold(0.0, |s, v| s + v);
+    // Pairwise, as a vector adds its lanes: ((0 + 1) + (2 + 3)) + ((4 + 5)
+    // + (6 + 7)).
+    let total =
+        |a: &[f32; LANES]| ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
     (
         [total(&acc[0]), total(&acc[1]), total(&acc[2])],
         total(&acc[3]),

@@ -15,12 +15,37 @@ use crate::texture::Texture;
 /// Σ w·texel and Σ w over the texels of the box inside the ellipse.
 #[target_feature(enable = "avx2")]
 pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
-    let table = weights();
-    let (width, words) = (tex.width(), tex.words());
+    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
+    let span = i64::from(i1) - i64::from(i0) + 1;
+    if span <= 0 || k1 < k0 {
+        return ([0.0; 3], 0.0);
+    }
+    // Every step's eight columns inside the texture: no list of wrapped
+    // columns to fill (or to clear).
+    let steps = (span as usize).div_ceil(LANES);
+    if i0 >= 0 && i64::from(i0) + (steps * LANES) as i64 <= i64::from(tex.width()) {
+        return rows8(e, tex, wrap, steps, None);
+    }
     let mut wrapped = [0u32; COLUMNS + LANES];
-    let Some((steps, listed)) = columns(e, width, wrap, &mut wrapped) else {
+    let Some((steps, listed)) = columns(e, tex.width(), wrap, &mut wrapped) else {
         return ([0.0; 3], 0.0);
     };
+    rows8(e, tex, wrap, steps, Some((&wrapped, listed)))
+}
+
+/// The walk's rows, `steps` of eight columns each; `wrapped` as
+/// [`columns`] fills it, `None` when every step lies inside the texture.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn rows8(
+    e: &Walk,
+    tex: &Texture,
+    wrap: Wrap,
+    steps: usize,
+    wrapped: Option<(&[u32; COLUMNS + LANES], bool)>,
+) -> ([f32; 3], f32) {
+    let table = weights();
+    let (width, words) = (tex.width(), tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     let (a, b, s) = (
@@ -61,8 +86,6 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
                 ),
                 last_weight,
             );
-            // SAFETY: indices are in [0, WEIGHTS), the table's length.
-            let w = unsafe { _mm256_i32gather_ps::<4>(table.as_ptr(), index) };
             let keep = _mm256_and_ps(
                 _mm256_cmp_ps::<_CMP_LT_OQ>(r2, one),
                 _mm256_castsi256_ps(_mm256_xor_si256(
@@ -70,26 +93,41 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
                     _mm256_set1_epi32(-1),
                 )),
             );
+            // No lane inside the ellipse: it would add only zeros (to
+            // sums that are never −0), so the same bits without it. (Long
+            // boxes have many such steps; in a one-step box the test
+            // costs more, mispredicted, than it saves.)
+            if steps > 1 && _mm256_movemask_ps(keep) == 0 {
+                continue;
+            }
+            // SAFETY: indices are in [0, WEIGHTS), the table's length.
+            let w = unsafe { _mm256_i32gather_ps::<4>(table.as_ptr(), index) };
             let w = _mm256_and_ps(w, keep);
-            let texels = if first >= 0 && first as i64 + LANES as i64 <= i64::from(width) {
+            let texels = match wrapped {
+                Some((list, listed))
+                    if !(first >= 0 && first as i64 + LANES as i64 <= i64::from(width)) =>
+                {
+                    let cols: [u32; LANES] = if listed {
+                        list[step * LANES..][..LANES]
+                            .try_into()
+                            .unwrap_or_else(|_| unreachable!())
+                    } else {
+                        std::array::from_fn(|l| wrap_index((first + l as i32).min(i1), width, wrap))
+                    };
+                    // SAFETY: `cols` is eight u32; wrapped columns are under
+                    // the width, the row's length.
+                    unsafe {
+                        let cols = _mm256_loadu_si256(cols.as_ptr().cast::<__m256i>());
+                        _mm256_i32gather_epi32::<4>(row.as_ptr().cast::<i32>(), cols)
+                    }
+                }
                 // Eight columns inside the row, unwrapped: every mode reads
                 // them as they are (lanes past i1 weigh zero).
-                // SAFETY: first..first + 8 lies in the row.
-                unsafe { _mm256_loadu_si256(row.as_ptr().add(first as usize).cast::<__m256i>()) }
-            } else {
-                let cols: [u32; LANES] = if listed {
-                    wrapped[step * LANES..][..LANES]
-                        .try_into()
-                        .unwrap_or_else(|_| unreachable!())
-                } else {
-                    std::array::from_fn(|l| wrap_index((first + l as i32).min(i1), width, wrap))
-                };
-                // SAFETY: `cols` is eight u32; wrapped columns are under
-                // the width, the row's length.
-                unsafe {
-                    let cols = _mm256_loadu_si256(cols.as_ptr().cast::<__m256i>());
-                    _mm256_i32gather_epi32::<4>(row.as_ptr().cast::<i32>(), cols)
-                }
+                // SAFETY: first..first + 8 lies in the row (always so
+                // without a list: `walk8` checked it).
+                _ => unsafe {
+                    _mm256_loadu_si256(row.as_ptr().add(first as usize).cast::<__m256i>())
+                },
             };
             let r = _mm256_cvtepi32_ps(_mm256_and_si256(texels, byte));
             let g = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<8>(texels), byte));
@@ -100,13 +138,19 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
             acc[3] = _mm256_add_ps(acc[3], w);
         }
     }
-    let total = |v: __m256| {
-        let mut a = [0f32; LANES];
-        // SAFETY: `a` is eight f32, 32 bytes; storeu has no alignment need.
-        unsafe { _mm256_storeu_ps(a.as_mut_ptr(), v) };
-        a.iter().fold(0.0, |s, v| s + v)
-    };
-    ([total(acc[0]), total(acc[1]), total(acc[2])], total(acc[3]))
+    // The lanes added pairwise, ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)),
+    // four sums at once.
+    let rg = _mm256_hadd_ps(acc[0], acc[1]);
+    let bw = _mm256_hadd_ps(acc[2], acc[3]);
+    let quads = _mm256_hadd_ps(rg, bw);
+    let sums = _mm_add_ps(
+        _mm256_castps256_ps128(quads),
+        _mm256_extractf128_ps::<1>(quads),
+    );
+    let mut out = [0f32; 4];
+    // SAFETY: `out` is four f32, 16 bytes; storeu has no alignment need.
+    unsafe { _mm_storeu_ps(out.as_mut_ptr(), sums) };
+    ([out[0], out[1], out[2]], out[3])
 }
 
 #[cfg(test)]

@@ -235,6 +235,43 @@ fn setup8(levels: &Levels, fps: &[Footprint; 8]) -> Setups {
     }
 }
 
+/// The lanes whose weight is positive, and there each channel's sum over
+/// the weight rounded to a byte as [`mean`] and [`round_byte`] do it (f32
+/// quotient; halves away from zero).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn divide8(sums: &[[f32; 8]; 4]) -> (i32, [[u8; 3]; 8]) {
+    let load = |v: &[f32; 8]| {
+        // SAFETY: eight f32, 32 bytes; loadu has no alignment need.
+        unsafe { _mm256_loadu_ps(v.as_ptr()) }
+    };
+    let total = load(&sums[3]);
+    let weighed = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(total, _mm256_setzero_ps()));
+    let mut bytes = [[0u8; 3]; 8];
+    for (c, sum) in sums[..3].iter().enumerate() {
+        let q = _mm256_div_ps(load(sum), total);
+        // Clamped first (NaN in unweighed lanes goes to −1, unused).
+        let q = _mm256_min_ps(
+            _mm256_max_ps(q, _mm256_set1_ps(-1.0)),
+            _mm256_set1_ps(256.0),
+        );
+        let i = _mm256_cvttps_epi32(q);
+        let up = _mm256_cmp_ps::<_CMP_GE_OQ>(
+            _mm256_sub_ps(q, _mm256_cvtepi32_ps(i)),
+            _mm256_set1_ps(0.5),
+        );
+        let i = _mm256_sub_epi32(i, _mm256_castps_si256(up));
+        let i = _mm256_min_epi32(
+            _mm256_max_epi32(i, _mm256_setzero_si256()),
+            _mm256_set1_epi32(255),
+        );
+        for (b, v) in bytes.iter_mut().zip(lanes_i(i)) {
+            b[c] = v as u8;
+        }
+    }
+    (weighed, bytes)
+}
+
 /// `out[i]` = the EWA colour of `fps[i]`, equal to [`Ewa::sample`]'s.
 #[target_feature(enable = "avx2")]
 pub(super) fn sample_batch8(tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
@@ -254,13 +291,23 @@ pub(super) fn sample_batch8(tables: &Tables, wrap: Wrap, fps: &[Footprint], out:
     for (f, o) in (&mut f8).zip(&mut o8) {
         let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
         let set = setup8(&levels, f);
+        // Lanes' sums (r, g, b, weight); 0 weight where not walked.
+        let mut sums = [[0f32; 8]; 4];
+        for j in (0..8).filter(|j| set.mask & (1 << j) != 0) {
+            let tex = mips.level(base, set.level[j] as usize);
+            let (rgb, total) = walk8(&set.walk(j), tex, wrap);
+            (sums[0][j], sums[1][j], sums[2][j], sums[3][j]) = (rgb[0], rgb[1], rgb[2], total);
+        }
+        let (weighed, bytes) = divide8(&sums);
         for (j, (o, fp)) in o.iter_mut().zip(f).enumerate() {
-            *o = if set.mask & (1 << j) == 0 {
+            *o = if weighed & (1 << j) != 0 {
+                bytes[j]
+            } else if set.mask & (1 << j) == 0 {
                 bilinear(base, wrap, fp.s, fp.t)
             } else {
-                let e = set.walk(j);
+                // Nothing weighed: bilinear at the ellipse's centre.
                 let tex = mips.level(base, set.level[j] as usize);
-                mean(tex, &e, walk8(&e, tex, wrap)).rounded(wrap, round_byte)
+                mean(tex, &set.walk(j), ([0.0; 3], 0.0)).rounded(wrap, round_byte)
             };
         }
     }
@@ -271,9 +318,10 @@ pub(super) fn sample_batch8(tables: &Tables, wrap: Wrap, fps: &[Footprint], out:
 
 #[cfg(test)]
 mod tests {
-    use super::{Levels, setup8};
+    use super::{Levels, divide8, setup8};
     use crate::sample::ewa::setup;
     use crate::sample::mip::MipPyramid;
+    use crate::sample::round_byte;
     use crate::sample::{Footprint, xorshift};
     use crate::texture::Texture;
 
@@ -346,6 +394,49 @@ mod tests {
                 }
             }
             assert!(set_up > 20_000, "{set_up} lanes set up");
+        }
+    }
+
+    /// The lane division and rounding equal `mean`'s f32 quotient rounded
+    /// by `round_byte`: exact halves, values past the ends, and lanes of
+    /// zero, negative or NaN weight (not weighed).
+    #[test]
+    fn lane_rounding_equals_round_byte() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut unit = || (xorshift(&mut x) >> 11) as f32 / (1u64 << 53) as f32;
+        for round in 0..20_000 {
+            let lanes: [(f32, f32); 8] = std::array::from_fn(|j| {
+                let total = match (round + j) % 11 {
+                    0 => 0.0,
+                    1 => -1.0,
+                    2 => f32::NAN,
+                    3 | 4 => 2f32.powi((unit() * 20.0) as i32 - 10),
+                    _ => unit() * 50.0,
+                };
+                // Quotients on halves, on quarters, anywhere, and past 255.
+                let q = match (round / 11 + j) % 4 {
+                    0 => (unit() * 300.0).floor() + 0.5,
+                    1 => (unit() * 1100.0).floor() * 0.25 - 10.0,
+                    2 => unit() * 256.0,
+                    _ => unit() * 1e6,
+                };
+                (total, q)
+            });
+            let sums = [1.0, 0.5, 0.25, 0.0]
+                .map(|k: f32| lanes.map(|(total, q)| if k == 0.0 { total } else { q * total * k }));
+            // SAFETY: the CPU has AVX2 (checked above).
+            let (weighed, bytes) = unsafe { divide8(&sums) };
+            for j in 0..8 {
+                let total = sums[3][j];
+                assert_eq!(weighed & (1 << j) != 0, total > 0.0, "{total}");
+                if total > 0.0 {
+                    let want = [0, 1, 2].map(|c| round_byte(f64::from(sums[c][j] / total)));
+                    assert_eq!(bytes[j], want, "{:?}", sums.map(|v| v[j]));
+                }
+            }
         }
     }
 }
