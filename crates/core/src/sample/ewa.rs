@@ -3,16 +3,16 @@
 //!
 //! The footprint's derivatives define an ellipse (taken as its axes, as
 //! PBRT does); a unit texel is added to both (the reconstruction filter),
-//! eccentricity is capped at [`MAX_ANISOTROPY`] by lengthening the shorter
-//! axis, and the level is chosen
-//! so that the minor axis spans about one texel there — so a sample costs
-//! about `2·MAX_ANISOTROPY` texels at most. Texels inside the ellipse are
-//! weighted by a Gaussian `e^(−α r²) − e^(−α)` (α = 2) from a lookup
-//! table of [`WEIGHTS`] entries indexed by r². The walk takes eight
-//! columns of a row at a step, each lane summing on its own, the lanes
-//! added pairwise at the end (`ewa8.rs` does the same with AVX2 where the CPU has
-//! it, to the same bits). Batches are set up eight footprints at a time
-//! in `ewa_batch8.rs`, again to the same bits.
+//! eccentricity is capped at [`MAX_ANISOTROPY`] by lengthening the
+//! shorter axis, and the level is chosen so that the minor axis spans
+//! about one texel there — so a sample costs about `2·MAX_ANISOTROPY`
+//! texels at most. Texels inside the ellipse are weighted by a Gaussian
+//! `e^(−α r²) − e^(−α)` (α = 2) from a lookup table of [`WEIGHTS`]
+//! entries indexed by r² (made of two factor tables, see [`Factors`]).
+//! The walk takes eight columns of a row at a step, each lane summing on
+//! its own, the lanes added pairwise at the end (`ewa8.rs` does the same
+//! with AVX2 where the CPU has it, to the same bits). Batches are set up
+//! eight footprints at a time in `ewa_batch8.rs`, again to the same bits.
 
 use std::sync::OnceLock;
 
@@ -30,13 +30,35 @@ pub const WEIGHTS: usize = 128;
 /// Falloff of the Gaussian.
 const ALPHA: f32 = 2.0;
 
+/// The weight table in two factors, e^(−α r²) = e^(−α·8h/127) · e^(−α·l/127)
+/// for entry i = 8h + l: entry i is `max(coarse[h] · fine[l] − floor, 0)`
+/// in f32 (floor = e^(−α)), so that vector code can look weights up by
+/// permuting registers instead of gathering, to the same bits.
+pub(super) struct Factors {
+    pub(super) coarse: [f32; WEIGHTS / 8],
+    pub(super) fine: [f32; 8],
+    pub(super) floor: f32,
+}
+
+const _: () = assert!(WEIGHTS == 128, "the vector lookup holds 16 coarse factors");
+
+pub(super) fn factors() -> &'static Factors {
+    static FACTORS: OnceLock<Factors> = OnceLock::new();
+    FACTORS.get_or_init(|| {
+        let e = |i: usize| (-ALPHA * (i as f32 / (WEIGHTS - 1) as f32)).exp();
+        Factors {
+            coarse: std::array::from_fn(|h| e(8 * h)),
+            fine: std::array::from_fn(e),
+            floor: (-ALPHA).exp(),
+        }
+    })
+}
+
 pub(super) fn weights() -> &'static [f32; WEIGHTS] {
     static TABLE: OnceLock<[f32; WEIGHTS]> = OnceLock::new();
     TABLE.get_or_init(|| {
-        std::array::from_fn(|i| {
-            let r2 = i as f32 / (WEIGHTS - 1) as f32;
-            (-ALPHA * r2).exp() - (-ALPHA).exp()
-        })
+        let f = factors();
+        std::array::from_fn(|i| (f.coarse[i / 8] * f.fine[i % 8] - f.floor).max(0.0))
     })
 }
 
@@ -272,6 +294,23 @@ pub(super) fn mean<'a>(tex: &'a Texture, e: &Walk, (sum, total): ([f32; 3], f32)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The factored table is the Gaussian to f32 precision: within 2⁻²²
+    /// of `e^(−α r²) − e^(−α)` computed in f64, never negative, falling.
+    #[test]
+    fn weight_table_is_the_gaussian() {
+        let table = weights();
+        for (i, &w) in table.iter().enumerate() {
+            let r2 = i as f64 / (WEIGHTS - 1) as f64;
+            let exact = (-f64::from(ALPHA) * r2).exp() - (-f64::from(ALPHA)).exp();
+            assert!(
+                (f64::from(w) - exact).abs() < 2f64.powi(-22),
+                "{i}: {w} {exact}"
+            );
+            assert!(w >= 0.0 && (i == 0 || w <= table[i - 1]), "{i}: {w}");
+        }
+        assert!(table[0] > 0.86 && table[WEIGHTS - 1] < 1e-6);
+    }
 
     /// Footprints far wider than the texture (which once cost a 10⁵-texel
     /// square walk at the coarsest level) average to the mean, at once.

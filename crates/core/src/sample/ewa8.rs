@@ -1,13 +1,14 @@
 //! The EWA walk with AVX2, taken when the CPU has it (detected at run
 //! time): eight columns of a row a step, lane by lane the operations of
 //! `walk_lanes` in `ewa.rs`, so the sums are the same bit for bit. Weights
-//! are gathered from the table; a step inside the texture loads its eight
-//! texels at once, others gather them by wrapped column.
+//! are made from the table's two factors, held in registers; a step
+//! inside the texture loads its eight texels at once, others gather them
+//! by wrapped column.
 
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::ewa::{COLUMNS, LANES, WEIGHTS, Walk, columns, weights};
+use super::ewa::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
 use super::wrap_index;
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -44,7 +45,18 @@ fn rows8(
     steps: usize,
     wrapped: Option<(&[u32; COLUMNS + LANES], bool)>,
 ) -> ([f32; 3], f32) {
-    let table = weights();
+    let f = factors();
+    // SAFETY: loads of eight f32 from arrays of 16 and 8.
+    let (coarse, fine) = unsafe {
+        (
+            [
+                _mm256_loadu_ps(f.coarse.as_ptr()),
+                _mm256_loadu_ps(f.coarse.as_ptr().add(8)),
+            ],
+            _mm256_loadu_ps(f.fine.as_ptr()),
+        )
+    };
+    let floor = _mm256_set1_ps(f.floor);
     let (width, words) = (tex.width(), tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -100,8 +112,19 @@ fn rows8(
             if steps > 1 && _mm256_movemask_ps(keep) == 0 {
                 continue;
             }
-            // SAFETY: indices are in [0, WEIGHTS), the table's length.
-            let w = unsafe { _mm256_i32gather_ps::<4>(table.as_ptr(), index) };
+            // The table entry from its factors (see `Factors`): the
+            // coarse one by the index's high bits, the fine by its low
+            // three (a permute reads only those).
+            let hi = _mm256_blendv_ps(
+                _mm256_permutevar8x32_ps(coarse[0], _mm256_srli_epi32::<3>(index)),
+                _mm256_permutevar8x32_ps(coarse[1], _mm256_srli_epi32::<3>(index)),
+                _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(63))),
+            );
+            let lo = _mm256_permutevar8x32_ps(fine, index);
+            let w = _mm256_max_ps(
+                _mm256_sub_ps(_mm256_mul_ps(hi, lo), floor),
+                _mm256_setzero_ps(),
+            );
             let w = _mm256_and_ps(w, keep);
             let texels = match wrapped {
                 Some((list, listed))
