@@ -25,6 +25,9 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     // columns to fill (or to clear).
     let steps = (span as usize).div_ceil(LANES);
     if i0 >= 0 && i64::from(i0) + (steps * LANES) as i64 <= i64::from(tex.width()) {
+        if steps == 1 {
+            return narrow8(e, tex, wrap);
+        }
         return rows8(e, tex, wrap, steps, None);
     }
     let mut wrapped = [0u32; COLUMNS + LANES];
@@ -32,6 +35,128 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
         return ([0.0; 3], 0.0);
     };
     rows8(e, tex, wrap, steps, Some((&wrapped, listed)))
+}
+
+/// The weight table's factors as vectors: coarse (two) and fine.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn factor_vectors() -> ([__m256; 2], __m256, __m256) {
+    let f = factors();
+    // SAFETY: loads of eight f32 from arrays of 16 and 8.
+    unsafe {
+        (
+            [
+                _mm256_loadu_ps(f.coarse.as_ptr()),
+                _mm256_loadu_ps(f.coarse.as_ptr().add(8)),
+            ],
+            _mm256_loadu_ps(f.fine.as_ptr()),
+            _mm256_set1_ps(f.floor),
+        )
+    }
+}
+
+/// The index of r² into the weight table, saturating at 0 and 127 as the
+/// scalar walk does (lanes it would put elsewhere, r² past 2³¹/127, weigh
+/// zero anyway).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn index8(r2: __m256) -> __m256i {
+    _mm256_min_epi32(
+        _mm256_max_epi32(
+            _mm256_cvttps_epi32(_mm256_mul_ps(r2, _mm256_set1_ps((WEIGHTS - 1) as f32))),
+            _mm256_setzero_si256(),
+        ),
+        _mm256_set1_epi32((WEIGHTS - 1) as i32),
+    )
+}
+
+/// The table entry of each index from its factors (see `Factors`): the
+/// coarse one by the index's high bits, the fine by its low three (a
+/// permute reads only those).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn weight8(index: __m256i, coarse: [__m256; 2], fine: __m256, floor: __m256) -> __m256 {
+    let hi = _mm256_blendv_ps(
+        _mm256_permutevar8x32_ps(coarse[0], _mm256_srli_epi32::<3>(index)),
+        _mm256_permutevar8x32_ps(coarse[1], _mm256_srli_epi32::<3>(index)),
+        _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(63))),
+    );
+    let lo = _mm256_permutevar8x32_ps(fine, index);
+    _mm256_max_ps(
+        _mm256_sub_ps(_mm256_mul_ps(hi, lo), floor),
+        _mm256_setzero_ps(),
+    )
+}
+
+/// Adds w · texel per channel and w to the four sums.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn accumulate(acc: &mut [__m256; 4], w: __m256, texels: __m256i) {
+    let byte = _mm256_set1_epi32(0xff);
+    let r = _mm256_cvtepi32_ps(_mm256_and_si256(texels, byte));
+    let g = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<8>(texels), byte));
+    let b = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<16>(texels), byte));
+    acc[0] = _mm256_add_ps(acc[0], _mm256_mul_ps(w, r));
+    acc[1] = _mm256_add_ps(acc[1], _mm256_mul_ps(w, g));
+    acc[2] = _mm256_add_ps(acc[2], _mm256_mul_ps(w, b));
+    acc[3] = _mm256_add_ps(acc[3], w);
+}
+
+/// The four sums' lanes added pairwise, ((0 + 1) + (2 + 3)) + ((4 + 5) +
+/// (6 + 7)), all four at once.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn reduce(acc: [__m256; 4]) -> ([f32; 3], f32) {
+    let rg = _mm256_hadd_ps(acc[0], acc[1]);
+    let bw = _mm256_hadd_ps(acc[2], acc[3]);
+    let quads = _mm256_hadd_ps(rg, bw);
+    let sums = _mm_add_ps(
+        _mm256_castps256_ps128(quads),
+        _mm256_extractf128_ps::<1>(quads),
+    );
+    let mut out = [0f32; 4];
+    // SAFETY: `out` is four f32, 16 bytes; storeu has no alignment need.
+    unsafe { _mm_storeu_ps(out.as_mut_ptr(), sums) };
+    ([out[0], out[1], out[2]], out[3])
+}
+
+/// A walk of one step (at most eight columns) inside the texture's
+/// width: the column terms a·u², b·u and the column mask are the same in
+/// every row, so they are made once (the same values, so the same bits).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+    let (coarse, fine, floor) = factor_vectors();
+    let (width, words) = (tex.width() as usize, tex.words());
+    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
+    let i = _mm256_add_epi32(
+        _mm256_set1_epi32(i0),
+        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+    );
+    let u = _mm256_sub_ps(_mm256_cvtepi32_ps(i), _mm256_set1_ps(e.s));
+    let auu = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(e.a), u), u);
+    let bu = _mm256_mul_ps(_mm256_set1_ps(e.b), u);
+    let in_box = _mm256_castsi256_ps(_mm256_xor_si256(
+        _mm256_cmpgt_epi32(i, _mm256_set1_epi32(i1)),
+        _mm256_set1_epi32(-1),
+    ));
+    let mut acc = [_mm256_setzero_ps(); 4];
+    for k in k0..=k1 {
+        let v = k as f32 - e.t;
+        let at = wrap_index(k, tex.height(), wrap) as usize * width + i0 as usize;
+        let r2 = _mm256_add_ps(
+            _mm256_add_ps(auu, _mm256_mul_ps(bu, _mm256_set1_ps(v))),
+            _mm256_set1_ps(e.c * v * v),
+        );
+        let keep = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(r2, _mm256_set1_ps(1.0)), in_box);
+        let w = _mm256_and_ps(weight8(index8(r2), coarse, fine, floor), keep);
+        debug_assert!(at + LANES <= words.len());
+        // SAFETY: the caller checked 0 ≤ i0 and i0 + 8 ≤ width, and the
+        // row is wrapped into the texture: at + 8 ≤ height · width.
+        let texels = unsafe { _mm256_loadu_si256(words.as_ptr().add(at).cast::<__m256i>()) };
+        accumulate(&mut acc, w, texels);
+    }
+    reduce(acc)
 }
 
 /// The walk's rows, `steps` of eight columns each; `wrapped` as
@@ -45,18 +170,7 @@ fn rows8(
     steps: usize,
     wrapped: Option<(&[u32; COLUMNS + LANES], bool)>,
 ) -> ([f32; 3], f32) {
-    let f = factors();
-    // SAFETY: loads of eight f32 from arrays of 16 and 8.
-    let (coarse, fine) = unsafe {
-        (
-            [
-                _mm256_loadu_ps(f.coarse.as_ptr()),
-                _mm256_loadu_ps(f.coarse.as_ptr().add(8)),
-            ],
-            _mm256_loadu_ps(f.fine.as_ptr()),
-        )
-    };
-    let floor = _mm256_set1_ps(f.floor);
+    let (coarse, fine, floor) = factor_vectors();
     let (width, words) = (tex.width(), tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -65,12 +179,7 @@ fn rows8(
         _mm256_set1_ps(e.b),
         _mm256_set1_ps(e.s),
     );
-    let (one, scale) = (_mm256_set1_ps(1.0), _mm256_set1_ps((WEIGHTS - 1) as f32));
-    let (last_weight, last_col) = (
-        _mm256_set1_epi32((WEIGHTS - 1) as i32),
-        _mm256_set1_epi32(i1),
-    );
-    let byte = _mm256_set1_epi32(0xff);
+    let (one, last_col) = (_mm256_set1_ps(1.0), _mm256_set1_epi32(i1));
     let mut acc = [_mm256_setzero_ps(); 4];
     for k in k0..=k1 {
         let v = k as f32 - e.t;
@@ -89,15 +198,7 @@ fn rows8(
                 ),
                 cvv,
             );
-            // The scalar index saturates at 0 and 127; lanes it would put
-            // elsewhere (r² past 2³¹/127) weigh zero below anyway.
-            let index = _mm256_min_epi32(
-                _mm256_max_epi32(
-                    _mm256_cvttps_epi32(_mm256_mul_ps(r2, scale)),
-                    _mm256_setzero_si256(),
-                ),
-                last_weight,
-            );
+            let index = index8(r2);
             let keep = _mm256_and_ps(
                 _mm256_cmp_ps::<_CMP_LT_OQ>(r2, one),
                 _mm256_castsi256_ps(_mm256_xor_si256(
@@ -112,19 +213,7 @@ fn rows8(
             if steps > 1 && _mm256_movemask_ps(keep) == 0 {
                 continue;
             }
-            // The table entry from its factors (see `Factors`): the
-            // coarse one by the index's high bits, the fine by its low
-            // three (a permute reads only those).
-            let hi = _mm256_blendv_ps(
-                _mm256_permutevar8x32_ps(coarse[0], _mm256_srli_epi32::<3>(index)),
-                _mm256_permutevar8x32_ps(coarse[1], _mm256_srli_epi32::<3>(index)),
-                _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(63))),
-            );
-            let lo = _mm256_permutevar8x32_ps(fine, index);
-            let w = _mm256_max_ps(
-                _mm256_sub_ps(_mm256_mul_ps(hi, lo), floor),
-                _mm256_setzero_ps(),
-            );
+            let w = weight8(index, coarse, fine, floor);
             let w = _mm256_and_ps(w, keep);
             let texels = match wrapped {
                 Some((list, listed))
@@ -152,28 +241,10 @@ fn rows8(
                     _mm256_loadu_si256(row.as_ptr().add(first as usize).cast::<__m256i>())
                 },
             };
-            let r = _mm256_cvtepi32_ps(_mm256_and_si256(texels, byte));
-            let g = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<8>(texels), byte));
-            let bl = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32::<16>(texels), byte));
-            acc[0] = _mm256_add_ps(acc[0], _mm256_mul_ps(w, r));
-            acc[1] = _mm256_add_ps(acc[1], _mm256_mul_ps(w, g));
-            acc[2] = _mm256_add_ps(acc[2], _mm256_mul_ps(w, bl));
-            acc[3] = _mm256_add_ps(acc[3], w);
+            accumulate(&mut acc, w, texels);
         }
     }
-    // The lanes added pairwise, ((0 + 1) + (2 + 3)) + ((4 + 5) + (6 + 7)),
-    // four sums at once.
-    let rg = _mm256_hadd_ps(acc[0], acc[1]);
-    let bw = _mm256_hadd_ps(acc[2], acc[3]);
-    let quads = _mm256_hadd_ps(rg, bw);
-    let sums = _mm_add_ps(
-        _mm256_castps256_ps128(quads),
-        _mm256_extractf128_ps::<1>(quads),
-    );
-    let mut out = [0f32; 4];
-    // SAFETY: `out` is four f32, 16 bytes; storeu has no alignment need.
-    unsafe { _mm_storeu_ps(out.as_mut_ptr(), sums) };
-    ([out[0], out[1], out[2]], out[3])
+    reduce(acc)
 }
 
 #[cfg(test)]
