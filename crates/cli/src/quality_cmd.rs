@@ -137,8 +137,9 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
         // rounds, so that the machine's drift touches all alike: in each
         // round a filter renders twice and the second frame is timed (the
         // first brings its tables back into cache after the others ran:
-        // otherwise a filter's time depends on which ran before it). The
-        // median of each filter's timed frames counts.
+        // otherwise a filter's time depends on which ran before it); each
+        // round starts one filter further on, so no filter always follows
+        // the same one. The median of each filter's timed frames counts.
         let mut runs = Vec::with_capacity(filters.len());
         for filter in &filters {
             let mut s = scene.clone();
@@ -355,7 +356,8 @@ type Column<'a> = (&'a dyn Fn(&Row) -> f64, bool, usize);
 fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> String {
     let mut out = format!(
         "# txtmp quality report\n\nMedian of {frames} timed frames, each right after an untimed \
-         one of the same filter, {threads} threads. \
+         one of the same filter, in rounds across the filters (each round starting one filter \
+         further on), {threads} threads. \
          Errors in 8-bit units over the pixels the reference covers; the best \
          value of each column is in bold.\n"
     );
