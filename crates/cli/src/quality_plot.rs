@@ -48,6 +48,53 @@ pub struct Point<'a> {
     pub rmse: f64,
 }
 
+/// Height of a label's box in pixels (15-pixel type).
+const LABEL_HEIGHT: i32 = 17;
+
+/// A label's width in pixels, generously (8 a character at 15 pixels).
+fn label_width(label: &str) -> i32 {
+    8 * label.chars().count() as i32
+}
+
+/// Where each point's label goes, as an offset from its point: above
+/// right, else the first of below right, above and below again (further
+/// out), or left, whose box overlaps no label placed before (the last
+/// choice if all do). Points that coincide (`auto` levels running the
+/// code of a fixed filter) get their labels stacked, not drawn over one
+/// another.
+fn place_labels(anchors: &[(i32, i32)], widths: &[i32]) -> Vec<(i32, i32)> {
+    let h = LABEL_HEIGHT;
+    let mut placed: Vec<[i32; 4]> = Vec::new();
+    anchors
+        .iter()
+        .zip(widths)
+        .map(|(&(x, y), &w)| {
+            let tries = [
+                (7, -h),
+                (7, 2),
+                (7, -2 * h),
+                (7, 2 + h),
+                (7, -3 * h),
+                (7, 2 + 2 * h),
+                (-7 - w, -h),
+                (-7 - w, 2),
+            ];
+            let boxed = |(dx, dy): (i32, i32)| [x + dx, y + dy, x + dx + w, y + dy + h];
+            let free = |b: &[i32; 4]| {
+                placed
+                    .iter()
+                    .all(|p| b[2] <= p[0] || p[2] <= b[0] || b[3] <= p[1] || p[3] <= b[1])
+            };
+            let at = tries
+                .into_iter()
+                .find(|&t| free(&boxed(t)))
+                .unwrap_or(tries[0]);
+            placed.push(boxed(at));
+            at
+        })
+        .collect()
+}
+
 /// RMSE against ms per frame (log scale) for one scene's runs, the Pareto
 /// frontier drawn through the runs no other beats on both.
 pub fn error_vs_time(path: &Path, title: &str, points: &[Point]) -> txtmp_core::Result<()> {
@@ -99,14 +146,17 @@ pub fn error_vs_time(path: &Path, title: &str, points: &[Point]) -> txtmp_core::
                 RGBColor(30, 70, 180)
             }
         };
+        let anchors: Vec<(i32, i32)> = pairs.iter().map(|p| chart.backend_coord(p)).collect();
+        let widths: Vec<i32> = points.iter().map(|p| label_width(p.label)).collect();
+        let offsets = place_labels(&anchors, &widths);
         chart
-            .draw_series(points.iter().map(|p| {
+            .draw_series(points.iter().zip(offsets).map(|(p, at)| {
                 let c = colour(p.label);
                 EmptyElement::at((p.ms, p.rmse))
                     + Circle::new((0, 0), 5, c.filled())
                     + Text::new(
                         p.label.to_owned(),
-                        (7, -16),
+                        at,
                         (FONT_NAME, 15).into_font().color(&c),
                     )
             }))
@@ -158,7 +208,29 @@ pub fn heat_map(path: &Path, frame: &[[u8; 3]], reference: &Reference) -> txtmp_
 
 #[cfg(test)]
 mod tests {
-    use super::{FONT, HEAT_MAX, heat};
+    use super::{FONT, HEAT_MAX, LABEL_HEIGHT, heat, place_labels};
+
+    #[test]
+    fn labels_of_coinciding_points_do_not_overlap() {
+        // Three runs at one spot and one nearby, as bilinear and auto:0.
+        let anchors = [(100, 100), (100, 100), (100, 100), (104, 103), (400, 300)];
+        let widths = [64, 48, 72, 56, 40];
+        let at = place_labels(&anchors, &widths);
+        let boxes: Vec<[i32; 4]> = anchors
+            .iter()
+            .zip(&widths)
+            .zip(&at)
+            .map(|((&(x, y), &w), &(dx, dy))| [x + dx, y + dy, x + dx + w, y + dy + LABEL_HEIGHT])
+            .collect();
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[..i] {
+                let apart = a[2] <= b[0] || b[2] <= a[0] || a[3] <= b[1] || b[3] <= a[1];
+                assert!(apart, "{a:?} overlaps {b:?}");
+            }
+        }
+        // A lone point keeps the usual place, above right.
+        assert_eq!(at[4], (7, -LABEL_HEIGHT));
+    }
 
     #[test]
     fn heat_ramp_runs_from_black_to_white() {
