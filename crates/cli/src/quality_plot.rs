@@ -95,6 +95,15 @@ fn place_labels(anchors: &[(i32, i32)], widths: &[i32]) -> Vec<(i32, i32)> {
         .collect()
 }
 
+/// The time axis for runs from `lo` to `hi` ms: a margin each side
+/// (more on the right, for labels), and at least a decade wide so that
+/// the log scale has a labelled tick.
+fn time_range(lo: f64, hi: f64) -> (f64, f64) {
+    let (lo, hi) = (lo.max(1e-3) / 1.5, hi.max(lo).max(1e-3) * 2.5);
+    let short = (10.0 * lo / hi).max(1.0);
+    (lo / short.sqrt(), hi * short.sqrt())
+}
+
 /// RMSE against ms per frame (log scale) for one scene's runs, the Pareto
 /// frontier drawn through the runs no other beats on both.
 pub fn error_vs_time(path: &Path, title: &str, points: &[Point]) -> txtmp_core::Result<()> {
@@ -112,7 +121,7 @@ pub fn error_vs_time(path: &Path, title: &str, points: &[Point]) -> txtmp_core::
             x1 = x1.max(x);
             y1 = y1.max(y);
         }
-        let (x0, x1) = (x0.max(1e-3) / 1.5, x1.max(1e-3) * 2.5);
+        let (x0, x1) = time_range(x0, x1);
         let y1 = (y1 * 1.1).max(1e-3);
         let mut chart = ChartBuilder::on(&root)
             .caption(title, (FONT_NAME, 24))
@@ -208,7 +217,18 @@ pub fn heat_map(path: &Path, frame: &[[u8; 3]], reference: &Reference) -> txtmp_
 
 #[cfg(test)]
 mod tests {
-    use super::{FONT, HEAT_MAX, LABEL_HEIGHT, heat, place_labels};
+    use super::{FONT, HEAT_MAX, LABEL_HEIGHT, heat, place_labels, time_range};
+
+    #[test]
+    fn the_time_axis_spans_a_decade_and_every_run() {
+        for (lo, hi) in [(2.0, 3.0), (1.0, 1.0), (0.5, 900.0), (7.9, 8.3), (0.0, 0.0)] {
+            let (a, b) = time_range(lo, hi);
+            assert!(b / a >= 10.0 * (1.0 - 1e-12), "{lo} {hi}: {a} {b}");
+            assert!(a < lo.max(1e-3) && b > hi, "{lo} {hi}: {a} {b}");
+        }
+        // Wide enough already: just the margins.
+        assert_eq!(time_range(1.0, 100.0), (1.0 / 1.5, 250.0));
+    }
 
     #[test]
     fn labels_of_coinciding_points_do_not_overlap() {
