@@ -2,7 +2,8 @@
 //! has it (detected at run time): the set-up (axes, eccentricity cap,
 //! level, ellipse, box) in eight lanes with the operations of `setup` in
 //! `ewa.rs`, in the same order, so every lane's ellipse is the scalar
-//! one bit for bit; then each lane's walk (`ewa8.rs`) and rounding.
+//! one bit for bit; then each lane's walk (`ewa8.rs`), and the eight
+//! means divided and rounded together as the scalar path does it.
 
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
