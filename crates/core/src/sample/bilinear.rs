@@ -105,7 +105,7 @@ fn corners(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> ([u32; 4], u32, u32) {
 
 /// Largest |x · 256| [`fixed`] resolves: ±2²² texels, where f32 no longer
 /// resolves a quarter texel.
-const LIMIT: f32 = (1 << 30) as f32;
+pub(super) const LIMIT: f32 = (1 << 30) as f32;
 
 /// floor(x · 256) of both coordinates split into the texel index and the
 /// 8-bit fraction; saturating at [`LIMIT`], NaN going to texel 0,

@@ -7,6 +7,8 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
+use super::bilinear::LIMIT;
+use super::lanes8::floor_clamped8;
 use super::{Footprint, bilinear};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -16,18 +18,8 @@ use crate::texture::Texture;
 #[target_feature(enable = "avx2")]
 #[inline]
 fn fixed8(x: __m256) -> (__m256i, __m256i) {
-    let limit = (1 << 30) as f32;
     let v = _mm256_mul_ps(_mm256_sub_ps(x, _mm256_set1_ps(0.5)), _mm256_set1_ps(256.0));
-    let v = _mm256_and_ps(v, _mm256_cmp_ps::<_CMP_ORD_Q>(v, v));
-    let v = _mm256_min_ps(
-        _mm256_max_ps(v, _mm256_set1_ps(-limit)),
-        _mm256_set1_ps(limit),
-    );
-    let i = _mm256_cvttps_epi32(v);
-    let i = _mm256_add_epi32(
-        i,
-        _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_cvtepi32_ps(i), v)),
-    );
+    let i = floor_clamped8(v, LIMIT);
     (
         _mm256_srai_epi32::<8>(i),
         _mm256_and_si256(i, _mm256_set1_epi32(255)),

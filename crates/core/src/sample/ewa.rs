@@ -81,29 +81,35 @@ pub(super) struct Walk {
     pub(super) rows: (i32, i32),
 }
 
-/// A walk's columns: the steps of [`LANES`] it takes, and whether each
-/// column is in `wrapped` (wrapped once, the last repeated to fill the
-/// final step); `None` if the box is empty.
+impl Walk {
+    /// The steps of [`LANES`] columns a row takes, or `None` if the box is
+    /// empty.
+    #[inline(always)]
+    pub(super) fn steps(&self) -> Option<usize> {
+        let span = i64::from(self.cols.1) - i64::from(self.cols.0) + 1;
+        (span > 0 && self.rows.0 <= self.rows.1).then(|| (span as usize).div_ceil(LANES))
+    }
+}
+
+/// Fills `wrapped` with a walk's columns, wrapped once (the last repeated
+/// to fill its `steps`), if they are at most [`COLUMNS`]; whether they
+/// were.
 #[inline(always)]
 pub(super) fn columns(
     e: &Walk,
+    steps: usize,
     width: u32,
     wrap: Wrap,
     wrapped: &mut [u32; COLUMNS + LANES],
-) -> Option<(usize, bool)> {
-    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
-    let span = i64::from(i1) - i64::from(i0) + 1;
-    if span <= 0 || k1 < k0 {
-        return None;
-    }
-    let steps = (span as usize).div_ceil(LANES);
-    let listed = span as usize <= COLUMNS;
+) -> bool {
+    let (i0, i1) = e.cols;
+    let listed = i64::from(i1) - i64::from(i0) < COLUMNS as i64;
     if listed {
         for (n, col) in wrapped[..steps * LANES].iter_mut().enumerate() {
             *col = wrap_index((i0 + n as i32).min(i1), width, wrap);
         }
     }
-    Some((steps, listed))
+    listed
 }
 
 /// Σ w·texel and Σ w over the texels of the box inside the ellipse.
@@ -123,10 +129,11 @@ fn walk(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
 pub(super) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let table = weights();
     let (width, words) = (tex.width(), tex.words());
-    let mut wrapped = [0u32; COLUMNS + LANES];
-    let Some((steps, listed)) = columns(e, width, wrap, &mut wrapped) else {
+    let Some(steps) = e.steps() else {
         return ([0.0; 3], 0.0);
     };
+    let mut wrapped = [0u32; COLUMNS + LANES];
+    let listed = columns(e, steps, width, wrap, &mut wrapped);
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
     let mut acc = [[0f32; LANES]; 4];
     for k in k0..=k1 {

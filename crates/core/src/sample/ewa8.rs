@@ -16,14 +16,12 @@ use crate::texture::Texture;
 /// Σ w·texel and Σ w over the texels of the box inside the ellipse.
 #[target_feature(enable = "avx2")]
 pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
-    let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
-    let span = i64::from(i1) - i64::from(i0) + 1;
-    if span <= 0 || k1 < k0 {
+    let Some(steps) = e.steps() else {
         return ([0.0; 3], 0.0);
-    }
+    };
     // Every step's eight columns inside the texture: no list of wrapped
     // columns to fill (or to clear).
-    let steps = (span as usize).div_ceil(LANES);
+    let i0 = e.cols.0;
     if i0 >= 0 && i64::from(i0) + (steps * LANES) as i64 <= i64::from(tex.width()) {
         if steps == 1 {
             return narrow8(e, tex, wrap);
@@ -31,10 +29,18 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
         return rows8(e, tex, wrap, steps, None);
     }
     let mut wrapped = [0u32; COLUMNS + LANES];
-    let Some((steps, listed)) = columns(e, tex.width(), wrap, &mut wrapped) else {
-        return ([0.0; 3], 0.0);
-    };
+    let listed = columns(e, steps, tex.width(), wrap, &mut wrapped);
     rows8(e, tex, wrap, steps, Some((&wrapped, listed)))
+}
+
+/// Lanes whose column `i` is at most the box's last, `i1`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn in_box(i: __m256i, i1: i32) -> __m256 {
+    _mm256_castsi256_ps(_mm256_xor_si256(
+        _mm256_cmpgt_epi32(i, _mm256_set1_epi32(i1)),
+        _mm256_set1_epi32(-1),
+    ))
 }
 
 /// The weight table's factors as vectors: coarse (two) and fine.
@@ -136,10 +142,7 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let u = _mm256_sub_ps(_mm256_cvtepi32_ps(i), _mm256_set1_ps(e.s));
     let auu = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(e.a), u), u);
     let bu = _mm256_mul_ps(_mm256_set1_ps(e.b), u);
-    let in_box = _mm256_castsi256_ps(_mm256_xor_si256(
-        _mm256_cmpgt_epi32(i, _mm256_set1_epi32(i1)),
-        _mm256_set1_epi32(-1),
-    ));
+    let in_box = in_box(i, i1);
     let mut acc = [_mm256_setzero_ps(); 4];
     for k in k0..=k1 {
         let v = k as f32 - e.t;
@@ -179,7 +182,7 @@ fn rows8(
         _mm256_set1_ps(e.b),
         _mm256_set1_ps(e.s),
     );
-    let (one, last_col) = (_mm256_set1_ps(1.0), _mm256_set1_epi32(i1));
+    let one = _mm256_set1_ps(1.0);
     let mut acc = [_mm256_setzero_ps(); 4];
     for k in k0..=k1 {
         let v = k as f32 - e.t;
@@ -199,13 +202,7 @@ fn rows8(
                 cvv,
             );
             let index = index8(r2);
-            let keep = _mm256_and_ps(
-                _mm256_cmp_ps::<_CMP_LT_OQ>(r2, one),
-                _mm256_castsi256_ps(_mm256_xor_si256(
-                    _mm256_cmpgt_epi32(i, last_col),
-                    _mm256_set1_epi32(-1),
-                )),
-            );
+            let keep = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(r2, one), in_box(i, i1));
             // No lane inside the ellipse: it would add only zeros (to
             // sums that are never −0), so the same bits without it. (Long
             // boxes have many such steps; in a one-step box the test

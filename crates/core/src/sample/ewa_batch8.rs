@@ -8,11 +8,13 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::ewa::{Ewa, MAX_ANISOTROPY, Walk, limit_of, mean};
+use super::ewa::{Ewa, MAX_ANISOTROPY, Walk, mean};
 use super::ewa8::walk8;
-use super::lanes8::{clean, fields, lanes_f, lanes_i, minified};
+use super::lanes8::{
+    clean, fields, floor_clamped8, lanes_f, lanes_i, load_f, load_i, minified, sq,
+};
 use super::mip::MipPyramid;
-use super::{Footprint, Sampler, Tables, bilinear, bilinear_many, round_byte};
+use super::{Footprint, INDEX_LIMIT, Sampler, Tables, bilinear, bilinear_many, round_byte};
 use crate::scene::Wrap;
 use crate::texture::Texture;
 
@@ -37,26 +39,31 @@ impl Levels {
         if count > MAX_LEVELS {
             return None;
         }
-        let (mut sx, mut sy, mut limit) =
-            ([1f32; MAX_LEVELS], [1f32; MAX_LEVELS], [1f32; MAX_LEVELS]);
+        // Level sides, levels 0–7 and 8–15; the factors and limits from
+        // them in vectors, as `scaled_level` and `limit_of` make them (the
+        // same divisions and conversions, lane by lane). Per batch, so
+        // without a division per level.
+        let (mut w, mut h) = ([[1i32; 8]; 2], [[1i32; 8]; 2]);
         for l in 0..count {
-            let (tex, [x, y]) = mips.scaled_level(base, l);
-            (sx[l], sy[l], limit[l]) = (x, y, limit_of(tex));
+            let tex = mips.level(base, l);
+            (w[l / 8][l % 8], h[l / 8][l % 8]) = (tex.width() as i32, tex.height() as i32);
         }
-        let halves = |v: &[f32; MAX_LEVELS]| {
-            // SAFETY: two loads of eight f32 from a 16-f32 array.
-            unsafe {
-                [
-                    _mm256_loadu_ps(v.as_ptr()),
-                    _mm256_loadu_ps(v.as_ptr().add(8)),
-                ]
-            }
-        };
+        let (bw, bh) = (
+            _mm256_set1_ps(base.width() as f32),
+            _mm256_set1_ps(base.height() as f32),
+        );
+        let side = |v: &[i32; 8]| _mm256_cvtepi32_ps(load_i(v));
+        let sx = [0, 1].map(|k| _mm256_div_ps(side(&w[k]), bw));
+        let sy = [0, 1].map(|k| _mm256_div_ps(side(&h[k]), bh));
+        let limit = [0, 1].map(|k| {
+            let longer = _mm256_max_epi32(load_i(&w[k]), load_i(&h[k]));
+            _mm256_mul_ps(_mm256_set1_ps(2.0), _mm256_cvtepi32_ps(longer))
+        });
         Some(Self {
             count: count as i32,
-            sx: halves(&sx),
-            sy: halves(&sy),
-            limit: halves(&limit),
+            sx,
+            sy,
+            limit,
         })
     }
 }
@@ -80,13 +87,6 @@ fn select(m: __m256, yes: __m256, no: __m256) -> __m256 {
     _mm256_blendv_ps(no, yes, m)
 }
 
-/// a² + b².
-#[target_feature(enable = "avx2")]
-#[inline]
-fn sq(a: __m256, b: __m256) -> __m256 {
-    _mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b))
-}
-
 /// v · k where `m` is set, else v.
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -94,21 +94,11 @@ fn scale_where(m: __m256, v: __m256, k: __m256) -> __m256 {
     select(m, _mm256_mul_ps(v, k), v)
 }
 
-/// [`super::floor_index`] per lane (NaN to 0, clamped to ±2²⁸).
+/// [`super::floor_index`] per lane.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn floor_index(x: __m256) -> __m256i {
-    let limit = (1 << 28) as f32;
-    let x = _mm256_and_ps(x, _mm256_cmp_ps::<_CMP_ORD_Q>(x, x));
-    let x = _mm256_min_ps(
-        _mm256_max_ps(x, _mm256_set1_ps(-limit)),
-        _mm256_set1_ps(limit),
-    );
-    let i = _mm256_cvttps_epi32(x);
-    _mm256_add_epi32(
-        i,
-        _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_cvtepi32_ps(i), x)),
-    )
+    floor_clamped8(x, INDEX_LIMIT)
 }
 
 /// Eight footprints' levels and ellipses; lane j is set up when bit j of
@@ -242,15 +232,11 @@ fn setup8(levels: &Levels, fps: &[Footprint; 8]) -> Setups {
 #[target_feature(enable = "avx2")]
 #[inline]
 fn divide8(sums: &[[f32; 8]; 4]) -> (i32, [[u8; 3]; 8]) {
-    let load = |v: &[f32; 8]| {
-        // SAFETY: eight f32, 32 bytes; loadu has no alignment need.
-        unsafe { _mm256_loadu_ps(v.as_ptr()) }
-    };
-    let total = load(&sums[3]);
+    let total = load_f(&sums[3]);
     let weighed = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(total, _mm256_setzero_ps()));
     let mut bytes = [[0u8; 3]; 8];
     for (c, sum) in sums[..3].iter().enumerate() {
-        let q = _mm256_div_ps(load(sum), total);
+        let q = _mm256_div_ps(load_f(sum), total);
         // Clamped first (NaN in unweighed lanes goes to −1, unused).
         let q = _mm256_min_ps(
             _mm256_max_ps(q, _mm256_set1_ps(-1.0)),
@@ -323,7 +309,7 @@ mod tests {
     use crate::sample::ewa::setup;
     use crate::sample::mip::MipPyramid;
     use crate::sample::round_byte;
-    use crate::sample::{Footprint, xorshift};
+    use crate::sample::{Footprint, unit_f32};
     use crate::texture::Texture;
 
     /// Each lane's level and ellipse equal the scalar set-up's bit for bit:
@@ -336,7 +322,7 @@ mod tests {
             return;
         }
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
-        let mut unit = || (xorshift(&mut x) >> 11) as f32 / (1u64 << 53) as f32;
+        let mut unit = || unit_f32(&mut x);
         let odd = [
             f32::NAN,
             f32::INFINITY,
@@ -407,7 +393,7 @@ mod tests {
             return;
         }
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut unit = || (xorshift(&mut x) >> 11) as f32 / (1u64 << 53) as f32;
+        let mut unit = || unit_f32(&mut x);
         for round in 0..20_000 {
             let lanes: [(f32, f32); 8] = std::array::from_fn(|j| {
                 let total = match (round + j) % 11 {

@@ -81,7 +81,7 @@ pub(super) fn clean(v: __m256) -> __m256 {
 #[target_feature(enable = "avx2")]
 #[inline]
 fn wide(d0: __m256, d1: __m256) -> __m256 {
-    let l2 = _mm256_add_ps(_mm256_mul_ps(d0, d0), _mm256_mul_ps(d1, d1));
+    let l2 = sq(d0, d1);
     _mm256_and_ps(
         _mm256_cmp_ps::<_CMP_GT_OQ>(l2, _mm256_set1_ps(1.0)),
         finite(l2),
@@ -116,4 +116,45 @@ pub(super) fn lanes_i(v: __m256i) -> [u32; 8] {
     // SAFETY: `a` is eight u32, 32 bytes; storeu has no alignment need.
     unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
     a
+}
+
+/// a² + b² per lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn sq(a: __m256, b: __m256) -> __m256 {
+    _mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b))
+}
+
+/// [`super::floor_clamped`] per lane: floor(x) clamped to ±`limit` (under
+/// 2³¹), NaN going to 0.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn floor_clamped8(x: __m256, limit: f32) -> __m256i {
+    let x = _mm256_and_ps(x, _mm256_cmp_ps::<_CMP_ORD_Q>(x, x));
+    let x = _mm256_min_ps(
+        _mm256_max_ps(x, _mm256_set1_ps(-limit)),
+        _mm256_set1_ps(limit),
+    );
+    let i = _mm256_cvttps_epi32(x);
+    // Truncation, one step down for negative non-integers: floor.
+    _mm256_add_epi32(
+        i,
+        _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_cvtepi32_ps(i), x)),
+    )
+}
+
+/// Eight f32 as a vector.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn load_f(v: &[f32; 8]) -> __m256 {
+    // SAFETY: eight f32, 32 bytes; loadu has no alignment need.
+    unsafe { _mm256_loadu_ps(v.as_ptr()) }
+}
+
+/// Eight i32 as a vector.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn load_i(v: &[i32; 8]) -> __m256i {
+    // SAFETY: eight i32, 32 bytes; loadu has no alignment need.
+    unsafe { _mm256_loadu_si256(v.as_ptr().cast::<__m256i>()) }
 }

@@ -375,10 +375,12 @@ pub fn wrap_pair(i: i32, n: u32, wrap: Wrap) -> (u32, u32) {
 /// values (NaN goes to 0), so that wrapping is always defined.
 #[inline]
 pub(crate) fn floor_index(x: f32) -> i32 {
-    // Clamped far from i32 overflow in the +1 of bilinear and the 2n of
-    // mirror.
-    floor_clamped(x, (1 << 28) as f32)
+    floor_clamped(x, INDEX_LIMIT)
 }
+
+/// Largest |index| [`floor_index`] gives: far from i32 overflow in the +1
+/// of bilinear and the 2n of mirror.
+pub(crate) const INDEX_LIMIT: f32 = (1 << 28) as f32;
 
 /// floor(x) clamped to ±`limit` (under 2³¹), NaN going to 0.
 #[inline]
@@ -398,6 +400,12 @@ pub(crate) fn xorshift(state: &mut u64) -> u64 {
     *state ^= *state >> 7;
     *state ^= *state << 17;
     *state
+}
+
+/// A number in [0, 1) from [`xorshift`], for the unit tests.
+#[cfg(test)]
+pub(crate) fn unit_f32(state: &mut u64) -> f32 {
+    (xorshift(state) >> 11) as f32 / (1u64 << 53) as f32
 }
 
 /// Nearest texel.
