@@ -769,7 +769,7 @@ fn batches_equal_single_samples() {
         d_dy: [0.0, 0.5],
     }));
     for wrap in WRAPS {
-        for len in [fps.len(), 7, 8, 9, 23] {
+        for len in [fps.len(), 7, 8, 9, 23, 77, 130] {
             let mut out = vec![[0u8; 3]; len];
             Bilinear.sample_batch(&tabs, wrap, &fps[..len], &mut out);
             for (fp, got) in fps[..len].iter().zip(&out) {

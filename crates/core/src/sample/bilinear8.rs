@@ -2,7 +2,7 @@
 //! when the CPU has it (detected at run time); the result equals
 //! [`super::bilinear`] bit for bit (same fixed-point split, same wrapping,
 //! same integer weights, one rounding). No gathers: texel pairs are read
-//! as 64-bit words.
+//! as 64-bit words, prefetched two groups of eight ahead.
 
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
@@ -26,20 +26,116 @@ fn fixed8(x: __m256) -> (__m256i, __m256i) {
     )
 }
 
+/// Footprints per pass: their positions are made first, then each group
+/// of eight is blended while the texels of the group [`AHEAD`] of it are
+/// prefetched, so that cache misses overlap the arithmetic (one group's
+/// blend is too long for the CPU to reach the next group's loads by
+/// itself, at random positions).
+const PASS: usize = 64;
+
+/// Groups of eight prefetched ahead of the one being blended.
+const AHEAD: usize = 2;
+
 /// `out[i]` = the bilinear colour of `fps[i]`, eight at a time (the last
 /// few one at a time).
 #[target_feature(enable = "avx2")]
 pub(super) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-    let mut f8 = fps.chunks_exact(8);
-    let mut o8 = out.chunks_exact_mut(8);
-    for (f, o) in (&mut f8).zip(&mut o8) {
-        let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
-        let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
-        bilinear8(tex, wrap, f, o);
+    for (f, o) in fps.chunks(PASS).zip(out.chunks_mut(PASS)) {
+        pass(tex, wrap, f, o);
     }
-    for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
+}
+
+/// Up to [`PASS`] footprints: fixed-point positions and prefetches for
+/// every group of eight, then the blends.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn pass(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+    let zero = _mm256_setzero_si256();
+    let mut fixed = [[zero; 4]; PASS / 8];
+    // Per group, the top-left word index of each sample when all its
+    // pairs are whole, else `None`.
+    let mut at = [None; PASS / 8];
+    let groups = fps.chunks_exact(8);
+    let (w, h) = (tex.width() as i32, tex.height() as i32);
+    for ((f, q), a) in groups.clone().zip(&mut fixed).zip(&mut at) {
+        let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
+        let (s, t) = positions(f);
+        let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
+        *q = [x, fu, y, fv];
+        *a = contiguous(x, y, w, h, wrap);
+    }
+    for idx in at.iter().take(AHEAD).flatten() {
+        // SAFETY: the indices are from `contiguous`.
+        unsafe { prefetch(tex, idx) };
+    }
+    let mut o8 = out.chunks_exact_mut(8);
+    for (k, ((q, a), o)) in fixed.iter().zip(&at).zip(&mut o8).enumerate() {
+        if let Some(Some(idx)) = at.get(k + AHEAD) {
+            // SAFETY: the indices are from `contiguous`.
+            unsafe { prefetch(tex, idx) };
+        }
+        let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
+        let [x, fu, y, fv] = *q;
+        let pairs = match a {
+            // SAFETY: the indices are from `contiguous`.
+            Some(idx) => unsafe { fetch_inside(tex, idx) },
+            None => fetch_wrapped(tex, wrap, x, y),
+        };
+        blend8(&pairs, fu, fv, o);
+    }
+    for (o, fp) in o8.into_remainder().iter_mut().zip(groups.remainder()) {
         *o = bilinear(tex, wrap, fp.s, fp.t);
     }
+}
+
+/// When every lane's texel pairs, wrapped by `wrap`, are whole (the
+/// right texel the next word, the bottom row the next row), the word index
+/// of each top-left texel; else `None` (some pair crosses a seam or is
+/// clamped together).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn contiguous(x: __m256i, y: __m256i, w: i32, h: i32, wrap: Wrap) -> Option<[i32; 8]> {
+    // The bounds are checked here, so that the unchecked reads of
+    // `fetch_inside` rest on this function alone.
+    if all_inside(x, y, w, h) {
+        return Some(indices(x, y, w));
+    }
+    let (ia, ib) = wrap8(x, w, wrap);
+    let (ka, kb) = wrap8(y, h, wrap);
+    let one = _mm256_set1_epi32(1);
+    let whole = _mm256_and_si256(
+        _mm256_cmpeq_epi32(ib, _mm256_add_epi32(ia, one)),
+        _mm256_cmpeq_epi32(kb, _mm256_add_epi32(ka, one)),
+    );
+    (_mm256_movemask_epi8(whole) == -1 && all_inside(ia, ka, w, h)).then(|| indices(ia, ka, w))
+}
+
+/// Whether 0 ≤ x < w − 1 and 0 ≤ y < h − 1 in every lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn all_inside(x: __m256i, y: __m256i, w: i32, h: i32) -> bool {
+    let inside = _mm256_and_si256(
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(w - 1), x),
+        ),
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(y, _mm256_set1_epi32(-1)),
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(h - 1), y),
+        ),
+    );
+    _mm256_movemask_epi8(inside) == -1
+}
+
+/// The word index y·w + x of each lane's top-left texel.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn indices(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
+    let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
+    let mut at = [0i32; 8];
+    // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
+    unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
+    at
 }
 
 /// The positions (s, t) of eight footprints as two vectors: four 16-byte
@@ -62,70 +158,89 @@ fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
     )
 }
 
-/// The eight bilinear colours of `fps`, without gathers (slow on CPUs with
-/// the gather-data-sampling fix): per sample the two texel pairs of the
-/// top and bottom rows are read as 64-bit words, two samples to a vector;
-/// the horizontal step multiplies 16-bit lanes and adds pairs, the
-/// vertical one too, on biased values (see below); one rounding.
+/// Per sample of eight, the texel pairs of its top and bottom rows as
+/// [c00 | c10 << 32, c01 | c11 << 32], read as 64-bit words (no gathers:
+/// they are slow on CPUs with the gather-data-sampling fix).
+///
+/// # Safety
+/// Each index is y·w + x with 0 ≤ x < w − 1 and 0 ≤ y < h − 1, as
+/// [`contiguous`] gives them; then the words i, i + 1, i + w, i + w + 1
+/// are all below w·h, the number of words.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn bilinear8(tex: &Texture, wrap: Wrap, fps: &[Footprint; 8], out: &mut [[u8; 3]; 8]) {
-    let (s, t) = positions(fps);
-    let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
-    let (w, h) = (tex.width() as i32, tex.height() as i32);
-    let words = tex.words();
-    // Per sample: [c00 | c10 << 32, c01 | c11 << 32].
-    let mut pairs = [[0u64; 2]; 8];
-    let inside = _mm256_and_si256(
-        _mm256_and_si256(
-            _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
-            _mm256_cmpgt_epi32(_mm256_set1_epi32(w - 1), x),
-        ),
-        _mm256_and_si256(
-            _mm256_cmpgt_epi32(y, _mm256_set1_epi32(-1)),
-            _mm256_cmpgt_epi32(_mm256_set1_epi32(h - 1), y),
-        ),
-    );
-    let mut at = [0i32; 8];
-    if _mm256_movemask_epi8(inside) == -1 {
-        let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
-        // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
-        unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
-        let base = words.as_ptr();
-        for (p, &i) in pairs.iter_mut().zip(&at) {
-            // SAFETY: 0 ≤ x < w − 1 and 0 ≤ y < h − 1, so the words i, i + 1,
-            // i + w, i + w + 1 are all below w·h, the number of words.
-            unsafe {
-                let c = base.add(i as usize);
-                *p = [
-                    c.cast::<u64>().read_unaligned(),
-                    c.add(w as usize).cast::<u64>().read_unaligned(),
-                ];
-            }
+unsafe fn fetch_inside(tex: &Texture, idx: &[i32; 8]) -> [[u64; 2]; 8] {
+    let w = tex.width() as usize;
+    let base = tex.words().as_ptr();
+    idx.map(|i| {
+        // SAFETY: in bounds by the contract above.
+        unsafe {
+            let c = base.add(i as usize);
+            [
+                c.cast::<u64>().read_unaligned(),
+                c.add(w).cast::<u64>().read_unaligned(),
+            ]
         }
-    } else {
-        let (ia, ib) = wrap8(x, w, wrap);
-        let (ka, kb) = wrap8(y, h, wrap);
-        let wv = _mm256_set1_epi32(w);
-        let lanes = |v: __m256i| {
-            let mut a = [0i32; 8];
-            // SAFETY: `a` is eight i32, 32 bytes.
-            unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
-            a.map(|v| v as usize)
-        };
-        let (ia, ib) = (lanes(ia), lanes(ib));
-        let (ra, rb) = (
-            lanes(_mm256_mullo_epi32(ka, wv)),
-            lanes(_mm256_mullo_epi32(kb, wv)),
-        );
-        let word = |k: usize| u64::from(words[k]);
-        for (j, p) in pairs.iter_mut().enumerate() {
-            *p = [
-                word(ra[j] + ia[j]) | word(ra[j] + ib[j]) << 32,
-                word(rb[j] + ia[j]) | word(rb[j] + ib[j]) << 32,
-            ];
+    })
+}
+
+/// Prefetches the lines [`fetch_inside`] will read.
+///
+/// # Safety
+/// As for [`fetch_inside`] (a prefetch reads nothing, but its address is
+/// made by pointer arithmetic, which must stay in bounds).
+#[target_feature(enable = "avx2")]
+#[inline]
+unsafe fn prefetch(tex: &Texture, idx: &[i32; 8]) {
+    let w = tex.width() as usize;
+    let base = tex.words().as_ptr();
+    for &i in idx {
+        // SAFETY: in bounds by the contract above.
+        unsafe {
+            let c = base.add(i as usize);
+            _mm_prefetch::<_MM_HINT_T0>(c.cast::<i8>());
+            _mm_prefetch::<_MM_HINT_T0>(c.add(w).cast::<i8>());
         }
     }
+}
+
+/// [`fetch_inside`] for any lanes: each index wrapped by `wrap`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn fetch_wrapped(tex: &Texture, wrap: Wrap, x: __m256i, y: __m256i) -> [[u64; 2]; 8] {
+    let (w, h) = (tex.width() as i32, tex.height() as i32);
+    let words = tex.words();
+    let (ia, ib) = wrap8(x, w, wrap);
+    let (ka, kb) = wrap8(y, h, wrap);
+    let wv = _mm256_set1_epi32(w);
+    let lanes = |v: __m256i| {
+        let mut a = [0i32; 8];
+        // SAFETY: `a` is eight i32, 32 bytes.
+        unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
+        a.map(|v| v as usize)
+    };
+    let (ia, ib) = (lanes(ia), lanes(ib));
+    let (ra, rb) = (
+        lanes(_mm256_mullo_epi32(ka, wv)),
+        lanes(_mm256_mullo_epi32(kb, wv)),
+    );
+    let word = |k: usize| u64::from(words[k]);
+    let mut pairs = [[0u64; 2]; 8];
+    for (j, p) in pairs.iter_mut().enumerate() {
+        *p = [
+            word(ra[j] + ia[j]) | word(ra[j] + ib[j]) << 32,
+            word(rb[j] + ia[j]) | word(rb[j] + ib[j]) << 32,
+        ];
+    }
+    pairs
+}
+
+/// The eight bilinear colours of the texel pairs from [`fetch`], with the
+/// 8-bit fractions `fu`, `fv`: the horizontal step multiplies 16-bit lanes
+/// and adds pairs, the vertical one too, on biased values (see below); one
+/// rounding.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn blend8(pairs: &[[u64; 2]; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8]) {
     // Weight pairs as 16-bit lanes: (256 − f, f).
     let pair = |f: __m256i| {
         _mm256_or_si256(

@@ -135,12 +135,8 @@ pub(super) fn floor_clamped8(x: __m256, limit: f32) -> __m256i {
         _mm256_max_ps(x, _mm256_set1_ps(-limit)),
         _mm256_set1_ps(limit),
     );
-    let i = _mm256_cvttps_epi32(x);
-    // Truncation, one step down for negative non-integers: floor.
-    _mm256_add_epi32(
-        i,
-        _mm256_castps_si256(_mm256_cmp_ps::<_CMP_GT_OQ>(_mm256_cvtepi32_ps(i), x)),
-    )
+    // Exact: the floor of a float under 2³¹ in magnitude is an i32.
+    _mm256_cvttps_epi32(_mm256_floor_ps(x))
 }
 
 /// Eight f32 as a vector.
