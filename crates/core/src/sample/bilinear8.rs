@@ -45,8 +45,9 @@ pub(super) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: 
     }
 }
 
-/// Up to [`PASS`] footprints: fixed-point positions and prefetches for
-/// every group of eight, then the blends.
+/// Up to [`PASS`] footprints: the fixed-point positions of every group of
+/// eight, then the blends, each prefetching the texels of the group
+/// [`AHEAD`] later.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn pass(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
