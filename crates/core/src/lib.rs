@@ -11,6 +11,7 @@ mod clip;
 pub mod color_space;
 pub mod colormap;
 pub mod error;
+mod huge_pages;
 pub mod io;
 pub mod limits;
 pub mod mesh;

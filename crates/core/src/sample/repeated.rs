@@ -71,6 +71,7 @@ impl Level {
         );
         let stride = lx + 1;
         let mut sums = vec![[0u32; 4]; stride * (ly + 1)];
+        crate::huge_pages::advise(&mut sums);
         for k in 0..ly {
             let tk = wrap_index(k as i32 - p as i32, tex.height(), wrap);
             for i in 0..lx {

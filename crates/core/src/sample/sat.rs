@@ -61,6 +61,7 @@ impl SumTable {
         let pad = [PAD.min(w), PAD.min(h)];
         let stride = (w + pad[0]) as usize + 1;
         let mut sums = vec![[0u32; 4]; stride * (h + pad[1]) as usize + stride];
+        crate::huge_pages::advise(&mut sums);
         let words = tex.words();
         for k in 0..(h + pad[1]) as usize {
             // The texture's row k mod h, then its first pad texels again.
