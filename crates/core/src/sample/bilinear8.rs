@@ -8,7 +8,7 @@
 use std::arch::x86_64::*;
 
 use super::bilinear::LIMIT;
-use super::lanes8::floor_clamped8;
+use super::lanes8::{floor_clamped8, lanes_i};
 use super::{Footprint, bilinear};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -40,9 +40,47 @@ const AHEAD: usize = 2;
 /// few one at a time).
 #[target_feature(enable = "avx2")]
 pub(super) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+    // Too few groups to prefetch ahead (the table filters send their
+    // magnified lanes eight at a time): each group read as it comes.
+    if fps.len() < 8 * (AHEAD + 1) {
+        short(tex, wrap, fps, out);
+        return;
+    }
     for (f, o) in fps.chunks(PASS).zip(out.chunks_mut(PASS)) {
         pass(tex, wrap, f, o);
     }
+}
+
+/// [`bilinear_batch`] for fewer than `8 · (AHEAD + 1)` footprints, kept
+/// out of line so that the pass's code is laid out as without it.
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+fn short(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+    let mut o8 = out.chunks_exact_mut(8);
+    let f8 = fps.chunks_exact(8);
+    for (f, o) in f8.clone().zip(&mut o8) {
+        let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
+        let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
+        let [x, fu, y, fv] = fixed_group(f);
+        let pairs = match contiguous(x, y, tex.width() as i32, tex.height() as i32, wrap) {
+            // SAFETY: the indices are from `contiguous`.
+            Some(idx) => unsafe { fetch_inside(tex, &idx) },
+            None => fetch_wrapped(tex, wrap, x, y),
+        };
+        blend8(&pairs, fu, fv, o);
+    }
+    for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
+        *o = bilinear(tex, wrap, fp.s, fp.t);
+    }
+}
+
+/// The texel indices and fractions [x, fu, y, fv] of eight footprints.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn fixed_group(f: &[Footprint; 8]) -> [__m256i; 4] {
+    let (s, t) = positions(f);
+    let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
+    [x, fu, y, fv]
 }
 
 /// Up to [`PASS`] footprints: the fixed-point positions of every group of
@@ -60,10 +98,8 @@ fn pass(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
     let (w, h) = (tex.width() as i32, tex.height() as i32);
     for ((f, q), a) in groups.clone().zip(&mut fixed).zip(&mut at) {
         let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
-        let (s, t) = positions(f);
-        let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
-        *q = [x, fu, y, fv];
-        *a = contiguous(x, y, w, h, wrap);
+        *q = fixed_group(f);
+        *a = contiguous(q[0], q[2], w, h, wrap);
     }
     for idx in at.iter().take(AHEAD).flatten() {
         // SAFETY: the indices are from `contiguous`.
@@ -108,7 +144,11 @@ fn contiguous(x: __m256i, y: __m256i, w: i32, h: i32, wrap: Wrap) -> Option<[i32
         _mm256_cmpeq_epi32(ib, _mm256_add_epi32(ia, one)),
         _mm256_cmpeq_epi32(kb, _mm256_add_epi32(ka, one)),
     );
-    (_mm256_movemask_epi8(whole) == -1 && all_inside(ia, ka, w, h)).then(|| indices(ia, ka, w))
+    if _mm256_movemask_epi8(whole) == -1 && all_inside(ia, ka, w, h) {
+        Some(indices(ia, ka, w))
+    } else {
+        None
+    }
 }
 
 /// Whether 0 ≤ x < w − 1 and 0 ≤ y < h − 1 in every lane.
@@ -159,9 +199,10 @@ fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
     )
 }
 
-/// Per sample of eight, the texel pairs of its top and bottom rows as
-/// [c00 | c10 << 32, c01 | c11 << 32], read as 64-bit words (no gathers:
-/// they are slow on CPUs with the gather-data-sampling fix).
+/// Per sample of eight, the texel pairs of its top and bottom rows as one
+/// vector [c00, c10, c01, c11], read as 64-bit words (no gathers: they are
+/// slow on CPUs with the gather-data-sampling fix). Vectors, not an array
+/// of words: 64-bit stores read back as 128-bit loads would stall.
 ///
 /// # Safety
 /// Each index is y·w + x with 0 ≤ x < w − 1 and 0 ≤ y < h − 1, as
@@ -169,19 +210,22 @@ fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
 /// are all below w·h, the number of words.
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn fetch_inside(tex: &Texture, idx: &[i32; 8]) -> [[u64; 2]; 8] {
+unsafe fn fetch_inside(tex: &Texture, idx: &[i32; 8]) -> [__m128i; 8] {
     let w = tex.width() as usize;
     let base = tex.words().as_ptr();
-    idx.map(|i| {
-        // SAFETY: in bounds by the contract above.
+    let mut pairs = [_mm_setzero_si128(); 8];
+    for (p, &i) in pairs.iter_mut().zip(idx) {
+        // SAFETY: in bounds by the contract above; loadl reads 8 bytes
+        // and needs no alignment.
         unsafe {
             let c = base.add(i as usize);
-            [
-                c.cast::<u64>().read_unaligned(),
-                c.add(w).cast::<u64>().read_unaligned(),
-            ]
+            *p = _mm_unpacklo_epi64(
+                _mm_loadl_epi64(c.cast::<__m128i>()),
+                _mm_loadl_epi64(c.add(w).cast::<__m128i>()),
+            );
         }
-    })
+    }
+    pairs
 }
 
 /// Prefetches the lines [`fetch_inside`] will read.
@@ -207,41 +251,39 @@ unsafe fn prefetch(tex: &Texture, idx: &[i32; 8]) {
 /// [`fetch_inside`] for any lanes: each index wrapped by `wrap`.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn fetch_wrapped(tex: &Texture, wrap: Wrap, x: __m256i, y: __m256i) -> [[u64; 2]; 8] {
+fn fetch_wrapped(tex: &Texture, wrap: Wrap, x: __m256i, y: __m256i) -> [__m128i; 8] {
     let (w, h) = (tex.width() as i32, tex.height() as i32);
     let words = tex.words();
     let (ia, ib) = wrap8(x, w, wrap);
     let (ka, kb) = wrap8(y, h, wrap);
     let wv = _mm256_set1_epi32(w);
-    let lanes = |v: __m256i| {
-        let mut a = [0i32; 8];
-        // SAFETY: `a` is eight i32, 32 bytes.
-        unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
-        a.map(|v| v as usize)
-    };
-    let (ia, ib) = (lanes(ia), lanes(ib));
+    // Wrapped indices are in [0, n), so the lanes are non-negative.
+    let (ia, ib) = (lanes_i(ia), lanes_i(ib));
     let (ra, rb) = (
-        lanes(_mm256_mullo_epi32(ka, wv)),
-        lanes(_mm256_mullo_epi32(kb, wv)),
+        lanes_i(_mm256_mullo_epi32(ka, wv)),
+        lanes_i(_mm256_mullo_epi32(kb, wv)),
     );
-    let word = |k: usize| u64::from(words[k]);
-    let mut pairs = [[0u64; 2]; 8];
+    let mut pairs = [_mm_setzero_si128(); 8];
     for (j, p) in pairs.iter_mut().enumerate() {
-        *p = [
-            word(ra[j] + ia[j]) | word(ra[j] + ib[j]) << 32,
-            word(rb[j] + ia[j]) | word(rb[j] + ib[j]) << 32,
-        ];
+        let word = |r: u32, i: u32| words[(r + i) as usize].cast_signed();
+        *p = _mm_setr_epi32(
+            word(ra[j], ia[j]),
+            word(ra[j], ib[j]),
+            word(rb[j], ia[j]),
+            word(rb[j], ib[j]),
+        );
     }
     pairs
 }
 
-/// The eight bilinear colours of the texel pairs from [`fetch`], with the
+/// The eight bilinear colours of the texel pairs from [`fetch_inside`] or
+/// [`fetch_wrapped`], with the
 /// 8-bit fractions `fu`, `fv`: the horizontal step multiplies 16-bit lanes
 /// and adds pairs, the vertical one too, on biased values (see below); one
 /// rounding.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn blend8(pairs: &[[u64; 2]; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8]) {
+fn blend8(pairs: &[__m128i; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8]) {
     // Weight pairs as 16-bit lanes: (256 − f, f).
     let pair = |f: __m256i| {
         _mm256_or_si256(
@@ -264,15 +306,7 @@ fn blend8(pairs: &[[u64; 2]; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8
     );
     // Vector v holds samples v and v + 4, so that each lane's weights are
     // an in-lane broadcast and packing keeps the samples in order.
-    let texels = |v: usize| {
-        // SAFETY: each pair is 16 bytes; loadu has no alignment need.
-        unsafe {
-            _mm256_set_m128i(
-                _mm_loadu_si128(pairs[v + 4].as_ptr().cast::<__m128i>()),
-                _mm_loadu_si128(pairs[v].as_ptr().cast::<__m128i>()),
-            )
-        }
-    };
+    let texels = |v: usize| _mm256_set_m128i(pairs[v + 4], pairs[v]);
     let blend = |texels: __m256i, hw: __m256i, vw: __m256i| {
         // Row values c0·(256 − fu) + c1·fu ≤ 255·256 per channel.
         let rt = _mm256_madd_epi16(_mm256_shuffle_epi8(texels, top), hw);
