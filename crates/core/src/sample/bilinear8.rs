@@ -51,8 +51,9 @@ pub(super) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: 
     }
 }
 
-/// [`bilinear_batch`] for fewer than `8 · (AHEAD + 1)` footprints, kept
-/// out of line so that the pass's code is laid out as without it.
+/// [`bilinear_batch`] for fewer than `8 · (AHEAD + 1)` footprints (out of
+/// line: the pass is the hot loop). Its group body repeats the pass's on
+/// purpose: a shared helper measured 3–7 % slower on the pass.
 #[target_feature(enable = "avx2")]
 #[inline(never)]
 fn short(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {

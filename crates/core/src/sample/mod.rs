@@ -402,7 +402,8 @@ pub(crate) fn xorshift(state: &mut u64) -> u64 {
     *state
 }
 
-/// A number in [0, 1) from [`xorshift`], for the unit tests.
+/// A number in [0, 1] from [`xorshift`] (rounding to f32 can give 1), for
+/// the unit tests.
 #[cfg(test)]
 pub(crate) fn unit_f32(state: &mut u64) -> f32 {
     (xorshift(state) >> 11) as f32 / (1u64 << 53) as f32
