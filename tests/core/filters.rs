@@ -325,6 +325,38 @@ fn magnified_pixels_reconstruct_bilinearly() {
     }
 }
 
+/// Boxes around the packed table's limit (8224 texels: its sums have
+/// 21-bit fields) keep a white texture white, one by one and in batches:
+/// a box past the limit read from the packed table would carry red into
+/// green.
+#[test]
+fn sat_keeps_white_white_at_the_packed_tables_limit() {
+    let white = Texture::from_top_rows(200, 150, &vec![[255; 3]; 200 * 150]).unwrap();
+    let tabs = Tables::for_filter(white, Filter::RepeatedIntegration(1));
+    let mut fps = vec![];
+    for side in 80..100 {
+        for aspect in [0.9, 1.0, 1.1] {
+            for (s, t) in [(100.0, 75.0), (60.3, 50.7), (150.5, 110.2)] {
+                let side = side as f32;
+                fps.push(Footprint {
+                    s,
+                    t,
+                    d_dx: [side, 0.0],
+                    d_dy: [0.0, side * aspect],
+                });
+            }
+        }
+    }
+    for wrap in WRAPS {
+        let mut out = vec![[0u8; 3]; fps.len()];
+        Sat.sample_batch(&tabs, wrap, &fps, &mut out);
+        for (fp, c) in fps.iter().zip(&out) {
+            assert_eq!(*c, [255; 3], "batch {wrap:?} {fp:?}");
+            assert_eq!(Sat.sample(&tabs, wrap, fp), [255; 3], "{wrap:?} {fp:?}");
+        }
+    }
+}
+
 #[test]
 fn the_sat_filter_is_the_rounded_mean_of_the_footprints_box() {
     let mut rng = Rng::new(41);

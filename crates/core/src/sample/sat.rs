@@ -19,13 +19,17 @@
 //! rectangle lies inside the texture (or, for repeat, ends in the padding)
 //! and its sums stay under 2³¹ (the common case) the one-pass path of
 //! `sat_fast.rs` serves it, and a rectangle across seams or edges as up to
-//! four such pieces; otherwise
+//! four such pieces. Boxes of at most 8224 texels, most of them, read a
+//! second table of packed sums laid out for random access
+//! (`sat_pairs.rs`): as large again as the first, about half its cache
+//! lines a box. Otherwise
 //! (wider than the texture, or sums past 2³¹) the general path splits it
 //! at wrap seams and works in f64. Batches go eight at a time through
 //! `sat8.rs` where the CPU has AVX2.
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
+use super::sat_pairs::Pairs;
 use super::{Footprint, Sampler, Tables, bilinear, bilinear_mean, round_byte};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -48,6 +52,8 @@ pub struct SumTable {
     /// texture, row k = sums over rows [0, k); the fourth lane is 0 (four
     /// lanes make one 16-byte load).
     pub(super) sums: Vec<[u32; 4]>,
+    /// The narrow path's packed table: (height + pad) rows of `stride`.
+    pub(super) pairs: Pairs,
     /// Exact sums over whole blocks: (bw + 1) × (bh + 1) entries.
     coarse: Vec<[u64; 3]>,
     coarse_width: u32,
@@ -77,6 +83,7 @@ impl SumTable {
                 }
             }
         }
+        let pairs = Pairs::new(tex, stride, (h + pad[1]) as usize);
         let (bw, bh) = (w / BLOCK, h / BLOCK);
         let cstride = bw as usize + 1;
         let mut coarse = vec![[0u64; 3]; cstride * (bh as usize + 1)];
@@ -104,6 +111,7 @@ impl SumTable {
             height: h,
             pad,
             sums,
+            pairs,
             coarse,
             coarse_width: bw,
         }

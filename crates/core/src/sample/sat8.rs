@@ -1,8 +1,9 @@
 //! The `sat` filter eight footprints at a time with AVX2, taken when the
 //! CPU has it (detected at run time). Plans are made lane by lane with the
-//! operations of [`SumTable::plan`] and weighed two footprints to a vector
-//! with those of `weigh` in `sat_fast.rs`, so every colour equals the
-//! scalar path's bit for bit. The next eight are planned (and their table
+//! operations of [`SumTable::plan`] and weighed with those of the scalar
+//! path — narrow ones one at a time by `sat_pairs.rs`, wide ones two to a
+//! vector as `weigh` in `sat_fast.rs` — so every colour equals the scalar
+//! path's bit for bit. The next eight are planned (and their table
 //! lines asked for) before these are weighed. Eight magnified lanes go to
 //! the bilinear batch; other lanes without a plan (magnified, across a
 //! seam, too large) to the scalar path.
@@ -10,7 +11,8 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::lanes8::{abs, clean, fields, lanes_f, lanes_i, minified};
+use super::lanes8::{abs, clean, fields, lanes_f, lanes_i, minified, transpose8};
+use super::sat_pairs::{NARROW_SPAN, weigh8};
 use super::{Footprint, SumTable, bilinear_many};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -42,22 +44,31 @@ fn half(a: __m256, b: __m256) -> __m256 {
 /// Eight plans side by side; lane j is planned when bit j of `mask` is
 /// set, and reads entry `at[4r + c][j]` (rows k0, k0 + 1, k1, k1 + 1 by
 /// columns i0, i0 + 1, i1, i1 + 1) with weight `weight[3r' + c'][j]`
-/// (wx[c'] · wy[r'] of `Plan`).
+/// (wx[c'] · wy[r'] of `Plan`). A narrow lane reads the pair table at its
+/// corners `at[0]`, `at[2]`, `at[8]`, `at[10]` with weights `xy[j]`; when
+/// every planned lane is narrow, the other entries of `at` and `weight`
+/// are left as they were.
 pub(super) struct Plans8 {
     pub(super) mask: i32,
+    /// Bit j set when lane j is planned and narrow (the pair table's).
+    pub(super) narrow: i32,
     /// Bit j set when lane j is minified.
     pub(super) minified: i32,
     pub(super) at: [[u32; 8]; 16],
     pub(super) weight: [[f32; 8]; 9],
+    /// Lane j's weights as the pair table takes them (`sat_pairs::weights`).
+    pub(super) xy: [[f32; 8]; 8],
     pub(super) area: [f32; 8],
 }
 
 impl Plans8 {
     pub(super) const NONE: Self = Self {
         mask: 0,
+        narrow: 0,
         minified: 0,
         at: [[0; 8]; 16],
         weight: [[0.0; 8]; 9],
+        xy: [[0.0; 8]; 8],
         area: [0.0; 8],
     };
 }
@@ -108,7 +119,7 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     p.minified = _mm256_movemask_ps(minified);
     let mask = _mm256_movemask_ps(_mm256_and_ps(minified, inside));
     if mask == 0 {
-        p.mask = 0;
+        (p.mask, p.narrow) = (0, 0);
         return;
     }
     // Meaningful in the lanes inside only (truncations of [0, end]).
@@ -130,8 +141,10 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     );
     let small = _mm256_cmpgt_epi32(_mm256_set1_epi32(8_421_505), span);
     let mask = mask & _mm256_movemask_ps(_mm256_castsi256_ps(small));
+    let narrow = _mm256_cmpgt_epi32(_mm256_set1_epi32(NARROW_SPAN as i32 + 1), span);
+    p.narrow = mask & _mm256_movemask_ps(_mm256_castsi256_ps(narrow));
     if mask == 0 {
-        p.mask = 0;
+        (p.mask, p.narrow) = (0, 0);
         return;
     }
     let (a0, a1) = (
@@ -157,11 +170,22 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     let wx = [_mm256_xor_ps(a0, sign), _mm256_sub_ps(one_f, a1), a1];
     let wy = [_mm256_xor_ps(b0, sign), _mm256_sub_ps(one_f, b1), b1];
     p.mask = mask;
-    for (e, at) in p.at.iter_mut().enumerate() {
-        *at = lanes_i(_mm256_add_epi32(rows[e / 4], cols[e % 4]));
+    if mask & !p.narrow == 0 {
+        // Narrow lanes only: the corners are all they read.
+        for e in [0, 2, 8, 10] {
+            p.at[e] = lanes_i(_mm256_add_epi32(rows[e / 4], cols[e % 4]));
+        }
+    } else {
+        for (e, at) in p.at.iter_mut().enumerate() {
+            *at = lanes_i(_mm256_add_epi32(rows[e / 4], cols[e % 4]));
+        }
+        for (e, weight) in p.weight.iter_mut().enumerate() {
+            *weight = lanes_f(_mm256_mul_ps(wx[e % 3], wy[e / 3]));
+        }
     }
-    for (e, weight) in p.weight.iter_mut().enumerate() {
-        *weight = lanes_f(_mm256_mul_ps(wx[e % 3], wy[e / 3]));
+    if p.narrow != 0 {
+        let z = _mm256_setzero_ps();
+        p.xy = transpose8([z, wx[0], wx[1], wx[2], z, wy[0], wy[1], wy[2]]);
     }
     p.area = lanes_f(_mm256_mul_ps(_mm256_sub_ps(x1, x0), _mm256_sub_ps(y1, y0)));
 }
@@ -169,9 +193,17 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
 /// Asks the cache for the entries the planned lanes will read.
 #[target_feature(enable = "avx2")]
 #[inline]
-fn prefetch(sums: &[[u32; 4]], p: &Plans8) {
+fn prefetch(table: &SumTable, p: &Plans8) {
+    let (sums, pairs) = (&table.sums, &table.pairs.entries);
     for j in 0..8 {
-        if p.mask >> j & 1 == 1 {
+        if p.narrow >> j & 1 == 1 {
+            for e in [0, 2, 8, 10] {
+                let e: *const i8 = pairs.as_ptr().wrapping_add(p.at[e][j] as usize).cast();
+                // A prefetch only hints; it reads nothing and cannot fault.
+                _mm_prefetch::<_MM_HINT_T0>(e);
+                _mm_prefetch::<_MM_HINT_T0>(e.wrapping_add(31));
+            }
+        } else if p.mask >> j & 1 == 1 {
             for at in &p.at {
                 let e: *const [u32; 4] = sums.as_ptr().wrapping_add(at[j] as usize);
                 // A prefetch only hints; it reads nothing and cannot fault.
@@ -249,13 +281,32 @@ fn colour_pair(sums: &[[u32; 4]], p: &Plans8, a: usize, b: usize) -> [[u8; 3]; 2
     ]
 }
 
+/// The rounded colour of narrow lane j of `p`: the pair table's weighing
+/// and `mean_of` of `sat_fast.rs`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn narrow_colour(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
+    let at = [p.at[0][j], p.at[2][j], p.at[8][j], p.at[10][j]];
+    // SAFETY: the CPU has AVX2 (this function's feature); a planned lane's
+    // corners and the entries right of them lie in the table (see
+    // `entries`).
+    let acc = unsafe { weigh8(&table.pairs.entries, at, &p.xy[j]) };
+    let m = _mm_add_ps(_mm_div_ps(acc, _mm_set1_ps(p.area[j])), _mm_set1_ps(0.5));
+    // As `clamp` then `as u8`: NaN (max takes the second operand) to 0.
+    let m = _mm_min_ps(_mm_max_ps(m, _mm_setzero_ps()), _mm_set1_ps(255.0));
+    let v = _mm_cvttps_epi32(m);
+    let bytes = _mm_packus_epi16(_mm_packs_epi32(v, v), v);
+    let [r, g, b, _] = _mm_cvtsi128_si32(bytes).to_le_bytes();
+    [r, g, b]
+}
+
 /// Plans eight footprints and asks for their entries.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn plan_ahead(table: &SumTable, wrap: Wrap, fps: &[Footprint], p: &mut Plans8) {
     let f: &[Footprint; 8] = fps.try_into().unwrap_or_else(|_| unreachable!());
     plans8(table, wrap, f, p);
-    prefetch(&table.sums, p);
+    prefetch(table, p);
 }
 
 /// `out[i]` = the `sat` colour of `fps[i]`: planned lanes here, eight
@@ -289,18 +340,31 @@ pub(super) fn sample_batch8(
             bilinear_many(tex, wrap, f, o);
             continue;
         }
-        for ja in [0, 2, 4, 6] {
-            let jb = ja + 1;
-            let (pa, pb) = (p.mask >> ja & 1 == 1, p.mask >> jb & 1 == 1);
-            // A lone planned lane is weighed twice over (a = b).
-            let pair = (pa || pb)
-                .then(|| colour_pair(sums, p, if pa { ja } else { jb }, if pb { jb } else { ja }));
-            for (j, planned, half) in [(ja, pa, 0), (jb, pb, 1)] {
-                o[j] = match pair {
-                    Some(c) if planned => c[half],
-                    _ => scalar(&f[j]),
-                };
-            }
+        // Narrow lanes one by one, wide ones two to a vector (a lone one
+        // twice over), the rest by the scalar path.
+        let mut narrow = p.narrow;
+        while narrow != 0 {
+            let j = narrow.trailing_zeros() as usize;
+            narrow &= narrow - 1;
+            o[j] = narrow_colour(table, p, j);
+        }
+        let mut wide = p.mask & !p.narrow;
+        while wide != 0 {
+            let ja = wide.trailing_zeros() as usize;
+            wide &= wide - 1;
+            let jb = if wide == 0 {
+                ja
+            } else {
+                wide.trailing_zeros() as usize
+            };
+            wide &= wide.wrapping_sub(1);
+            [o[ja], o[jb]] = colour_pair(sums, p, ja, jb);
+        }
+        let mut rest = !p.mask & 0xFF;
+        while rest != 0 {
+            let j = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            o[j] = scalar(&f[j]);
         }
     }
     for (o, fp) in out[8 * chunks..].iter_mut().zip(&fps[8 * chunks..]) {
@@ -322,8 +386,8 @@ mod tests {
         }
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = || xorshift(&mut x);
-        let texels: Vec<[u8; 3]> = (0..257 * 193).map(|_| [7, 100, 250]).collect();
-        let table = SumTable::new(&Texture::from_top_rows(257, 193, &texels).unwrap());
+        let texels: Vec<[u8; 3]> = (0..601 * 457).map(|_| [7, 100, 250]).collect();
+        let table = SumTable::new(&Texture::from_top_rows(601, 457, &texels).unwrap());
         let odd = [
             f32::NAN,
             f32::INFINITY,
@@ -342,14 +406,14 @@ mod tests {
                 ((r >> 16) % 100_000) as f32 / 100_000.0 * scale - scale * 0.25
             }
         };
-        let (mut planned, mut none) = (0, 0);
+        let (mut planned, mut none, mut narrow) = (0, 0, 0);
         for round in 0..4000 {
             let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][round % 3];
             let fps: [Footprint; 8] = std::array::from_fn(|_| {
-                let scale = [2.0, 10.0, 60.0][(next() % 3) as usize];
+                let scale = [2.0, 10.0, 60.0, 150.0][(next() % 4) as usize];
                 Footprint {
-                    s: value(next(), 400.0),
-                    t: value(next(), 300.0),
+                    s: value(next(), 800.0),
+                    t: value(next(), 600.0),
                     d_dx: [value(next(), scale), value(next(), scale)],
                     d_dy: [value(next(), scale), value(next(), scale)],
                 }
@@ -376,21 +440,32 @@ mod tests {
                 planned += 1;
                 for r in 0..4 {
                     for c in 0..4 {
+                        if b.narrow && (r % 2 == 1 || c % 2 == 1) {
+                            continue;
+                        }
                         assert_eq!(p.at[4 * r + c][j], b.rows[r] + b.cols[c], "{fp:?}");
                     }
                 }
                 for r in 0..3 {
                     for c in 0..3 {
                         let w = b.wx[c] * b.wy[r];
-                        assert_eq!(p.weight[3 * r + c][j].to_bits(), w.to_bits(), "{fp:?}");
+                        if !b.narrow {
+                            assert_eq!(p.weight[3 * r + c][j].to_bits(), w.to_bits(), "{fp:?}");
+                        }
                     }
                 }
                 assert_eq!(p.area[j].to_bits(), b.area.to_bits(), "{fp:?}");
+                assert_eq!(p.narrow >> j & 1 == 1, b.narrow, "{fp:?}");
+                if b.narrow {
+                    narrow += 1;
+                    let want = crate::sample::sat_pairs::weights(&b);
+                    assert_eq!(p.xy[j].map(f32::to_bits), want.map(f32::to_bits), "{fp:?}");
+                }
             }
         }
         assert!(
-            planned > 5000 && none > 5000,
-            "{planned} planned, {none} not"
+            planned > 5000 && none > 5000 && narrow > 1000 && planned - narrow > 1000,
+            "{planned} planned ({narrow} narrow), {none} not"
         );
     }
 }

@@ -2,8 +2,10 @@
 //! repeat: after whole periods, and ending in the texture or its padding)
 //! whose enclosing whole-texel box sums to under 2³¹. A [`Plan`] names the
 //! sixteen entries around the four fractional corners and the edge
-//! weights; evaluating it weights nine exact box sums in f32 (SSE2 on x86-64, lane by lane elsewhere, the same operations in
-//! the same order).
+//! weights; evaluating it weights nine exact box sums in f32 (SSE2 on
+//! x86-64, lane by lane elsewhere, the same operations in the same order).
+//! A narrow plan (`Plan::narrow`) is evaluated from the packed table of
+//! `sat_pairs.rs` instead, with the same weights.
 //!
 //! The integral is Σ wx·wy·S over the 4×4 entries at columns i0, i0 + 1,
 //! i1, i1 + 1 (and rows likewise), S bilinear between entries; both weight
@@ -13,6 +15,7 @@
 use super::Footprint;
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat::SumTable;
+use super::sat_pairs::{NARROW_SPAN, Pairs};
 use crate::scene::Wrap;
 
 /// Most pieces a box split at seams may have for the one-pass path (a
@@ -38,6 +41,9 @@ pub(super) struct Plan {
     pub(super) wx: [f32; 3],
     pub(super) wy: [f32; 3],
     pub(super) area: f32,
+    /// The enclosing whole-texel box holds at most
+    /// [`NARROW_SPAN`] texels: the pair table serves it.
+    pub(super) narrow: bool,
 }
 
 impl SumTable {
@@ -105,12 +111,27 @@ impl SumTable {
             wx: [-a0, 1.0 - a1, a1],
             wy: [-b0, 1.0 - b1, b1],
             area: (x1 - x0) * (y1 - y0),
+            narrow: span <= NARROW_SPAN,
         })
     }
 
     /// Asks the cache for the lines a plan will read.
     #[inline(always)]
     pub(super) fn prefetch(&self, plan: &Plan) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
+        if plan.narrow {
+            for at in Pairs::corners(plan) {
+                let e: *const [u64; 2] = &self.pairs.entries[at as usize];
+                // SAFETY: as below; the second line is that of the entry
+                // right of it, also in the table.
+                unsafe {
+                    use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+                    _mm_prefetch::<_MM_HINT_T0>(e.cast::<i8>());
+                    _mm_prefetch::<_MM_HINT_T0>(e.cast::<i8>().wrapping_add(31));
+                }
+            }
+            return;
+        }
         #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
         for row in plan.rows {
             for col in plan.cols {
@@ -187,7 +208,7 @@ impl SumTable {
         let mut acc = [0f32; 3];
         for (plan, w) in split.plans.iter().zip(split.weights) {
             if let Some(plan) = plan {
-                let part = weigh(&self.sums, plan);
+                let part = self.weigh(plan);
                 for c in 0..3 {
                     acc[c] += w * part[c];
                 }
@@ -196,17 +217,28 @@ impl SumTable {
         acc.map(|v| v / split.area)
     }
 
+    /// Σ wx·wy·D per channel (see the module doc), from the pair table
+    /// for a narrow plan, else from the wide one.
+    #[inline(always)]
+    fn weigh(&self, plan: &Plan) -> [f32; 3] {
+        if plan.narrow {
+            return self.pairs.weigh(plan);
+        }
+        let acc = weigh(&self.sums, plan);
+        [acc[0], acc[1], acc[2]]
+    }
+
     /// The mean colour a plan describes, unrounded.
     #[inline]
     pub(super) fn mean_f32(&self, plan: &Plan) -> [f32; 3] {
-        let acc = weigh(&self.sums, plan);
+        let acc = self.weigh(plan);
         [acc[0] / plan.area, acc[1] / plan.area, acc[2] / plan.area]
     }
 
     /// The rounded mean colour a plan describes.
     #[inline(always)]
     pub(super) fn mean_of(&self, plan: &Plan) -> [u8; 3] {
-        let acc = weigh(&self.sums, plan);
+        let acc = self.weigh(plan);
         let round = |v: f32| (v / plan.area + 0.5).clamp(0.0, 255.0) as u8;
         [round(acc[0]), round(acc[1]), round(acc[2])]
     }
