@@ -5,8 +5,9 @@
 //! vector as `weigh` in `sat_fast.rs` — so every colour equals the scalar
 //! path's bit for bit. The next eight are planned (and their table
 //! lines asked for) before these are weighed. Eight magnified lanes go to
-//! the bilinear batch; other lanes without a plan (magnified, across a
-//! seam, too large) to the scalar path.
+//! the bilinear batch, and so do two or more of a group as one padded
+//! group; other lanes without a plan (a lone magnified one, across a
+//! seam, too large) go to the scalar path.
 
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
@@ -300,6 +301,28 @@ fn narrow_colour(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
     [r, g, b]
 }
 
+/// The bilinear colours of lanes `lanes` (a bit mask) of `f` into `o`:
+/// one group of eight through the bilinear batch, unused slots filled
+/// with a copy.
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+fn bilinear_lanes(tex: &Texture, wrap: Wrap, f: &[Footprint], lanes: i32, o: &mut [[u8; 3]]) {
+    let mut group = [f[lanes.trailing_zeros() as usize]; 8];
+    let mut at = [0usize; 8];
+    let (mut left, mut n) = (lanes, 0);
+    while left != 0 {
+        at[n] = left.trailing_zeros() as usize;
+        left &= left - 1;
+        group[n] = f[at[n]];
+        n += 1;
+    }
+    let mut colours = [[0u8; 3]; 8];
+    bilinear_many(tex, wrap, &group, &mut colours);
+    for (&j, c) in at[..n].iter().zip(colours) {
+        o[j] = c;
+    }
+}
+
 /// Plans eight footprints and asks for their entries.
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -361,6 +384,11 @@ pub(super) fn sample_batch8(
             [o[ja], o[jb]] = colour_pair(sums, p, ja, jb);
         }
         let mut rest = !p.mask & 0xFF;
+        let magnified = !p.minified & 0xFF;
+        if magnified.count_ones() >= 2 {
+            bilinear_lanes(tex, wrap, f, magnified, o);
+            rest &= !magnified;
+        }
         while rest != 0 {
             let j = rest.trailing_zeros() as usize;
             rest &= rest - 1;
