@@ -248,9 +248,8 @@ fn rows8(
 mod tests {
     use super::walk8;
     use crate::sample::ewa::{Walk, ellipse, walk_lanes};
-    use crate::sample::xorshift;
+    use crate::sample::{random_texture, xorshift};
     use crate::scene::Wrap;
-    use crate::texture::Texture;
 
     /// The AVX2 walk gives the portable walk's sums bit for bit: boxes
     /// inside, across seams and edges of every wrap, wider than the list
@@ -261,11 +260,8 @@ mod tests {
             return;
         }
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let tex = random_texture(61, 37, &mut x);
         let mut next = || xorshift(&mut x);
-        let texels: Vec<[u8; 3]> = (0..61 * 37)
-            .map(|_| [0; 3].map(|_: u8| next() as u8))
-            .collect();
-        let tex = Texture::from_top_rows(61, 37, &texels).unwrap();
         let mut unit = || (next() >> 11) as f32 / (1u64 << 53) as f32;
         let mut weighed = 0;
         for round in 0..6000 {

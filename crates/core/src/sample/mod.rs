@@ -403,6 +403,16 @@ pub(crate) fn xorshift(state: &mut u64) -> u64 {
     *state
 }
 
+/// A `w` × `h` texture of [`xorshift`] bytes, row after row, for the unit
+/// tests.
+#[cfg(test)]
+pub(crate) fn random_texture(w: u32, h: u32, state: &mut u64) -> Texture {
+    let texels: Vec<[u8; 3]> = (0..w * h)
+        .map(|_| [0; 3].map(|_: u8| xorshift(state) as u8))
+        .collect();
+    Texture::from_top_rows(w, h, &texels).expect("a texture of w × h texels")
+}
+
 /// A number in [0, 1] from [`xorshift`] (rounding to f32 can give 1), for
 /// the unit tests.
 #[cfg(test)]

@@ -13,7 +13,7 @@
 use std::arch::x86_64::*;
 
 use super::lanes8::{abs, clean, fields, lanes_f, lanes_i, minified, transpose8};
-use super::sat_pairs::{NARROW_SPAN, weigh8};
+use super::sat_pairs::{CORNERS, NARROW_SPAN, weigh8};
 use super::{Footprint, SumTable, bilinear_many};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -46,7 +46,7 @@ fn half(a: __m256, b: __m256) -> __m256 {
 /// set, and reads entry `at[4r + c][j]` (rows k0, k0 + 1, k1, k1 + 1 by
 /// columns i0, i0 + 1, i1, i1 + 1) with weight `weight[3r' + c'][j]`
 /// (wx[c'] · wy[r'] of `Plan`). A narrow lane reads the pair table at its
-/// corners `at[0]`, `at[2]`, `at[8]`, `at[10]` with weights `xy[j]`; when
+/// corners (`at[e]` for e in `CORNERS`) with weights `xy[j]`; when
 /// every planned lane is narrow, the other entries of `at` and `weight`
 /// are left as they were.
 pub(super) struct Plans8 {
@@ -173,7 +173,7 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     p.mask = mask;
     if mask & !p.narrow == 0 {
         // Narrow lanes only: the corners are all they read.
-        for e in [0, 2, 8, 10] {
+        for e in CORNERS {
             p.at[e] = lanes_i(_mm256_add_epi32(rows[e / 4], cols[e % 4]));
         }
     } else {
@@ -195,14 +195,11 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
 #[target_feature(enable = "avx2")]
 #[inline]
 fn prefetch(table: &SumTable, p: &Plans8) {
-    let (sums, pairs) = (&table.sums, &table.pairs.entries);
+    let sums = &table.sums;
     for j in 0..8 {
         if p.narrow >> j & 1 == 1 {
-            for e in [0, 2, 8, 10] {
-                let e: *const i8 = pairs.as_ptr().wrapping_add(p.at[e][j] as usize).cast();
-                // A prefetch only hints; it reads nothing and cannot fault.
-                _mm_prefetch::<_MM_HINT_T0>(e);
-                _mm_prefetch::<_MM_HINT_T0>(e.wrapping_add(31));
+            for e in CORNERS {
+                table.pairs.prefetch(p.at[e][j]);
             }
         } else if p.mask >> j & 1 == 1 {
             for at in &p.at {
@@ -287,7 +284,7 @@ fn colour_pair(sums: &[[u32; 4]], p: &Plans8, a: usize, b: usize) -> [[u8; 3]; 2
 #[target_feature(enable = "avx2")]
 #[inline]
 fn narrow_colour(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
-    let at = [p.at[0][j], p.at[2][j], p.at[8][j], p.at[10][j]];
+    let at = CORNERS.map(|e| p.at[e][j]);
     // SAFETY: the CPU has AVX2 (this function's feature); a planned lane's
     // corners and the entries right of them lie in the table (see
     // `entries`).
@@ -378,9 +375,10 @@ pub(super) fn sample_batch8(
             let jb = if wide == 0 {
                 ja
             } else {
-                wide.trailing_zeros() as usize
+                let jb = wide.trailing_zeros() as usize;
+                wide &= wide - 1;
+                jb
             };
-            wide &= wide.wrapping_sub(1);
             [o[ja], o[jb]] = colour_pair(sums, p, ja, jb);
         }
         let mut rest = !p.mask & 0xFF;
@@ -474,10 +472,10 @@ mod tests {
                         assert_eq!(p.at[4 * r + c][j], b.rows[r] + b.cols[c], "{fp:?}");
                     }
                 }
-                for r in 0..3 {
-                    for c in 0..3 {
-                        let w = b.wx[c] * b.wy[r];
-                        if !b.narrow {
+                if !b.narrow {
+                    for r in 0..3 {
+                        for c in 0..3 {
+                            let w = b.wx[c] * b.wy[r];
                             assert_eq!(p.weight[3 * r + c][j].to_bits(), w.to_bits(), "{fp:?}");
                         }
                     }

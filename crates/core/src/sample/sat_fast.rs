@@ -118,17 +118,9 @@ impl SumTable {
     /// Asks the cache for the lines a plan will read.
     #[inline(always)]
     pub(super) fn prefetch(&self, plan: &Plan) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
         if plan.narrow {
             for at in Pairs::corners(plan) {
-                let e: *const [u64; 2] = &self.pairs.entries[at as usize];
-                // SAFETY: as below; the second line is that of the entry
-                // right of it, also in the table.
-                unsafe {
-                    use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-                    _mm_prefetch::<_MM_HINT_T0>(e.cast::<i8>());
-                    _mm_prefetch::<_MM_HINT_T0>(e.cast::<i8>().wrapping_add(31));
-                }
+                self.pairs.prefetch(at);
             }
             return;
         }
@@ -344,18 +336,14 @@ fn weigh_lanes(sums: &[[u32; 4]], plan: &Plan) -> [f32; 4] {
 #[cfg(test)]
 mod tests {
     use super::{weigh, weigh_lanes};
-    use crate::sample::{Footprint, SumTable, xorshift};
+    use crate::sample::{Footprint, SumTable, random_texture, xorshift};
     use crate::scene::Wrap;
-    use crate::texture::Texture;
 
     #[test]
     fn vector_weighing_equals_the_lane_by_lane_definition() {
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let table = SumTable::new(&random_texture(97, 61, &mut x));
         let mut next = || xorshift(&mut x);
-        let texels: Vec<[u8; 3]> = (0..97 * 61)
-            .map(|_| [0; 3].map(|_: u8| next() as u8))
-            .collect();
-        let table = SumTable::new(&Texture::from_top_rows(97, 61, &texels).unwrap());
         let mut planned = 0;
         for _ in 0..5000 {
             let r = next();

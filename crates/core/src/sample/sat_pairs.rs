@@ -23,6 +23,10 @@ use crate::texture::Texture;
 /// path: 255 · 8224 < 2²¹.
 pub(super) const NARROW_SPAN: u64 = 8224;
 
+/// The corners of a plan's 4×4 entries as indices 4r + c (rows k0, k1 by
+/// columns i0, i1): the entries the pair table is read at.
+pub(super) const CORNERS: [usize; 4] = [0, 2, 8, 10];
+
 /// Low 21 bits: one channel's field.
 const FIELD: u64 = (1 << 21) - 1;
 
@@ -72,9 +76,25 @@ impl Pairs {
     /// (i0, k1), (i1, k1), each with the entry right of it.
     #[inline(always)]
     pub(super) fn corners(plan: &Plan) -> [u32; 4] {
-        let [r0, _, r2, _] = plan.rows;
-        let [c0, _, c2, _] = plan.cols;
-        [r0 + c0, r0 + c2, r2 + c0, r2 + c2]
+        CORNERS.map(|e| plan.rows[e / 4] + plan.cols[e % 4])
+    }
+
+    /// Asks the cache for the lines of the 32 bytes at entry `at`.
+    #[inline(always)]
+    pub(super) fn prefetch(&self, at: u32) {
+        #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
+        {
+            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+            let e: *const i8 = self.entries.as_ptr().wrapping_add(at as usize).cast();
+            // SAFETY: a prefetch only hints; it reads nothing and cannot
+            // fault.
+            unsafe {
+                _mm_prefetch::<_MM_HINT_T0>(e);
+                _mm_prefetch::<_MM_HINT_T0>(e.wrapping_add(31));
+            }
+        }
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
+        let _ = at;
     }
 
     /// Σ wx·wy·D per channel for a narrow plan (see the module doc).
@@ -83,10 +103,10 @@ impl Pairs {
         let xy = weights(plan);
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just now); a plan's corners
-            // and the entries right of them lie in the table.
             let mut out = [0f32; 4];
-            // SAFETY: as above; `out` is four f32.
+            // SAFETY: the CPU has AVX2 (checked just now); a plan's corners
+            // and the entries right of them lie in the table; `out` is four
+            // f32.
             unsafe {
                 let v = weigh8(&self.entries, Self::corners(plan), &xy);
                 std::arch::x86_64::_mm_storeu_ps(out.as_mut_ptr(), v);
@@ -190,18 +210,9 @@ pub(super) unsafe fn weigh8(
         _mm256_permutevar8x32_ps(xyv, _mm256_setr_epi32(6, 7, 6, 7, 6, 7, 6, 7)),
     );
     let acc = [
-        _mm256_add_ps(
-            _mm256_mul_ps(w0, channel::<0>(d[0], d[1])),
-            _mm256_mul_ps(w1, channel::<0>(d[2], d[3])),
-        ),
-        _mm256_add_ps(
-            _mm256_mul_ps(w0, channel::<21>(d[0], d[1])),
-            _mm256_mul_ps(w1, channel::<21>(d[2], d[3])),
-        ),
-        _mm256_add_ps(
-            _mm256_mul_ps(w0, channel::<42>(d[0], d[1])),
-            _mm256_mul_ps(w1, channel::<42>(d[2], d[3])),
-        ),
+        weighed::<0>(w0, w1, &d),
+        weighed::<21>(w0, w1, &d),
+        weighed::<42>(w0, w1, &d),
     ];
     let rg = _mm256_hadd_ps(acc[0], acc[1]);
     let bb = _mm256_hadd_ps(acc[2], acc[2]);
@@ -209,41 +220,42 @@ pub(super) unsafe fn weigh8(
     _mm_add_ps(_mm256_castps256_ps128(all), _mm256_extractf128_ps::<1>(all))
 }
 
-/// The channel at bit `SHIFT` of two corners' differences (lanes of u64)
-/// as eight f32 in the lane order of [`LANE_COL`].
+/// Lane by lane w0 · D + w1 · D' for the channel at bit `SHIFT` of the
+/// four corners' differences `d` (D of the first two, D' of the last two,
+/// in the lane order of [`LANE_COL`]).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-fn channel<const SHIFT: i32>(
-    a: std::arch::x86_64::__m256i,
-    b: std::arch::x86_64::__m256i,
+fn weighed<const SHIFT: i32>(
+    w0: std::arch::x86_64::__m256,
+    w1: std::arch::x86_64::__m256,
+    d: &[std::arch::x86_64::__m256i; 4],
 ) -> std::arch::x86_64::__m256 {
     #[allow(clippy::wildcard_imports)]
     use std::arch::x86_64::*;
     let field = _mm256_set1_epi64x(FIELD as i64);
-    let (a, b) = (
-        _mm256_and_si256(_mm256_srli_epi64::<SHIFT>(a), field),
-        _mm256_and_si256(_mm256_srli_epi64::<SHIFT>(b), field),
-    );
-    // The low halves of the u64 lanes: a0, a1, b0, b1 | a2, a3, b2, b3.
-    _mm256_cvtepi32_ps(_mm256_castps_si256(_mm256_shuffle_ps::<0x88>(
-        _mm256_castsi256_ps(a),
-        _mm256_castsi256_ps(b),
-    )))
+    let channel = |a: __m256i, b: __m256i| {
+        let (a, b) = (
+            _mm256_and_si256(_mm256_srli_epi64::<SHIFT>(a), field),
+            _mm256_and_si256(_mm256_srli_epi64::<SHIFT>(b), field),
+        );
+        // The low halves of the u64 lanes: a0, a1, b0, b1 | a2, a3, b2, b3.
+        _mm256_cvtepi32_ps(_mm256_castps_si256(_mm256_shuffle_ps::<0x88>(
+            _mm256_castsi256_ps(a),
+            _mm256_castsi256_ps(b),
+        )))
+    };
+    _mm256_add_ps(
+        _mm256_mul_ps(w0, channel(d[0], d[1])),
+        _mm256_mul_ps(w1, channel(d[2], d[3])),
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::{NARROW_SPAN, weigh_lanes};
-    use crate::sample::{SumTable, xorshift};
+    use crate::sample::{SumTable, random_texture, xorshift};
     use crate::texture::Texture;
-
-    fn random_texture(w: u32, h: u32, x: &mut u64) -> Texture {
-        let texels: Vec<[u8; 3]> = (0..w * h)
-            .map(|_| [0; 3].map(|_: u8| xorshift(x) as u8))
-            .collect();
-        Texture::from_top_rows(w, h, &texels).unwrap()
-    }
 
     /// The exact sum of texels [x0, x1) × [y0, y1) of the repeated
     /// texture, texel by texel.
