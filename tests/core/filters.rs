@@ -807,6 +807,10 @@ fn batches_equal_single_samples() {
             for (fp, got) in fps[..len].iter().zip(&out) {
                 assert_eq!(*got, Bilinear.sample(&tabs, wrap, fp), "{wrap:?} {fp:?}");
             }
+            Point.sample_batch(&tabs, wrap, &fps[..len], &mut out);
+            for (fp, got) in fps[..len].iter().zip(&out) {
+                assert_eq!(*got, Point.sample(&tabs, wrap, fp), "point {wrap:?} {fp:?}");
+            }
         }
     }
 }

@@ -8,7 +8,7 @@
 use std::arch::x86_64::*;
 
 use super::bilinear::LIMIT;
-use super::lanes8::{floor_clamped8, lanes_i};
+use super::lanes8::{floor_clamped8, lanes_i, positions};
 use super::{Footprint, bilinear};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -178,26 +178,6 @@ fn indices(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
     // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
     unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
     at
-}
-
-/// The positions (s, t) of eight footprints as two vectors: four 16-byte
-/// loads and a transpose (`Footprint` is `repr(C)`, s and t first).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
-    let load = |j: usize| {
-        // SAFETY: a footprint is six f32, so its first four are in bounds;
-        // loadu has no alignment need.
-        unsafe { _mm_loadu_ps(std::ptr::from_ref(&fps[j]).cast::<f32>()) }
-    };
-    // [s_j t_j · · | s_j+4 t_j+4 · ·]
-    let a = [0, 1, 2, 3].map(|j| _mm256_set_m128(load(j + 4), load(j)));
-    let lo01 = _mm256_unpacklo_ps(a[0], a[1]);
-    let lo23 = _mm256_unpacklo_ps(a[2], a[3]);
-    (
-        _mm256_shuffle_ps::<0x44>(lo01, lo23),
-        _mm256_shuffle_ps::<0xEE>(lo01, lo23),
-    )
 }
 
 /// Per sample of eight, the texel pairs of its top and bottom rows as one

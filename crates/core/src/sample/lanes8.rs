@@ -189,3 +189,23 @@ pub(super) fn load_i(v: &[i32; 8]) -> __m256i {
     // SAFETY: eight i32, 32 bytes; loadu has no alignment need.
     unsafe { _mm256_loadu_si256(v.as_ptr().cast::<__m256i>()) }
 }
+
+/// The positions (s, t) of eight footprints as two vectors: four 16-byte
+/// loads and a transpose (`Footprint` is `repr(C)`, s and t first).
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
+    let load = |j: usize| {
+        // SAFETY: a footprint is six f32, so its first four are in bounds;
+        // loadu has no alignment need.
+        unsafe { _mm_loadu_ps(std::ptr::from_ref(&fps[j]).cast::<f32>()) }
+    };
+    // [s_j t_j · · | s_j+4 t_j+4 · ·]
+    let a = [0, 1, 2, 3].map(|j| _mm256_set_m128(load(j + 4), load(j)));
+    let lo01 = _mm256_unpacklo_ps(a[0], a[1]);
+    let lo23 = _mm256_unpacklo_ps(a[2], a[3]);
+    (
+        _mm256_shuffle_ps::<0x44>(lo01, lo23),
+        _mm256_shuffle_ps::<0xEE>(lo01, lo23),
+    )
+}

@@ -30,6 +30,7 @@ mod ewa_batch8;
 mod lanes8;
 mod mip;
 mod pieces;
+mod point;
 mod repeated;
 mod sat;
 #[cfg(target_arch = "x86_64")]
@@ -45,6 +46,7 @@ pub use bilinear::Bilinear;
 pub(crate) use bilinear::{bilinear, bilinear_many, bilinear_mean};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
 pub use mip::{MipPyramid, Trilinear};
+pub use point::Point;
 pub use repeated::{MAX_WIDTH, Repeated, RepeatedTable, pad};
 pub use sat::{PAD, Sat, SumTable};
 pub use supersample::{Jitter, Super};
@@ -418,26 +420,6 @@ pub(crate) fn random_texture(w: u32, h: u32, state: &mut u64) -> Texture {
 #[cfg(test)]
 pub(crate) fn unit_f32(state: &mut u64) -> f32 {
     (xorshift(state) >> 11) as f32 / (1u64 << 53) as f32
-}
-
-/// Nearest texel.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Point;
-
-impl Sampler for Point {
-    const NEEDS_DERIVATIVES: bool = false;
-
-    #[inline]
-    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        let tex = &tex.texture;
-        let i = wrap_index(floor_index(fp.s), tex.width(), wrap);
-        let k = wrap_index(floor_index(fp.t), tex.height(), wrap);
-        tex.texel(i, k)
-    }
-
-    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
-        self.sample(tex, wrap, fp).map(f32::from)
-    }
 }
 
 #[cfg(test)]
