@@ -50,8 +50,10 @@ impl Sampler for Point {
     }
 }
 
-/// The word index of the texel under `fp`'s centre, wrapped by `wrap`
-/// (under 2³², a texture's side being at most 2¹⁶).
+/// The word index of the texel under `fp`'s centre, wrapped by `wrap`:
+/// below 2²⁶, as a side is at most
+/// [`MAX_TEXTURE_SIDE`](crate::limits::MAX_TEXTURE_SIDE) = 8192, so
+/// neither this product nor the vector one overflows.
 #[inline]
 fn index(tex: &Texture, wrap: Wrap, fp: &Footprint) -> u32 {
     let i = wrap_index(floor_index(fp.s), tex.width(), wrap);
