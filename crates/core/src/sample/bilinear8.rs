@@ -8,7 +8,7 @@
 use std::arch::x86_64::*;
 
 use super::bilinear::LIMIT;
-use super::lanes8::{floor_clamped8, lanes_i, positions};
+use super::lanes8::{all_below, floor_clamped8, lanes_i, positions, row_major};
 use super::{Footprint, bilinear};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -103,14 +103,12 @@ fn pass(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         *a = contiguous(q[0], q[2], w, h, wrap);
     }
     for idx in at.iter().take(AHEAD).flatten() {
-        // SAFETY: the indices are from `contiguous`.
-        unsafe { prefetch(tex, idx) };
+        prefetch(tex, idx);
     }
     let mut o8 = out.chunks_exact_mut(8);
     for (k, ((q, a), o)) in fixed.iter().zip(&at).zip(&mut o8).enumerate() {
         if let Some(Some(idx)) = at.get(k + AHEAD) {
-            // SAFETY: the indices are from `contiguous`.
-            unsafe { prefetch(tex, idx) };
+            prefetch(tex, idx);
         }
         let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
         let [x, fu, y, fv] = *q;
@@ -135,8 +133,8 @@ fn pass(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
 fn contiguous(x: __m256i, y: __m256i, w: i32, h: i32, wrap: Wrap) -> Option<[i32; 8]> {
     // The bounds are checked here, so that the unchecked reads of
     // `fetch_inside` rest on this function alone.
-    if all_inside(x, y, w, h) {
-        return Some(indices(x, y, w));
+    if all_below(x, y, w - 1, h - 1) {
+        return Some(row_major(x, y, w));
     }
     let (ia, ib) = wrap8(x, w, wrap);
     let (ka, kb) = wrap8(y, h, wrap);
@@ -145,39 +143,11 @@ fn contiguous(x: __m256i, y: __m256i, w: i32, h: i32, wrap: Wrap) -> Option<[i32
         _mm256_cmpeq_epi32(ib, _mm256_add_epi32(ia, one)),
         _mm256_cmpeq_epi32(kb, _mm256_add_epi32(ka, one)),
     );
-    if _mm256_movemask_epi8(whole) == -1 && all_inside(ia, ka, w, h) {
-        Some(indices(ia, ka, w))
+    if _mm256_movemask_epi8(whole) == -1 && all_below(ia, ka, w - 1, h - 1) {
+        Some(row_major(ia, ka, w))
     } else {
         None
     }
-}
-
-/// Whether 0 ≤ x < w − 1 and 0 ≤ y < h − 1 in every lane.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn all_inside(x: __m256i, y: __m256i, w: i32, h: i32) -> bool {
-    let inside = _mm256_and_si256(
-        _mm256_and_si256(
-            _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
-            _mm256_cmpgt_epi32(_mm256_set1_epi32(w - 1), x),
-        ),
-        _mm256_and_si256(
-            _mm256_cmpgt_epi32(y, _mm256_set1_epi32(-1)),
-            _mm256_cmpgt_epi32(_mm256_set1_epi32(h - 1), y),
-        ),
-    );
-    _mm256_movemask_epi8(inside) == -1
-}
-
-/// The word index y·w + x of each lane's top-left texel.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn indices(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
-    let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
-    let mut at = [0i32; 8];
-    // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
-    unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
-    at
 }
 
 /// Per sample of eight, the texel pairs of its top and bottom rows as one
@@ -209,23 +179,16 @@ unsafe fn fetch_inside(tex: &Texture, idx: &[i32; 8]) -> [__m128i; 8] {
     pairs
 }
 
-/// Prefetches the lines [`fetch_inside`] will read.
-///
-/// # Safety
-/// As for [`fetch_inside`] (a prefetch reads nothing, but its address is
-/// made by pointer arithmetic, which must stay in bounds).
+/// Prefetches the lines [`fetch_inside`] will read for indices `idx`.
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn prefetch(tex: &Texture, idx: &[i32; 8]) {
+fn prefetch(tex: &Texture, idx: &[i32; 8]) {
     let w = tex.width() as usize;
     let base = tex.words().as_ptr();
     for &i in idx {
-        // SAFETY: in bounds by the contract above.
-        unsafe {
-            let c = base.add(i as usize);
-            _mm_prefetch::<_MM_HINT_T0>(c.cast::<i8>());
-            _mm_prefetch::<_MM_HINT_T0>(c.add(w).cast::<i8>());
-        }
+        let c = base.wrapping_add(i as usize);
+        super::prefetch(c);
+        super::prefetch(c.wrapping_add(w));
     }
 }
 

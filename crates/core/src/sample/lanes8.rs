@@ -209,3 +209,42 @@ pub(super) fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
         _mm256_shuffle_ps::<0xEE>(lo01, lo23),
     )
 }
+
+/// Whether 0 ≤ x < w and 0 ≤ y < h in every lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn all_below(x: __m256i, y: __m256i, w: i32, h: i32) -> bool {
+    let inside = _mm256_and_si256(
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(w), x),
+        ),
+        _mm256_and_si256(
+            _mm256_cmpgt_epi32(y, _mm256_set1_epi32(-1)),
+            _mm256_cmpgt_epi32(_mm256_set1_epi32(h), y),
+        ),
+    );
+    _mm256_movemask_epi8(inside) == -1
+}
+
+/// The row-major index y·w + x of each lane.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn row_major(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
+    let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
+    let mut at = [0i32; 8];
+    // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
+    unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
+    at
+}
+
+/// The lanes whose bit is set in `mask`, lowest first.
+#[inline]
+pub(super) fn bits(mask: i32) -> impl Iterator<Item = usize> {
+    let mut left = mask;
+    std::iter::from_fn(move || {
+        let j = (left != 0).then(|| left.trailing_zeros() as usize)?;
+        left &= left - 1;
+        Some(j)
+    })
+}

@@ -396,6 +396,22 @@ pub(crate) fn floor_clamped(x: f32, limit: f32) -> i32 {
     i - i32::from((i as f32) > x)
 }
 
+/// Asks the cache for the line holding `p`: only a hint, which reads
+/// nothing and cannot fault, so any address will do (none is
+/// dereferenced). Nothing off x86-64.
+#[inline(always)]
+pub(crate) fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: SSE is part of x86-64's baseline, and a prefetch reads
+        // nothing: any address is sound.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(p.cast::<i8>()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
+}
+
 /// xorshift64 for the unit tests' random inputs.
 #[cfg(test)]
 pub(crate) fn xorshift(state: &mut u64) -> u64 {

@@ -38,11 +38,11 @@ impl Sampler for Point {
             indices(tex, wrap, f, &mut at);
             let n = f.len().min(o.len());
             for &a in &at[..n.min(AHEAD)] {
-                prefetch(words, a);
+                super::prefetch(&raw const words[a as usize]);
             }
             for (j, o) in o[..n].iter_mut().enumerate() {
                 if j + AHEAD < n {
-                    prefetch(words, at[j + AHEAD]);
+                    super::prefetch(&raw const words[at[j + AHEAD] as usize]);
                 }
                 *o = unpack(words[at[j] as usize]);
             }
@@ -85,41 +85,17 @@ fn indices(tex: &Texture, wrap: Wrap, fps: &[Footprint], at: &mut [u32; RUN]) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn indices8(tex: &Texture, wrap: Wrap, fps: &[Footprint; 8], at: &mut [u32; 8]) {
-    #[allow(clippy::wildcard_imports)]
-    use std::arch::x86_64::*;
-    let (s, t) = super::lanes8::positions(fps);
-    let floor = |v| super::lanes8::floor_clamped8(v, super::INDEX_LIMIT);
+    use super::lanes8::{all_below, floor_clamped8, positions, row_major};
+    let (s, t) = positions(fps);
+    let floor = |v| floor_clamped8(v, super::INDEX_LIMIT);
     let (x, y) = (floor(s), floor(t));
     let (w, h) = (tex.width() as i32, tex.height() as i32);
-    let below = |v, n| {
-        _mm256_and_si256(
-            _mm256_cmpgt_epi32(v, _mm256_set1_epi32(-1)),
-            _mm256_cmpgt_epi32(_mm256_set1_epi32(n), v),
-        )
-    };
-    if _mm256_movemask_epi8(_mm256_and_si256(below(x, w), below(y, h))) == -1 {
-        let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
-        // SAFETY: `at` is eight u32, 32 bytes; storeu has no alignment need.
-        unsafe { _mm256_storeu_si256(at.as_mut_ptr().cast::<__m256i>(), idx) };
+    if all_below(x, y, w, h) {
+        // Inside, so non-negative.
+        *at = row_major(x, y, w).map(i32::cast_unsigned);
     } else {
         for (a, fp) in at.iter_mut().zip(fps) {
             *a = index(tex, wrap, fp);
         }
     }
-}
-
-/// Asks for the cache line of `words[at]` (a hint: nothing is read).
-#[inline]
-fn prefetch(words: &[u32], at: u32) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-        // SAFETY: a prefetch reads nothing and cannot fault; the address
-        // is of an element of `words` (indexed, so checked).
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(std::ptr::from_ref(&words[at as usize]).cast::<i8>());
-        };
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = (words, at);
 }

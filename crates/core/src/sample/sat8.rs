@@ -12,7 +12,7 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::lanes8::{abs, clean, fields, lanes_f, lanes_i, minified, transpose8};
+use super::lanes8::{abs, bits, clean, fields, lanes_f, lanes_i, minified, transpose8};
 use super::sat_pairs::{CORNERS, NARROW_SPAN, weigh8};
 use super::{Footprint, SumTable, bilinear_many};
 use crate::scene::Wrap;
@@ -203,9 +203,7 @@ fn prefetch(table: &SumTable, p: &Plans8) {
             }
         } else if p.mask >> j & 1 == 1 {
             for at in &p.at {
-                let e: *const [u32; 4] = sums.as_ptr().wrapping_add(at[j] as usize);
-                // A prefetch only hints; it reads nothing and cannot fault.
-                _mm_prefetch::<_MM_HINT_T0>(e.cast::<i8>());
+                super::prefetch(sums.as_ptr().wrapping_add(at[j] as usize));
             }
         }
     }
@@ -306,11 +304,9 @@ fn narrow_colour(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
 fn bilinear_lanes(tex: &Texture, wrap: Wrap, f: &[Footprint], lanes: i32, o: &mut [[u8; 3]]) {
     let mut group = [f[lanes.trailing_zeros() as usize]; 8];
     let mut at = [0usize; 8];
-    let (mut left, mut n) = (lanes, 0);
-    while left != 0 {
-        at[n] = left.trailing_zeros() as usize;
-        left &= left - 1;
-        group[n] = f[at[n]];
+    let mut n = 0;
+    for j in bits(lanes) {
+        (at[n], group[n]) = (j, f[j]);
         n += 1;
     }
     let mut colours = [[0u8; 3]; 8];
@@ -362,23 +358,12 @@ pub(super) fn sample_batch8(
         }
         // Narrow lanes one by one, wide ones two to a vector (a lone one
         // twice over), the rest by the scalar path.
-        let mut narrow = p.narrow;
-        while narrow != 0 {
-            let j = narrow.trailing_zeros() as usize;
-            narrow &= narrow - 1;
+        for j in bits(p.narrow) {
             o[j] = narrow_colour(table, p, j);
         }
-        let mut wide = p.mask & !p.narrow;
-        while wide != 0 {
-            let ja = wide.trailing_zeros() as usize;
-            wide &= wide - 1;
-            let jb = if wide == 0 {
-                ja
-            } else {
-                let jb = wide.trailing_zeros() as usize;
-                wide &= wide - 1;
-                jb
-            };
+        let mut wide = bits(p.mask & !p.narrow);
+        while let Some(ja) = wide.next() {
+            let jb = wide.next().unwrap_or(ja);
             [o[ja], o[jb]] = colour_pair(sums, p, ja, jb);
         }
         let mut rest = !p.mask & 0xFF;
@@ -387,9 +372,7 @@ pub(super) fn sample_batch8(
             bilinear_lanes(tex, wrap, f, magnified, o);
             rest &= !magnified;
         }
-        while rest != 0 {
-            let j = rest.trailing_zeros() as usize;
-            rest &= rest - 1;
+        for j in bits(rest) {
             o[j] = scalar(&f[j]);
         }
     }

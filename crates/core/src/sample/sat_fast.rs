@@ -124,21 +124,11 @@ impl SumTable {
             }
             return;
         }
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
         for row in plan.rows {
             for col in plan.cols {
-                let e: *const [u32; 4] = &self.sums[(row + col) as usize];
-                // SAFETY: a prefetch only hints; it reads nothing and
-                // cannot fault, and the address is of a live entry.
-                unsafe {
-                    std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
-                        e.cast::<i8>(),
-                    );
-                }
+                super::prefetch(&raw const self.sums[(row + col) as usize]);
             }
         }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
-        let _ = plan;
     }
 
     /// The split for footprint `fp`'s bounding box (at least a texel each

@@ -82,19 +82,9 @@ impl Pairs {
     /// Asks the cache for the lines of the 32 bytes at entry `at`.
     #[inline(always)]
     pub(super) fn prefetch(&self, at: u32) {
-        #[cfg(all(target_arch = "x86_64", target_feature = "sse"))]
-        {
-            use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
-            let e: *const i8 = self.entries.as_ptr().wrapping_add(at as usize).cast();
-            // SAFETY: a prefetch only hints; it reads nothing and cannot
-            // fault.
-            unsafe {
-                _mm_prefetch::<_MM_HINT_T0>(e);
-                _mm_prefetch::<_MM_HINT_T0>(e.wrapping_add(31));
-            }
-        }
-        #[cfg(not(all(target_arch = "x86_64", target_feature = "sse")))]
-        let _ = at;
+        let e: *const u8 = self.entries.as_ptr().wrapping_add(at as usize).cast();
+        super::prefetch(e);
+        super::prefetch(e.wrapping_add(31));
     }
 
     /// Σ wx·wy·D per channel for a narrow plan (see the module doc).
