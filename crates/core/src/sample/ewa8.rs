@@ -19,13 +19,13 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let Some(steps) = e.steps() else {
         return ([0.0; 3], 0.0);
     };
-    // Every step's eight columns inside the texture: no list of wrapped
-    // columns to fill (or to clear).
-    let i0 = e.cols.0;
-    if i0 >= 0 && i64::from(i0) + (steps * LANES) as i64 <= i64::from(tex.width()) {
-        if steps == 1 {
-            return narrow8(e, tex, wrap);
-        }
+    // Every column inside the texture: no list of wrapped columns to fill
+    // (or to clear).
+    let ((i0, i1), width) = (e.cols, i64::from(tex.width()));
+    if steps == 1 && i0 >= 0 && i64::from(i1) < width && width >= LANES as i64 {
+        return narrow8(e, tex, wrap);
+    }
+    if i0 >= 0 && i64::from(i0) + (steps * LANES) as i64 <= width {
         return rows8(e, tex, wrap, steps, None);
     }
     let mut wrapped = [0u32; COLUMNS + LANES];
@@ -126,15 +126,25 @@ fn reduce(acc: [__m256; 4]) -> ([f32; 3], f32) {
     ([out[0], out[1], out[2]], out[3])
 }
 
-/// A walk of one step (at most eight columns) inside the texture's
-/// width: the column terms a·u², b·u and the column mask are the same in
-/// every row, so they are made once (the same values, so the same bits).
+/// A walk of one step (at most eight columns) inside a row of at least
+/// eight texels: the column terms a·u², b·u and the column mask are the
+/// same in every row, so they are made once (the same values, so the same
+/// bits). A box near the right edge reads the row's last eight texels and
+/// turns them so that column i0 + l is in lane l, as in the lane walk.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let (coarse, fine, floor) = factor_vectors();
     let (width, words) = (tex.width() as usize, tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
+    // The eight columns read, from `start`; lane l takes column
+    // start + (l + turn) mod 8, which is i0 + l for every column up to
+    // the row's end (lanes past it are past i1 and weigh zero).
+    let start = (i0 as usize).min(width - LANES);
+    let turn = _mm256_add_epi32(
+        _mm256_set1_epi32(i0 - start as i32),
+        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+    );
     let i = _mm256_add_epi32(
         _mm256_set1_epi32(i0),
         _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
@@ -146,7 +156,7 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let mut acc = [_mm256_setzero_ps(); 4];
     for k in k0..=k1 {
         let v = k as f32 - e.t;
-        let at = wrap_index(k, tex.height(), wrap) as usize * width + i0 as usize;
+        let at = wrap_index(k, tex.height(), wrap) as usize * width + start;
         let r2 = _mm256_add_ps(
             _mm256_add_ps(auu, _mm256_mul_ps(bu, _mm256_set1_ps(v))),
             _mm256_set1_ps(e.c * v * v),
@@ -154,10 +164,10 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
         let keep = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(r2, _mm256_set1_ps(1.0)), in_box);
         let w = _mm256_and_ps(weight8(index8(r2), coarse, fine, floor), keep);
         debug_assert!(at + LANES <= words.len());
-        // SAFETY: the caller checked 0 ≤ i0 and i0 + 8 ≤ width, and the
-        // row is wrapped into the texture: at + 8 ≤ height · width.
+        // SAFETY: start + 8 ≤ width (the caller checked width ≥ 8), and
+        // the row is wrapped into the texture: at + 8 ≤ height · width.
         let texels = unsafe { _mm256_loadu_si256(words.as_ptr().add(at).cast::<__m256i>()) };
-        accumulate(&mut acc, w, texels);
+        accumulate(&mut acc, w, _mm256_permutevar8x32_epi32(texels, turn));
     }
     reduce(acc)
 }
