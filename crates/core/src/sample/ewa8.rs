@@ -263,7 +263,7 @@ mod tests {
 
     /// The AVX2 walk gives the portable walk's sums bit for bit: boxes
     /// inside, across seams and edges of every wrap, wider than the list
-    /// of wrapped columns, and empty.
+    /// of wrapped columns, cut short of the ellipse, and empty.
     #[test]
     fn the_vector_walk_equals_the_lane_walk() {
         if !std::arch::is_x86_feature_detected!("avx2") {
@@ -289,14 +289,17 @@ mod tests {
             let (s, t) = (200.0 * unit() - 70.0, 150.0 * unit() - 55.0);
             let det = 4.0 * a * c - b * b;
             let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
+            // Every fourth box cut short by a column and a row, so that
+            // the box's own edges (not just the ellipse) drop texels.
+            let cut = i32::from(round % 4 == 3);
             let walk = Walk {
                 a,
                 b,
                 c,
                 s,
                 t,
-                cols: ((s - du).floor() as i32 + 1, (s + du).floor() as i32),
-                rows: ((t - dv).floor() as i32 + 1, (t + dv).floor() as i32),
+                cols: ((s - du).floor() as i32 + 1, (s + du).floor() as i32 - cut),
+                rows: ((t - dv).floor() as i32 + 1, (t + dv).floor() as i32 - cut),
             };
             let want = walk_lanes(&walk, &tex, wrap);
             // SAFETY: the CPU has AVX2 (checked above).
