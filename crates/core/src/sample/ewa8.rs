@@ -9,6 +9,7 @@
 use std::arch::x86_64::*;
 
 use super::ewa::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
+use super::lanes8::{REM8_LIMIT, wrap8};
 use super::wrap_index;
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -19,12 +20,13 @@ pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let Some(steps) = e.steps() else {
         return ([0.0; 3], 0.0);
     };
-    // Every column inside the texture: no list of wrapped columns to fill
-    // (or to clear).
-    let ((i0, i1), width) = (e.cols, i64::from(tex.width()));
-    if steps == 1 && i0 >= 0 && i64::from(i1) < width && width >= LANES as i64 {
+    let ((i0, _), width) = (e.cols, i64::from(tex.width()));
+    // One step, its columns in reach of the lane remainder (i1 < i0 + 8).
+    if steps == 1 && i0.unsigned_abs() <= REM8_LIMIT - LANES as u32 {
         return narrow8(e, tex, wrap);
     }
+    // Every column inside the texture: no list of wrapped columns to fill
+    // (or to clear).
     if i0 >= 0 && i64::from(i0) + (steps * LANES) as i64 <= width {
         return rows8(e, tex, wrap, steps, None);
     }
@@ -126,29 +128,42 @@ fn reduce(acc: [__m256; 4]) -> ([f32; 3], f32) {
     ([out[0], out[1], out[2]], out[3])
 }
 
-/// A walk of one step (at most eight columns) inside a row of at least
-/// eight texels: the column terms a·u², b·u and the column mask are the
-/// same in every row, so they are made once (the same values, so the same
-/// bits). A box near the right edge reads the row's last eight texels and
-/// turns them so that column i0 + l is in lane l, as in the lane walk.
+/// A walk of one step (at most eight columns): the column terms a·u², b·u,
+/// the column mask and the wrapped columns are the same in every row, so
+/// they are made once (the same values, so the same bits). A box inside a
+/// row of at least eight texels reads eight texels a row, turned so that
+/// column i0 + l is in lane l (a box near the right edge reads the row's
+/// last eight); others gather each lane's wrapped column.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let (coarse, fine, floor) = factor_vectors();
     let (width, words) = (tex.width() as usize, tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
-    // The eight columns read, from `start`; lane l takes column
+    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let i = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
+    let inside = i0 >= 0 && (i1 as usize) < width && width >= LANES;
+    // Inside: the eight columns read, from `start`; lane l takes column
     // start + (l + turn) mod 8, which is i0 + l for every column up to
     // the row's end (lanes past it are past i1 and weigh zero).
-    let start = (i0 as usize).min(width - LANES);
-    let turn = _mm256_add_epi32(
-        _mm256_set1_epi32(i0 - start as i32),
-        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-    );
-    let i = _mm256_add_epi32(
-        _mm256_set1_epi32(i0),
-        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-    );
+    let start = if inside {
+        (i0 as usize).min(width - LANES)
+    } else {
+        0
+    };
+    let turn = _mm256_add_epi32(_mm256_set1_epi32(i0 - start as i32), lane);
+    // Otherwise column i0 + l (i1 past the box) wrapped, as the lane walk
+    // reads it; the caller keeps i0 and i1 in reach of `rem8`.
+    let cols = if inside {
+        _mm256_setzero_si256()
+    } else {
+        wrap8(
+            _mm256_min_epi32(i, _mm256_set1_epi32(i1)),
+            width as i32,
+            wrap,
+        )
+        .0
+    };
     let u = _mm256_sub_ps(_mm256_cvtepi32_ps(i), _mm256_set1_ps(e.s));
     let auu = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(e.a), u), u);
     let bu = _mm256_mul_ps(_mm256_set1_ps(e.b), u);
@@ -156,18 +171,25 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let mut acc = [_mm256_setzero_ps(); 4];
     for k in k0..=k1 {
         let v = k as f32 - e.t;
-        let at = wrap_index(k, tex.height(), wrap) as usize * width + start;
+        let row = wrap_index(k, tex.height(), wrap) as usize * width;
         let r2 = _mm256_add_ps(
             _mm256_add_ps(auu, _mm256_mul_ps(bu, _mm256_set1_ps(v))),
             _mm256_set1_ps(e.c * v * v),
         );
         let keep = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(r2, _mm256_set1_ps(1.0)), in_box);
         let w = _mm256_and_ps(weight8(index8(r2), coarse, fine, floor), keep);
-        debug_assert!(at + LANES <= words.len());
-        // SAFETY: start + 8 ≤ width (the caller checked width ≥ 8), and
-        // the row is wrapped into the texture: at + 8 ≤ height · width.
-        let texels = unsafe { _mm256_loadu_si256(words.as_ptr().add(at).cast::<__m256i>()) };
-        accumulate(&mut acc, w, _mm256_permutevar8x32_epi32(texels, turn));
+        let texels = if inside {
+            debug_assert!(row + start + LANES <= words.len());
+            // SAFETY: start + 8 ≤ width, and the row is wrapped into the
+            // texture: row + start + 8 ≤ height · width.
+            let run = unsafe { _mm256_loadu_si256(words.as_ptr().add(row + start).cast()) };
+            _mm256_permutevar8x32_epi32(run, turn)
+        } else {
+            // SAFETY: wrapped columns are under the width, and the row
+            // starts at most width words before the end.
+            unsafe { _mm256_i32gather_epi32::<4>(words.as_ptr().add(row).cast(), cols) }
+        };
+        accumulate(&mut acc, w, texels);
     }
     reduce(acc)
 }

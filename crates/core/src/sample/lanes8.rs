@@ -1,11 +1,12 @@
 //! Helpers of the eight-lane (AVX2) paths: a batch of eight footprints
 //! read as one vector a field, and the scalar rules every filter shares
-//! (`clean`, `is_minified`) lane by lane.
+//! (`clean`, `is_minified`, the wrap modes) lane by lane.
 
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
 use super::{Footprint, MAX_FOOTPRINT};
+use crate::scene::Wrap;
 
 /// Four floats of footprint j from float `at` on.
 #[target_feature(enable = "avx2")]
@@ -247,4 +248,70 @@ pub(super) fn bits(mask: i32) -> impl Iterator<Item = usize> {
         left &= left - 1;
         Some(j)
     })
+}
+
+/// Largest |x| [`rem8`] takes.
+pub(super) const REM8_LIMIT: u32 = 1 << 22;
+
+/// x mod n in [0, n) per lane, for |x| ≤ [`REM8_LIMIT`] and 1 ≤ n ≤ 2¹⁶
+/// (the f32 quotient may be one off; one correction each way makes it
+/// exact).
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn rem8(x: __m256i, n: i32) -> __m256i {
+    if n & (n - 1) == 0 {
+        // A power of two: two's complement makes the mask the remainder.
+        return _mm256_and_si256(x, _mm256_set1_epi32(n - 1));
+    }
+    let nv = _mm256_set1_epi32(n);
+    let q = _mm256_floor_ps(_mm256_div_ps(
+        _mm256_cvtepi32_ps(x),
+        _mm256_set1_ps(n as f32),
+    ));
+    let r = _mm256_sub_epi32(x, _mm256_mullo_epi32(_mm256_cvttps_epi32(q), nv));
+    let zero = _mm256_setzero_si256();
+    let r = _mm256_add_epi32(r, _mm256_and_si256(nv, _mm256_cmpgt_epi32(zero, r)));
+    let too_big = _mm256_cmpgt_epi32(r, _mm256_sub_epi32(nv, _mm256_set1_epi32(1)));
+    _mm256_sub_epi32(r, _mm256_and_si256(nv, too_big))
+}
+
+/// Texel index x and its neighbour x + 1 wrapped into [0, n) by `wrap`,
+/// per lane: [`super::wrap_pair`] in vector form.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn wrap8(x: __m256i, n: i32, wrap: Wrap) -> (__m256i, __m256i) {
+    let one = _mm256_set1_epi32(1);
+    let next = _mm256_add_epi32(x, one);
+    let last = _mm256_set1_epi32(n - 1);
+    // All eight pairs inside (0 ≤ x < n − 1): every mode is the identity.
+    let inside = _mm256_and_si256(
+        _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
+        _mm256_cmpgt_epi32(last, x),
+    );
+    if _mm256_movemask_epi8(inside) == -1 {
+        return (x, next);
+    }
+    match wrap {
+        Wrap::Repeat => {
+            let a = rem8(x, n);
+            let b = _mm256_add_epi32(a, one);
+            // a + 1 = n wraps to 0.
+            let b = _mm256_andnot_si256(_mm256_cmpgt_epi32(b, last), b);
+            (a, b)
+        }
+        Wrap::Clamp => {
+            let zero = _mm256_setzero_si256();
+            let clamp = |v| _mm256_max_epi32(zero, _mm256_min_epi32(v, last));
+            (clamp(x), clamp(next))
+        }
+        Wrap::Mirror => {
+            let fold = |v| {
+                let m = rem8(v, 2 * n);
+                let back = _mm256_sub_epi32(_mm256_set1_epi32(2 * n - 1), m);
+                let past = _mm256_cmpgt_epi32(m, last);
+                _mm256_or_si256(_mm256_andnot_si256(past, m), _mm256_and_si256(past, back))
+            };
+            (fold(x), fold(next))
+        }
+    }
 }
