@@ -143,26 +143,20 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     let i = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
     let inside = i0 >= 0 && (i1 as usize) < width && width >= LANES;
-    // Inside: the eight columns read, from `start`; lane l takes column
-    // start + (l + turn) mod 8, which is i0 + l for every column up to
-    // the row's end (lanes past it are past i1 and weigh zero).
-    let start = if inside {
-        (i0 as usize).min(width - LANES)
+    // Inside: the eight columns read from `start`, lane l taking the one
+    // at `turn` = (i0 − start + l) mod 8, which is column i0 + l for every
+    // column up to the row's end (lanes past it are past i1 and weigh
+    // zero).
+    // Otherwise `cols`: column i0 + l (i1 past the box) wrapped, as the
+    // lane walk reads it; the caller keeps i0 and i1 within `REM8_LIMIT`.
+    let zero = _mm256_setzero_si256();
+    let (start, turn, cols) = if inside {
+        let start = (i0 as usize).min(width - LANES);
+        let turn = _mm256_add_epi32(_mm256_set1_epi32(i0 - start as i32), lane);
+        (start, turn, zero)
     } else {
-        0
-    };
-    let turn = _mm256_add_epi32(_mm256_set1_epi32(i0 - start as i32), lane);
-    // Otherwise column i0 + l (i1 past the box) wrapped, as the lane walk
-    // reads it; the caller keeps i0 and i1 in reach of `rem8`.
-    let cols = if inside {
-        _mm256_setzero_si256()
-    } else {
-        wrap8(
-            _mm256_min_epi32(i, _mm256_set1_epi32(i1)),
-            width as i32,
-            wrap,
-        )
-        .0
+        let last = _mm256_min_epi32(i, _mm256_set1_epi32(i1));
+        (0, zero, wrap8(last, width as i32, wrap).0)
     };
     let u = _mm256_sub_ps(_mm256_cvtepi32_ps(i), _mm256_set1_ps(e.s));
     let auu = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(e.a), u), u);

@@ -258,7 +258,7 @@ pub(super) const REM8_LIMIT: u32 = 1 << 22;
 /// exact).
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn rem8(x: __m256i, n: i32) -> __m256i {
+fn rem8(x: __m256i, n: i32) -> __m256i {
     if n & (n - 1) == 0 {
         // A power of two: two's complement makes the mask the remainder.
         return _mm256_and_si256(x, _mm256_set1_epi32(n - 1));
