@@ -325,16 +325,15 @@ fn magnified_pixels_reconstruct_bilinearly() {
     }
 }
 
-/// Boxes around the packed table's limit (8224 texels: its sums have
-/// 21-bit fields) keep a white texture white, one by one and in batches:
-/// a box past the limit read from the packed table would carry red into
-/// green.
+/// Boxes that end past the table's padding (read a period back, with the
+/// sums at the texture's far column and row added) and boxes wider than
+/// the texture keep a white texture white, one by one and in batches.
 #[test]
-fn sat_keeps_white_white_at_the_packed_tables_limit() {
+fn sat_keeps_white_white_past_the_tables_padding() {
     let white = Texture::from_top_rows(200, 150, &vec![[255; 3]; 200 * 150]).unwrap();
     let tabs = Tables::for_filter(white, Filter::RepeatedIntegration(1));
     let mut fps = vec![];
-    for side in 80..100 {
+    for side in (60..460).step_by(9) {
         for aspect in [0.9, 1.0, 1.1] {
             for (s, t) in [(100.0, 75.0), (60.3, 50.7), (150.5, 110.2)] {
                 let side = side as f32;

@@ -55,41 +55,6 @@ pub(super) fn fields(fps: &[Footprint; 8]) -> [__m256; 6] {
     [s, t, dx0, dx1, dy0, dy1]
 }
 
-/// Lane j of the eight vectors as row j: an 8×8 transpose.
-#[target_feature(enable = "avx2")]
-#[inline]
-pub(super) fn transpose8(v: [__m256; 8]) -> [[f32; 8]; 8] {
-    let lo = |a, b| _mm256_unpacklo_ps(a, b);
-    let hi = |a, b| _mm256_unpackhi_ps(a, b);
-    let t = [
-        lo(v[0], v[1]),
-        hi(v[0], v[1]),
-        lo(v[2], v[3]),
-        hi(v[2], v[3]),
-        lo(v[4], v[5]),
-        hi(v[4], v[5]),
-        lo(v[6], v[7]),
-        hi(v[6], v[7]),
-    ];
-    // Columns c (low half) and c + 4 (high half) of rows 0..4, then 4..8.
-    let u = [
-        _mm256_shuffle_ps::<0x44>(t[0], t[2]),
-        _mm256_shuffle_ps::<0xEE>(t[0], t[2]),
-        _mm256_shuffle_ps::<0x44>(t[1], t[3]),
-        _mm256_shuffle_ps::<0xEE>(t[1], t[3]),
-        _mm256_shuffle_ps::<0x44>(t[4], t[6]),
-        _mm256_shuffle_ps::<0xEE>(t[4], t[6]),
-        _mm256_shuffle_ps::<0x44>(t[5], t[7]),
-        _mm256_shuffle_ps::<0xEE>(t[5], t[7]),
-    ];
-    let mut out = [[0f32; 8]; 8];
-    for c in 0..4 {
-        out[c] = lanes_f(_mm256_permute2f128_ps::<0x20>(u[c], u[c + 4]));
-        out[c + 4] = lanes_f(_mm256_permute2f128_ps::<0x31>(u[c], u[c + 4]));
-    }
-    out
-}
-
 #[target_feature(enable = "avx2")]
 #[inline]
 pub(super) fn abs(v: __m256) -> __m256 {

@@ -36,7 +36,6 @@ mod sat;
 #[cfg(target_arch = "x86_64")]
 mod sat8;
 mod sat_fast;
-mod sat_pairs;
 mod supersample;
 mod wide;
 

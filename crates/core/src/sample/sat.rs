@@ -1,12 +1,15 @@
 //! Crow's summed-area table (thesis §5.2, fig. 5.2) and the `sat` filter.
 //!
-//! Entry (i, k) holds the sum of texels [0, i) × [0, k) per channel, in u32
-//! with wrapping arithmetic: the four-corner difference of any box is then
-//! its sum modulo 2³². Sums of boxes over 2³² (8-bit boxes of more than
-//! 2²⁴ texels) get their high bits from a second, coarse table of exact u64
-//! sums over 64×64 blocks: the block-aligned interior is exact and the
-//! rest of the box is bounded, which pins the multiple of 2³² — so every
-//! box sum is exact, bit for bit, for textures up to 8192² (and far beyond).
+//! S(i, k) is the sum of texels [0, i) × [0, k) per channel, in u32 with
+//! wrapping arithmetic: the four-corner difference of any box is then its
+//! sum modulo 2³². Entry (i, k) holds S(i, k) and S(i, k + 1), so that two
+//! 32-byte loads at columns i and i + 1 (one 64-byte span) give the 2×2
+//! values around a fractional corner. Sums of boxes over 2³² (8-bit boxes
+//! of more than 2²⁴ texels) get their high bits from a second, coarse
+//! table of exact u64 sums over 64×64 blocks: the block-aligned interior
+//! is exact and the rest of the box is bounded, which pins the multiple of
+//! 2³² — so every box sum is exact, bit for bit, for textures up to 8192²
+//! (and far beyond).
 //!
 //! For repeat, the table runs on past the right and top edges by up to
 //! [`PAD`] texels of the repeated texture, so a box that crosses a seam by
@@ -16,20 +19,17 @@
 //! texel each way) with fractional, sub-texel edges: the exact area
 //! integral of the piecewise-constant texture over the rectangle, from
 //! integer box sums and the texels at its corners, divided once. When the
-//! rectangle lies inside the texture (or, for repeat, ends in the padding)
-//! and its sums stay under 2³¹ (the common case) the one-pass path of
-//! `sat_fast.rs` serves it, and a rectangle across seams or edges as up to
-//! four such pieces. Boxes of at most 8224 texels, most of them, read a
-//! second table of packed sums laid out for random access
-//! (`sat_pairs.rs`): as large again as the first, about half its cache
-//! lines a box. Otherwise
-//! (wider than the texture, or sums past 2³¹) the general path splits it
-//! at wrap seams and works in f64. Batches go eight at a time through
-//! `sat8.rs` where the CPU has AVX2.
+//! rectangle lies inside the texture (for repeat: starts in it and ends at
+//! most a period past the padding) and its sums stay under 2³¹ (the common
+//! case) the one-pass path of `sat_fast.rs` serves it with the same eight
+//! loads at any size, a few more where it ends past the padding; other
+//! rectangles across edges or seams as up to four such
+//! pieces. Otherwise the general path splits it at wrap seams and works in
+//! f64. Batches go eight at a time through `sat8.rs` where the CPU has
+//! AVX2.
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
-use super::sat_pairs::Pairs;
 use super::{Footprint, Sampler, Tables, bilinear, bilinear_mean, round_byte};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -48,12 +48,10 @@ pub struct SumTable {
     pub(super) height: u32,
     /// Texels of the repeated texture past the right and the top edge.
     pub(super) pad: [u32; 2],
-    /// (width + pad + 1) × (height + pad + 1) entries of the repeated
-    /// texture, row k = sums over rows [0, k); the fourth lane is 0 (four
-    /// lanes make one 16-byte load).
-    pub(super) sums: Vec<[u32; 4]>,
-    /// The narrow path's packed table: (height + pad) rows of `stride`.
-    pub(super) pairs: Pairs,
+    /// (width + pad + 1) × (height + pad) entries of the repeated
+    /// texture: entry (i, k) is S(i, k) in lanes 0..3 and S(i, k + 1) in
+    /// lanes 4..7 (lanes 3 and 7 are 0).
+    pub(super) sums: Vec<[u32; 8]>,
     /// Exact sums over whole blocks: (bw + 1) × (bh + 1) entries.
     coarse: Vec<[u64; 3]>,
     coarse_width: u32,
@@ -66,24 +64,30 @@ impl SumTable {
         let (w, h) = (tex.width(), tex.height());
         let pad = [PAD.min(w), PAD.min(h)];
         let stride = (w + pad[0]) as usize + 1;
-        let mut sums = vec![[0u32; 4]; stride * (h + pad[1]) as usize + stride];
+        let rows = (h + pad[1]) as usize;
+        let mut sums = vec![[0u32; 8]; stride * rows];
         crate::huge_pages::advise(&mut sums);
         let words = tex.words();
-        for k in 0..(h + pad[1]) as usize {
+        // S at row k, columns 0.., becoming S at row k + 1 as the row goes.
+        let mut below = vec![[0u32; 4]; stride];
+        for k in 0..rows {
             // The texture's row k mod h, then its first pad texels again.
             let src = &words[(k % h as usize) * w as usize..][..w as usize];
             let texels = src.iter().chain(&src[..pad[0] as usize]);
-            let (above, this) = sums[k * stride..(k + 2) * stride].split_at_mut(stride);
-            let mut row = [0u32; 4];
-            for ((t, up), out) in texels.zip(&above[1..]).zip(&mut this[1..]) {
+            let line = &mut sums[k * stride..][..stride];
+            let mut run = [0u32; 4];
+            for ((t, down), out) in texels.zip(&mut below[1..]).zip(&mut line[1..]) {
                 let [r, g, b, _] = t.to_le_bytes();
+                let mut up = [0u32; 4];
                 for (c, v) in [r, g, b].into_iter().enumerate() {
-                    row[c] = row[c].wrapping_add(u32::from(v));
-                    out[c] = up[c].wrapping_add(row[c]);
+                    run[c] = run[c].wrapping_add(u32::from(v));
+                    up[c] = down[c].wrapping_add(run[c]);
                 }
+                let [d0, d1, d2, _] = *down;
+                *out = [d0, d1, d2, 0, up[0], up[1], up[2], 0];
+                *down = up;
             }
         }
-        let pairs = Pairs::new(tex, stride, (h + pad[1]) as usize);
         let (bw, bh) = (w / BLOCK, h / BLOCK);
         let cstride = bw as usize + 1;
         let mut coarse = vec![[0u64; 3]; cstride * (bh as usize + 1)];
@@ -111,7 +115,6 @@ impl SumTable {
             height: h,
             pad,
             sums,
-            pairs,
             coarse,
             coarse_width: bw,
         }
@@ -123,9 +126,19 @@ impl SumTable {
         self.width + self.pad[0] + 1
     }
 
+    /// Rows of entries: S runs to row `rows` in the upper halves of the
+    /// last.
     #[inline]
-    fn at(&self, i: u32, k: u32) -> [u32; 4] {
-        self.sums[k as usize * self.stride() as usize + i as usize]
+    pub(super) fn rows(&self) -> u32 {
+        self.height + self.pad[1]
+    }
+
+    /// S(i, k) per channel.
+    #[inline]
+    fn at(&self, i: u32, k: u32) -> [u32; 3] {
+        let (row, half) = if k < self.rows() { (k, 0) } else { (k - 1, 4) };
+        let e = &self.sums[row as usize * self.stride() as usize + i as usize];
+        [e[half], e[half + 1], e[half + 2]]
     }
 
     /// The exact sum of texels [x0, x1) × [y0, y1) (rows from the bottom)
@@ -364,10 +377,10 @@ impl Sampler for Sat {
             return;
         };
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && table.sums.len() < 1 << 31 {
+        if std::arch::is_x86_feature_detected!("avx2") && table.sums.len() < 1 << 27 {
             let scalar = |fp: &Footprint| self.sample(tables, wrap, fp);
             // SAFETY: the CPU has AVX2 (checked just now), and the table
-            // has under 2³¹ entries.
+            // has under 2²⁷ entries.
             unsafe { super::sat8::sample_batch8(table, &tables.texture, wrap, fps, out, scalar) };
             return;
         }

@@ -1,21 +1,19 @@
 //! The summed-area table's one-pass path: a box inside the texture (for
 //! repeat: after whole periods, and ending in the texture or its padding)
 //! whose enclosing whole-texel box sums to under 2³¹. A [`Plan`] names the
-//! sixteen entries around the four fractional corners and the edge
-//! weights; evaluating it weights nine exact box sums in f32 (SSE2 on
-//! x86-64, lane by lane elsewhere, the same operations in the same order).
-//! A narrow plan (`Plan::narrow`) is evaluated from the packed table of
-//! `sat_pairs.rs` instead, with the same weights.
+//! four corner entries (each read with the entry right of it: the 4×4
+//! values S around the four fractional corners) and the edge weights.
 //!
-//! The integral is Σ wx·wy·S over the 4×4 entries at columns i0, i0 + 1,
+//! The integral is Σ wx·wy·S over the 4×4 values at columns i0, i0 + 1,
 //! i1, i1 + 1 (and rows likewise), S bilinear between entries; both weight
 //! sets sum to zero, so it equals the same weights on the exact box sums
-//! D = S − S(i0, ·) − S(·, k0) + S(i0, k0).
+//! D = S − S(i0, ·) − S(·, k0) + S(i0, k0), taken in u32 and weighed in
+//! f32 — separably, a row at a time, in the order of [`weigh_lanes`],
+//! which the AVX2 code follows operation for operation.
 
 use super::Footprint;
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat::SumTable;
-use super::sat_pairs::{NARROW_SPAN, Pairs};
 use crate::scene::Wrap;
 
 /// Most pieces a box split at seams may have for the one-pass path (a
@@ -34,16 +32,23 @@ pub(super) struct Split {
 /// Where one box reads the table and how it weights what it reads.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Plan {
-    /// Entry offsets of rows k0, k0 + 1, k1, k1 + 1.
-    pub(super) rows: [u32; 4],
-    /// Columns i0, i0 + 1, i1, i1 + 1.
-    pub(super) cols: [u32; 4],
+    /// Entry offsets of the corners (i0, k0), (i1, k0), (i0, k1),
+    /// (i1, k1); each is read with the entry right of it. Past the
+    /// table (repeat only) i1 and k1 are taken a period back: see `seams`.
+    pub(super) at: [u32; 4],
+    /// Bit 0: i1 lies a period past the table's columns, so the right
+    /// corners add S at column width to what they read; bit 1: k1 likewise
+    /// past its rows, and the top corners add S at row height
+    /// ([`with_seams`]).
+    pub(super) seams: u8,
+    /// Entries (width, k0), (width, k1), (i0, height), (i1, height) and
+    /// (width, height), i1 and k1 taken back; read only across seams.
+    pub(super) extra: [u32; 5],
+    /// Weights of columns i0 + 1, i1, i1 + 1 (column i0's is implied).
     pub(super) wx: [f32; 3],
+    /// Weights of rows k0 + 1, k1, k1 + 1.
     pub(super) wy: [f32; 3],
     pub(super) area: f32,
-    /// The enclosing whole-texel box holds at most
-    /// [`NARROW_SPAN`] texels: the pair table serves it.
-    pub(super) narrow: bool,
 }
 
 impl SumTable {
@@ -71,19 +76,21 @@ impl SumTable {
     }
 
     /// Where a box (started inside the texture) must end to be read as
-    /// one: the texture's far edges, or for repeat those of its padding.
+    /// one: the texture's far edges, or for repeat a period past those of
+    /// its padding (the corners past the table read a period back).
     #[inline(always)]
     pub(super) fn ends(&self, wrap: Wrap) -> [u32; 2] {
         if wrap == Wrap::Repeat {
-            [self.width + self.pad[0], self.height + self.pad[1]]
+            [2 * self.width + self.pad[0], 2 * self.height + self.pad[1]]
         } else {
             [self.width, self.height]
         }
     }
 
     /// The plan for a box inside [0, ends[0]] × [0, ends[1]] (the texture,
-    /// or for repeat the texture and its padding), or `None` if it is not
-    /// inside, is too thin for f32 or sums too much for the one-pass path.
+    /// or for repeat the texture, its padding and a period more), or
+    /// `None` if it is not inside, is too thin for f32 or sums too much
+    /// for the one-pass path.
     #[inline(always)]
     fn plan_inside(&self, x0: f32, x1: f32, y0: f32, y1: f32, ends: [u32; 2]) -> Option<Plan> {
         let (w, h) = (ends[0] as f32, ends[1] as f32);
@@ -101,34 +108,46 @@ impl SumTable {
         }
         let (a0, a1) = (x0 - i0 as f32, x1 - i1 as f32);
         let (b0, b1) = (y0 - k0 as f32, y1 - k1 as f32);
+        // Past the table: a period back (only repeat's ends reach there;
+        // i0 and k0 start inside the texture).
+        let (sx, sy) = (i1 >= self.width + self.pad[0], k1 >= self.rows());
+        let i1 = if sx { i1 - self.width } else { i1 };
+        let k1 = if sy { k1 - self.height } else { k1 };
         // Entry offsets fit u32 for tables under 2³² entries (larger ones
         // take the general path).
         let stride = self.stride();
-        let row = |k: u32| k.checked_mul(stride);
+        let at = |i: u32, k: u32| k.checked_mul(stride)?.checked_add(i);
+        let (tw, th) = (self.width, self.height);
         Some(Plan {
-            rows: [row(k0)?, row(k0 + 1)?, row(k1)?, row(k1 + 1)?],
-            cols: [i0, i0 + 1, i1, i1 + 1],
+            at: [at(i0, k0)?, at(i1, k0)?, at(i0, k1)?, at(i1, k1)?],
+            seams: u8::from(sx) | u8::from(sy) << 1,
+            extra: [
+                at(tw, k0)?,
+                at(tw, k1)?,
+                at(i0, th)?,
+                at(i1, th)?,
+                at(tw, th)?,
+            ],
             wx: [-a0, 1.0 - a1, a1],
             wy: [-b0, 1.0 - b1, b1],
             area: (x1 - x0) * (y1 - y0),
-            narrow: span <= NARROW_SPAN,
         })
     }
 
     /// Asks the cache for the lines a plan will read.
     #[inline(always)]
     pub(super) fn prefetch(&self, plan: &Plan) {
-        if plan.narrow {
-            for at in Pairs::corners(plan) {
-                self.pairs.prefetch(at);
-            }
-            return;
+        for at in plan.at {
+            self.prefetch_corner(at);
         }
-        for row in plan.rows {
-            for col in plan.cols {
-                super::prefetch(&raw const self.sums[(row + col) as usize]);
-            }
-        }
+    }
+
+    /// Asks the cache for the 64 bytes from entry `at`.
+    #[inline(always)]
+    pub(super) fn prefetch_corner(&self, at: u32) {
+        let e: *const u8 = self.sums.as_ptr().wrapping_add(at as usize).cast();
+        super::prefetch(e);
+        super::prefetch(e.wrapping_add(63));
     }
 
     /// The split for footprint `fp`'s bounding box (at least a texel each
@@ -199,15 +218,26 @@ impl SumTable {
         acc.map(|v| v / split.area)
     }
 
-    /// Σ wx·wy·D per channel (see the module doc), from the pair table
-    /// for a narrow plan, else from the wide one.
+    /// Σ wx·wy·D per channel (see the module doc).
     #[inline(always)]
     fn weigh(&self, plan: &Plan) -> [f32; 3] {
-        if plan.narrow {
-            return self.pairs.weigh(plan);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            let mut out = [0f32; 4];
+            // SAFETY: the CPU has AVX2 (checked just now); a plan's corners
+            // and extra entries, and the entries right of them, lie in the
+            // table; `out` is four f32.
+            unsafe {
+                let mut cols = columns8(&self.sums, bytes(plan.at));
+                if plan.seams != 0 {
+                    cols = with_seams8(cols, &self.sums, plan.seams, bytes(plan.extra));
+                }
+                let v = weigh8(&cols, weights(plan));
+                std::arch::x86_64::_mm_storeu_ps(out.as_mut_ptr(), v);
+            }
+            return [out[0], out[1], out[2]];
         }
-        let acc = weigh(&self.sums, plan);
-        [acc[0], acc[1], acc[2]]
+        weigh_lanes(&self.sums, plan.at, plan.seams, plan.extra, weights(plan))
     }
 
     /// The mean colour a plan describes, unrounded.
@@ -249,94 +279,252 @@ fn truncate(x: f32) -> u32 {
     unsafe { x.to_int_unchecked::<u32>() }
 }
 
-/// Σ wx·wy·D per lane (see the module doc).
-#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+/// Entry offsets as [`columns8`] takes them: in bytes.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn weigh(sums: &[[u32; 4]], plan: &Plan) -> [f32; 4] {
-    use std::arch::x86_64::{
-        __m128i, _mm_add_ps, _mm_cvtepi32_ps, _mm_loadu_si128, _mm_mul_ps, _mm_set1_ps,
-        _mm_setzero_ps, _mm_storeu_ps, _mm_sub_epi32,
-    };
-    let load = |i: u32| -> __m128i {
-        let e: &[u32; 4] = &sums[i as usize];
-        // SAFETY: `e` is a live, 16-byte entry; loadu needs no alignment.
-        unsafe { _mm_loadu_si128(e.as_ptr().cast()) }
-    };
-    let [c0, c1, c2, c3] = plan.cols;
-    // SAFETY (all below): the intrinsics take no pointers and need only
-    // SSE2, which this function is compiled with.
-    let row = |base: u32| -> [__m128i; 3] {
-        let first = load(base + c0);
-        unsafe {
-            [
-                _mm_sub_epi32(load(base + c1), first),
-                _mm_sub_epi32(load(base + c2), first),
-                _mm_sub_epi32(load(base + c3), first),
-            ]
+pub(super) fn bytes<const N: usize>(at: [u32; N]) -> [usize; N] {
+    at.map(|a| a as usize * size_of::<[u32; 8]>())
+}
+
+/// A plan's weights as [`weigh8`] takes them: wx, then wy.
+#[inline(always)]
+pub(super) fn weights(plan: &Plan) -> [f32; 6] {
+    let ([x0, x1, x2], [y0, y1, y2]) = (plan.wx, plan.wy);
+    [x0, x1, x2, y0, y1, y2]
+}
+
+/// S at rows r (0..4: k0, k0 + 1, k1, k1 + 1) and columns c (0..4: i0,
+/// i0 + 1, i1, i1 + 1), channel `ch`, of a plan's corners `at`, `seams`
+/// and `extra`: with S(i + W, k) = S(i, k) + S(W, k) and S(i, k + H) =
+/// S(i, k) + S(i, H) of the repeated texture (W, H its size), wrapping.
+pub(super) fn with_seams(
+    sums: &[[u32; 8]],
+    at: [u32; 4],
+    seams: u8,
+    extra: [u32; 5],
+) -> impl Fn(usize, usize, usize) -> u32 {
+    move |r, c, ch| {
+        let e = |i: u32, half: usize| sums[i as usize][4 * half + ch];
+        let (right, top, dx, dy) = (c >= 2, r >= 2, c as u32 % 2, r % 2);
+        let mut v = e(at[(r / 2) * 2 + c / 2] + dx, dy);
+        let (sx, sy) = (right && seams & 1 != 0, top && seams & 2 != 0);
+        if sx {
+            v = v.wrapping_add(e(extra[usize::from(top)], dy));
         }
-    };
-    let bottom = row(plan.rows[0]);
-    let mut out = [0.0f32; 4];
-    unsafe {
-        let mut acc = _mm_setzero_ps();
-        for r in 0..3 {
-            let this = row(plan.rows[r + 1]);
-            for c in 0..3 {
-                // Exact box sum [i0, cx) × [k0, cy), under 2³¹.
-                let d = _mm_cvtepi32_ps(_mm_sub_epi32(this[c], bottom[c]));
-                acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(plan.wx[c] * plan.wy[r]), d));
+        if sy {
+            v = v.wrapping_add(e(extra[2 + usize::from(right)] + dx, 0));
+            if sx {
+                v = v.wrapping_add(e(extra[4], 0));
             }
         }
-        _mm_storeu_ps(out.as_mut_ptr(), acc);
+        v
     }
-    out
 }
 
-#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
-#[inline(always)]
-fn weigh(sums: &[[u32; 4]], plan: &Plan) -> [f32; 4] {
-    weigh_lanes(sums, plan)
+/// Σ wx·wy·D per channel, value by value: the definition. `at`, `seams`
+/// and `extra` are those of a [`Plan`], `w` the weights of [`weights`].
+pub(super) fn weigh_lanes(
+    sums: &[[u32; 8]],
+    at: [u32; 4],
+    seams: u8,
+    extra: [u32; 5],
+    w: [f32; 6],
+) -> [f32; 3] {
+    let s = with_seams(sums, at, seams, extra);
+    [0, 1, 2].map(|ch| {
+        // The exact box sum [i0, c) × [k0, r), under 2³¹; 0 in row k0.
+        let d = |r: usize, c: usize| {
+            let row = s(r, c, ch).wrapping_sub(s(r, 0, ch));
+            row.wrapping_sub(s(0, c, ch).wrapping_sub(s(0, 0, ch))) as i32 as f32
+        };
+        let row = |r: usize| (w[0] * d(r, 1) + w[1] * d(r, 2)) + w[2] * d(r, 3);
+        // Rows k0 and k1, rows k0 + 1 and k1 + 1: the vector's two halves.
+        let low = w[3] * row(0) + w[4] * row(2);
+        let high = w[3] * row(1) + w[5] * row(3);
+        low + high
+    })
 }
 
-/// Σ wx·wy·D per lane (see the module doc), lane by lane: the definition.
-#[cfg_attr(all(target_arch = "x86_64", target_feature = "sse2"), allow(dead_code))]
+/// Bytes an entry.
+#[cfg(target_arch = "x86_64")]
+const ENTRY: usize = size_of::<[u32; 8]>();
+
+/// The entry at byte `at` of `sums`: S at two rows of one column.
+///
+/// # Safety
+/// The CPU must have AVX2, and the entry must lie in `sums`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
 #[inline]
-fn weigh_lanes(sums: &[[u32; 4]], plan: &Plan) -> [f32; 4] {
-    let row = |base: u32| -> [[u32; 4]; 3] {
-        let first = sums[(base + plan.cols[0]) as usize];
-        [1, 2, 3].map(|c| {
-            let e = sums[(base + plan.cols[c]) as usize];
-            [0, 1, 2, 3].map(|l| e[l].wrapping_sub(first[l]))
-        })
-    };
-    let bottom = row(plan.rows[0]);
-    let mut acc = [0.0f32; 4];
-    for r in 0..3 {
-        let this = row(plan.rows[r + 1]);
-        for c in 0..3 {
-            let weight = plan.wx[c] * plan.wy[r];
-            for l in 0..4 {
-                acc[l] += weight * this[c][l].wrapping_sub(bottom[c][l]) as i32 as f32;
-            }
+unsafe fn entry(sums: &[[u32; 8]], at: usize) -> std::arch::x86_64::__m256i {
+    debug_assert!(at.is_multiple_of(ENTRY) && at / ENTRY < sums.len());
+    // SAFETY: the entry is in the table (the caller's contract); loadu has
+    // no alignment need.
+    unsafe { std::arch::x86_64::_mm256_loadu_si256(sums.as_ptr().cast::<u8>().add(at).cast()) }
+}
+
+/// The entries of a plan's corners and those right of them, rows (k0,
+/// k0 + 1) then (k1, k1 + 1), each at columns i0, i0 + 1, i1, i1 + 1. `at`
+/// are the corners' byte offsets: 32 × [`Plan::at`].
+///
+/// # Safety
+/// The CPU must have AVX2, and for every j the entries at bytes `at[j]`
+/// and `at[j] + 32` must lie in `sums`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn columns8(
+    sums: &[[u32; 8]],
+    at: [usize; 4],
+) -> [[std::arch::x86_64::__m256i; 4]; 2] {
+    // SAFETY: the caller's contract.
+    let e = |a: usize| unsafe { entry(sums, a) };
+    [
+        [e(at[0]), e(at[0] + ENTRY), e(at[1]), e(at[1] + ENTRY)],
+        [e(at[2]), e(at[2] + ENTRY), e(at[3]), e(at[3] + ENTRY)],
+    ]
+}
+
+/// `cols` with what the seams of a plan add ([`with_seams`]); `extra` in
+/// bytes.
+///
+/// # Safety
+/// The CPU must have AVX2, and for every j the entries at bytes `extra[j]`
+/// and `extra[j] + 32` must lie in `sums`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn with_seams8(
+    mut cols: [[std::arch::x86_64::__m256i; 4]; 2],
+    sums: &[[u32; 8]],
+    seams: u8,
+    extra: [usize; 5],
+) -> [[std::arch::x86_64::__m256i; 4]; 2] {
+    #[allow(clippy::wildcard_imports)]
+    use std::arch::x86_64::*;
+    // SAFETY: the caller's contract.
+    let e = |a: usize| unsafe { entry(sums, a) };
+    // Row H of an entry in both halves.
+    let low = |v: __m256i| _mm256_permute2x128_si256::<0x00>(v, v);
+    let add = _mm256_add_epi32;
+    if seams & 1 != 0 {
+        for (row, at) in cols.iter_mut().zip([extra[0], extra[1]]) {
+            let v = e(at);
+            row[2] = add(row[2], v);
+            row[3] = add(row[3], v);
         }
     }
-    acc
+    if seams & 2 != 0 {
+        let corner = if seams & 1 != 0 {
+            low(e(extra[4]))
+        } else {
+            _mm256_setzero_si256()
+        };
+        let top = &mut cols[1];
+        top[0] = add(top[0], low(e(extra[2])));
+        top[1] = add(top[1], low(e(extra[2] + ENTRY)));
+        top[2] = add(top[2], add(low(e(extra[3])), corner));
+        top[3] = add(top[3], add(low(e(extra[3] + ENTRY)), corner));
+    }
+    cols
+}
+
+/// [`weigh_lanes`] with AVX2 from the entries [`columns8`] read (and
+/// [`with_seams8`] completed), in lanes 0..3 (lane 3 is 0).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn weigh8(
+    cols: &[[std::arch::x86_64::__m256i; 4]; 2],
+    w: [f32; 6],
+) -> std::arch::x86_64::__m128 {
+    #[allow(clippy::wildcard_imports)]
+    use std::arch::x86_64::*;
+    // Each row pair at columns i0 + 1, i1, i1 + 1, less column i0.
+    let less_first = |x: &[__m256i; 4]| {
+        [
+            _mm256_sub_epi32(x[1], x[0]),
+            _mm256_sub_epi32(x[2], x[0]),
+            _mm256_sub_epi32(x[3], x[0]),
+        ]
+    };
+    let (bottom, top) = (less_first(&cols[0]), less_first(&cols[1]));
+    let (x0, x1, x2) = (
+        _mm256_set1_ps(w[0]),
+        _mm256_set1_ps(w[1]),
+        _mm256_set1_ps(w[2]),
+    );
+    let (mut rb, mut rt) = (_mm256_setzero_ps(), _mm256_setzero_ps());
+    for (c, wx) in [x0, x1, x2].into_iter().enumerate() {
+        // Row k0 of this column in both halves.
+        let base = _mm256_permute2x128_si256::<0x00>(bottom[c], bottom[c]);
+        let db = _mm256_cvtepi32_ps(_mm256_sub_epi32(bottom[c], base));
+        let dt = _mm256_cvtepi32_ps(_mm256_sub_epi32(top[c], base));
+        // As `row` of the definition: ((x0·d1 + x1·d2) + x2·d3).
+        (rb, rt) = if c == 0 {
+            (_mm256_mul_ps(wx, db), _mm256_mul_ps(wx, dt))
+        } else {
+            (
+                _mm256_add_ps(rb, _mm256_mul_ps(wx, db)),
+                _mm256_add_ps(rt, _mm256_mul_ps(wx, dt)),
+            )
+        };
+    }
+    let wb = _mm256_set1_ps(w[3]);
+    let wt = _mm256_setr_m128(_mm_set1_ps(w[4]), _mm_set1_ps(w[5]));
+    let u = _mm256_add_ps(_mm256_mul_ps(wb, rb), _mm256_mul_ps(wt, rt));
+    _mm_add_ps(_mm256_castps256_ps128(u), _mm256_extractf128_ps::<1>(u))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{weigh, weigh_lanes};
+    use super::weigh_lanes;
     use crate::sample::{Footprint, SumTable, random_texture, xorshift};
     use crate::scene::Wrap;
 
+    /// The AVX2 weighing gives the definition's bits, for random corner
+    /// entries and weights and for the plans of random footprints.
+    #[cfg(target_arch = "x86_64")]
     #[test]
-    fn vector_weighing_equals_the_lane_by_lane_definition() {
+    fn vector_weighing_equals_the_value_by_value_definition() {
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            return;
+        }
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
         let table = SumTable::new(&random_texture(97, 61, &mut x));
-        let mut next = || xorshift(&mut x);
+        let n = table.sums.len() as u64;
+        let vector = |at: [u32; 4], seams: u8, extra: [u32; 5], w: [f32; 6]| {
+            let mut got = [0f32; 4];
+            // SAFETY: the CPU has AVX2; every entry read and the one right
+            // of it are in the table.
+            unsafe {
+                let mut cols = super::columns8(&table.sums, super::bytes(at));
+                if seams != 0 {
+                    cols = super::with_seams8(cols, &table.sums, seams, super::bytes(extra));
+                }
+                let v = super::weigh8(&cols, w);
+                std::arch::x86_64::_mm_storeu_ps(got.as_mut_ptr(), v);
+            }
+            assert_eq!(got[3], 0.0, "{at:?} {w:?}");
+            [got[0], got[1], got[2]]
+        };
+        for round in 0..20_000 {
+            let mut entry = || (xorshift(&mut x) % (n - 1)) as u32;
+            let at = [0; 4].map(|_: u32| entry());
+            let extra = [0; 5].map(|_: u32| entry());
+            let seams = (round % 4) as u8;
+            let w = [0.0; 6].map(|_: f32| (xorshift(&mut x) % 20_001) as f32 / 10_000.0 - 1.0);
+            let got = vector(at, seams, extra, w);
+            let want = weigh_lanes(&table.sums, at, seams, extra, w);
+            assert_eq!(
+                got.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "{at:?} {w:?}"
+            );
+        }
         let mut planned = 0;
         for _ in 0..5000 {
-            let r = next();
+            let r = xorshift(&mut x);
             let fp = Footprint {
                 s: (r % 9700) as f32 / 100.0,
                 t: ((r >> 16) % 6100) as f32 / 100.0,
@@ -345,8 +533,10 @@ mod tests {
             };
             if let Some(plan) = table.plan(Wrap::Repeat, &fp) {
                 planned += 1;
-                let (a, b) = (weigh(&table.sums, &plan), weigh_lanes(&table.sums, &plan));
-                assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "{fp:?}");
+                let (w, p) = (super::weights(&plan), plan);
+                let got = vector(p.at, p.seams, p.extra, w);
+                let want = weigh_lanes(&table.sums, p.at, p.seams, p.extra, w);
+                assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits), "{fp:?}");
             }
         }
         assert!(planned > 1000, "{planned} boxes took the one-pass path");
