@@ -1,8 +1,9 @@
 //! The summed-area table's one-pass path: a box inside the texture (for
-//! repeat: after whole periods, and ending in the texture or its padding)
-//! whose enclosing whole-texel box sums to under 2³¹. A [`Plan`] names the
-//! four corner entries (each read with the entry right of it: the 4×4
-//! values S around the four fractional corners) and the edge weights.
+//! repeat: after whole periods, and ending at most a period past the
+//! padding) whose enclosing whole-texel box sums to under 2³¹. A [`Plan`]
+//! names the four corner entries (each read with the entry right of it:
+//! the 4×4 values S around the four fractional corners), what to add
+//! where the box ends past the table, and the edge weights.
 //!
 //! The integral is Σ wx·wy·S over the 4×4 values at columns i0, i0 + 1,
 //! i1, i1 + 1 (and rows likewise), S bilinear between entries; both weight
