@@ -116,7 +116,7 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     p.minified = _mm256_movemask_ps(minified);
     let mask = _mm256_movemask_ps(_mm256_and_ps(minified, inside));
     if mask == 0 {
-        p.mask = 0;
+        (p.mask, p.seams) = (0, 0);
         return;
     }
     // Meaningful in the lanes inside only (truncations of [0, end]).
@@ -139,6 +139,7 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     let small = _mm256_cmpgt_epi32(_mm256_set1_epi32(8_421_505), span);
     p.mask = mask & _mm256_movemask_ps(_mm256_castsi256_ps(small));
     if p.mask == 0 {
+        p.seams = 0;
         return;
     }
     let (a0, a1) = (
@@ -305,6 +306,7 @@ pub(super) fn sample_batch8(
             continue;
         }
         let across = (p.seams | p.seams >> 8) & 0xFF;
+        debug_assert_eq!(across & !p.mask, 0, "seams of lanes not planned");
         for j in bits(p.mask & !across) {
             o[j] = colour::<false>(table, p, j);
         }
@@ -361,6 +363,7 @@ mod tests {
             }
         };
         let (mut planned, mut none, mut crossed) = (0, 0, 0);
+        let mut p = Plans8::NONE;
         for round in 0..4000 {
             let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][round % 3];
             let fps: [Footprint; 8] = std::array::from_fn(|_| {
@@ -373,8 +376,11 @@ mod tests {
                 }
             });
             // SAFETY: the CPU has AVX2 (checked above); the table is small.
-            let mut p = Plans8::NONE;
+            // One `p` for all rounds, as the batch reuses its two: nothing
+            // of an earlier round may show through.
             unsafe { plans8(&table, wrap, &fps, &mut p) };
+            let planned_lanes = p.mask | p.mask << 8;
+            assert_eq!(p.seams & !planned_lanes, 0, "seams of lanes not planned");
             for (j, fp) in fps.iter().enumerate() {
                 let scalar = table.plan(wrap, fp).filter(|_| fp.is_minified());
                 let Some(b) = scalar else {
