@@ -90,12 +90,32 @@ fn box_sums_are_exact_up_to_8192_squared() {
     let n = 8192;
     // All 255: the sum of any box is 255 × its area, far past 2³².
     let white = Texture::from_top_rows(n, n, &vec![[255; 3]; (n * n) as usize]).unwrap();
-    let table = SumTable::new(&white);
+    let tables = Tables::for_filter(white, Filter::RepeatedIntegration(1));
+    let table = tables.sat.as_ref().unwrap();
     for (a, b) in far_corner_boxes(n) {
         let want = 255 * u64::from(a) * u64::from(b);
         assert_eq!(table.box_sum(n - a, n - b, n, n), [want; 3], "{a}×{b}");
     }
-    drop((white, table));
+    // Boxes at the far corner that end past the padding (repeat): the
+    // batch reads them a period back, at offsets past 2³¹ bytes.
+    let fps: Vec<Footprint> = (0..16)
+        .map(|j| {
+            let side = 500.0 + 13.0 * j as f32;
+            Footprint {
+                s: 8100.0 + 6.0 * j as f32,
+                t: 8190.0 - 5.0 * j as f32,
+                d_dx: [side, 0.0],
+                d_dy: [0.0, side],
+            }
+        })
+        .collect();
+    let mut out = vec![[0u8; 3]; fps.len()];
+    Sat.sample_batch(&tables, Wrap::Repeat, &fps, &mut out);
+    for (fp, c) in fps.iter().zip(&out) {
+        assert_eq!(*c, [255; 3], "batch {fp:?}");
+        assert_eq!(Sat.sample(&tables, Wrap::Repeat, fp), [255; 3], "{fp:?}");
+    }
+    drop(tables);
     let mut rng = Rng::new(5);
     let t = random_texture(&mut rng, n, n);
     let table = SumTable::new(&t);

@@ -23,10 +23,9 @@
 //! most a period past the padding) and its sums stay under 2³¹ (the common
 //! case) the one-pass path of `sat_fast.rs` serves it with the same eight
 //! loads at any size, a few more where it ends past the padding; other
-//! rectangles across edges or seams as up to four such
-//! pieces. Otherwise the general path splits it at wrap seams and works in
-//! f64. Batches go eight at a time through `sat8.rs` where the CPU has
-//! AVX2.
+//! rectangles across edges or seams as up to four such pieces. Otherwise
+//! the general path splits it at wrap seams and works in f64. Batches go
+//! eight at a time through `sat8.rs` where the CPU has AVX2.
 
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;

@@ -1,7 +1,8 @@
 //! The `sat` filter eight footprints at a time with AVX2, taken when the
 //! CPU has it (detected at run time). Plans are made lane by lane with the
-//! operations of [`SumTable::plan`] and weighed one at a time by `weigh8`
-//! of `sat_fast.rs`, so every colour equals the scalar path's bit for bit.
+//! operations of [`SumTable::plan`] and weighed one at a time by
+//! `weigh_at8` of `sat_fast.rs`, so every colour equals the scalar path's
+//! bit for bit.
 //! The next eight are planned (and their table lines asked for) before
 //! these are weighed. Eight magnified lanes go to the bilinear batch, and
 //! so do two or more of a group as one padded group; other lanes without
@@ -12,7 +13,7 @@
 use std::arch::x86_64::*;
 
 use super::lanes8::{abs, bits, clean, fields, lanes_f, lanes_i, minified};
-use super::sat_fast::{columns8, weigh8, with_seams8};
+use super::sat_fast::{ENTRY, weigh_at8};
 use super::{Footprint, SumTable, bilinear_many};
 use crate::scene::Wrap;
 use crate::texture::Texture;
@@ -58,7 +59,16 @@ pub(super) struct Plans8 {
     pub(super) area: [f32; 8],
 }
 
+// Offsets in bytes are made by a shift of 5.
+const _: () = assert!(ENTRY == 1 << 5);
+
 impl Plans8 {
+    /// `Plan::seams` of lane j.
+    #[inline]
+    pub(super) fn lane_seams(&self, j: usize) -> u8 {
+        (self.seams >> j & 1 | (self.seams >> (8 + j) & 1) << 1) as u8
+    }
+
     pub(super) const NONE: Self = Self {
         mask: 0,
         minified: 0,
@@ -156,8 +166,10 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
     let sy = _mm256_cmpgt_epi32(k1, _mm256_set1_epi32(table.rows() as i32 - 1));
     let i1 = _mm256_sub_epi32(i1, _mm256_and_si256(sx, _mm256_set1_epi32(tw)));
     let k1 = _mm256_sub_epi32(k1, _mm256_and_si256(sy, _mm256_set1_epi32(th)));
-    // Bytes a row of entries (a table under 2²⁷ entries: offsets fit).
-    let stride = _mm256_set1_epi32(table.stride() as i32 * 32);
+    // Bytes a row of entries; a table under 2²⁷ entries keeps every byte
+    // offset under 2³², so u32 (and lane) arithmetic does not wrap.
+    let row_bytes = table.stride() * ENTRY as u32;
+    let stride = _mm256_set1_epi32(row_bytes as i32);
     let (r0, r1) = (
         _mm256_mullo_epi32(k0, stride),
         _mm256_mullo_epi32(k1, stride),
@@ -171,8 +183,9 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
         | (_mm256_movemask_ps(_mm256_castsi256_ps(sy)) & p.mask) << 8;
     if p.seams != 0 {
         let (cw, rh) = (
-            _mm256_set1_epi32(tw * 32),
-            _mm256_set1_epi32(th * table.stride() as i32 * 32),
+            _mm256_set1_epi32(tw * ENTRY as i32),
+            // Past 2³¹ for large tables: the lanes take the u32's bits.
+            _mm256_set1_epi32((table.height * row_bytes) as i32),
         );
         p.extra[0] = lanes_i(_mm256_add_epi32(r0, cw));
         p.extra[1] = lanes_i(_mm256_add_epi32(r1, cw));
@@ -197,18 +210,12 @@ pub(super) fn plans8(table: &SumTable, wrap: Wrap, fps: &[Footprint; 8], p: &mut
 fn prefetch(table: &SumTable, p: &Plans8) {
     for j in bits(p.mask) {
         for at in &p.at {
-            let e = table
-                .sums
-                .as_ptr()
-                .cast::<u8>()
-                .wrapping_add(at[j] as usize);
-            super::prefetch(e);
-            super::prefetch(e.wrapping_add(63));
+            table.prefetch_corner(at[j] as usize);
         }
     }
 }
 
-/// The rounded colour of planned lane j of `p`: `weigh8` and `mean_of`
+/// The rounded colour of planned lane j of `p`: `weigh_at8` and `mean_of`
 /// of `sat_fast.rs`, `SEAMS` when the lane reads across seams.
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -217,18 +224,17 @@ fn colour<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] 
     let w = [
         p.w[0][j], p.w[1][j], p.w[2][j], p.w[3][j], p.w[4][j], p.w[5][j],
     ];
+    let (seams, extra) = if SEAMS {
+        let e = |k: usize| p.extra[k][j] as usize;
+        (p.lane_seams(j), [e(0), e(1), e(2), e(3), e(4)])
+    } else {
+        (0, [0; 5])
+    };
     // SAFETY: the CPU has AVX2 (this function's feature); a planned lane's
     // corners and extra entries, and the entries right of them, lie in the
     // table (its box is inside the texture or, for repeat, its padding and
     // a period more, read a period back).
-    let mut cols = unsafe { columns8(&table.sums, at) };
-    if SEAMS {
-        let seams = (p.seams >> j & 1 | (p.seams >> (8 + j) & 1) << 1) as u8;
-        let e = |k: usize| p.extra[k][j] as usize;
-        // SAFETY: as above.
-        cols = unsafe { with_seams8(cols, &table.sums, seams, [e(0), e(1), e(2), e(3), e(4)]) };
-    }
-    let acc = weigh8(&cols, w);
+    let acc = unsafe { weigh_at8::<SEAMS>(&table.sums, at, seams, extra, w) };
     let m = _mm_add_ps(_mm_div_ps(acc, _mm_set1_ps(p.area[j])), _mm_set1_ps(0.5));
     // As `clamp` then `as u8`: NaN (max takes the second operand) to 0.
     let m = _mm_min_ps(_mm_max_ps(m, _mm_setzero_ps()), _mm_set1_ps(255.0));
@@ -399,7 +405,7 @@ mod tests {
                 );
                 planned += 1;
                 assert_eq!(p.at.map(|a| a[j] / 32), b.at, "{fp:?}");
-                let seams = (p.seams >> j & 1 | (p.seams >> (8 + j) & 1) << 1) as u8;
+                let seams = p.lane_seams(j);
                 assert_eq!(seams, b.seams, "{fp:?}");
                 if seams != 0 {
                     crossed += 1;

@@ -138,17 +138,17 @@ impl SumTable {
     /// Asks the cache for the lines a plan will read.
     #[inline(always)]
     pub(super) fn prefetch(&self, plan: &Plan) {
-        for at in plan.at {
+        for at in bytes(plan.at) {
             self.prefetch_corner(at);
         }
     }
 
-    /// Asks the cache for the 64 bytes from entry `at`.
+    /// Asks the cache for the two entries from byte `at` of the table.
     #[inline(always)]
-    pub(super) fn prefetch_corner(&self, at: u32) {
-        let e: *const u8 = self.sums.as_ptr().wrapping_add(at as usize).cast();
+    pub(super) fn prefetch_corner(&self, at: usize) {
+        let e = self.sums.as_ptr().cast::<u8>().wrapping_add(at);
         super::prefetch(e);
-        super::prefetch(e.wrapping_add(63));
+        super::prefetch(e.wrapping_add(2 * ENTRY - 1));
     }
 
     /// The split for footprint `fp`'s bounding box (at least a texel each
@@ -229,11 +229,8 @@ impl SumTable {
             // and extra entries, and the entries right of them, lie in the
             // table; `out` is four f32.
             unsafe {
-                let mut cols = columns8(&self.sums, bytes(plan.at));
-                if plan.seams != 0 {
-                    cols = with_seams8(cols, &self.sums, plan.seams, bytes(plan.extra));
-                }
-                let v = weigh8(&cols, weights(plan));
+                let (at, extra) = (bytes(plan.at), bytes(plan.extra));
+                let v = weigh_at8::<true>(&self.sums, at, plan.seams, extra, weights(plan));
                 std::arch::x86_64::_mm_storeu_ps(out.as_mut_ptr(), v);
             }
             return [out[0], out[1], out[2]];
@@ -275,19 +272,24 @@ fn floor_rough(x: f32) -> f32 {
 #[inline(always)]
 fn truncate(x: f32) -> u32 {
     debug_assert!((0.0..4.0e9).contains(&x));
-    // SAFETY: callers pass x in [0, width + pad] or [0, height + pad],
-    // finite and under 2³² (the inside test of `plan_inside` comes first).
+    // SAFETY: callers pass x in [0, ends] of `plan_inside` (at most
+    // 2 · width + pad), finite and under 2³² (its inside test comes
+    // first).
     unsafe { x.to_int_unchecked::<u32>() }
 }
 
-/// Entry offsets as [`columns8`] takes them: in bytes.
-#[cfg(target_arch = "x86_64")]
+/// Bytes an entry.
+pub(super) const ENTRY: usize = size_of::<[u32; 8]>();
+
+/// Entry offsets in bytes, as [`weigh_at8`] and
+/// [`SumTable::prefetch_corner`] take them.
 #[inline(always)]
 pub(super) fn bytes<const N: usize>(at: [u32; N]) -> [usize; N] {
-    at.map(|a| a as usize * size_of::<[u32; 8]>())
+    at.map(|a| a as usize * ENTRY)
 }
 
-/// A plan's weights as [`weigh8`] takes them: wx, then wy.
+/// A plan's weights as [`weigh_at8`] and [`weigh_lanes`] take them: wx,
+/// then wy.
 #[inline(always)]
 pub(super) fn weights(plan: &Plan) -> [f32; 6] {
     let ([x0, x1, x2], [y0, y1, y2]) = (plan.wx, plan.wy);
@@ -346,10 +348,6 @@ pub(super) fn weigh_lanes(
     })
 }
 
-/// Bytes an entry.
-#[cfg(target_arch = "x86_64")]
-const ENTRY: usize = size_of::<[u32; 8]>();
-
 /// The entry at byte `at` of `sums`: S at two rows of one column.
 ///
 /// # Safety
@@ -374,10 +372,7 @@ unsafe fn entry(sums: &[[u32; 8]], at: usize) -> std::arch::x86_64::__m256i {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) unsafe fn columns8(
-    sums: &[[u32; 8]],
-    at: [usize; 4],
-) -> [[std::arch::x86_64::__m256i; 4]; 2] {
+unsafe fn columns8(sums: &[[u32; 8]], at: [usize; 4]) -> [[std::arch::x86_64::__m256i; 4]; 2] {
     // SAFETY: the caller's contract.
     let e = |a: usize| unsafe { entry(sums, a) };
     [
@@ -395,7 +390,7 @@ pub(super) unsafe fn columns8(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) unsafe fn with_seams8(
+unsafe fn with_seams8(
     mut cols: [[std::arch::x86_64::__m256i; 4]; 2],
     sums: &[[u32; 8]],
     seams: u8,
@@ -430,15 +425,40 @@ pub(super) unsafe fn with_seams8(
     cols
 }
 
-/// [`weigh_lanes`] with AVX2 from the entries [`columns8`] read (and
-/// [`with_seams8`] completed), in lanes 0..3 (lane 3 is 0).
+/// [`weigh_lanes`] with AVX2, in lanes 0..3 (lane 3 is 0), for corners
+/// at bytes `at` and, when `SEAMS`, a plan's `seams` and `extra` (in
+/// bytes); without `SEAMS` those are not read, which keeps the seams'
+/// branch out of a loop that has none.
+///
+/// # Safety
+/// The CPU must have AVX2, and for every j the entries at bytes `at[j]`
+/// and `at[j] + 32` (and, when `SEAMS`, `extra[j]` and `extra[j] + 32`)
+/// must lie in `sums`.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn weigh8(
-    cols: &[[std::arch::x86_64::__m256i; 4]; 2],
+pub(super) unsafe fn weigh_at8<const SEAMS: bool>(
+    sums: &[[u32; 8]],
+    at: [usize; 4],
+    seams: u8,
+    extra: [usize; 5],
     w: [f32; 6],
 ) -> std::arch::x86_64::__m128 {
+    // SAFETY: the caller's contract.
+    let mut cols = unsafe { columns8(sums, at) };
+    if SEAMS {
+        // SAFETY: the caller's contract.
+        cols = unsafe { with_seams8(cols, sums, seams, extra) };
+    }
+    weigh8(&cols, w)
+}
+
+/// [`weigh_lanes`] from the entries [`columns8`] read (and [`with_seams8`]
+/// completed).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn weigh8(cols: &[[std::arch::x86_64::__m256i; 4]; 2], w: [f32; 6]) -> std::arch::x86_64::__m128 {
     #[allow(clippy::wildcard_imports)]
     use std::arch::x86_64::*;
     // Each row pair at columns i0 + 1, i1, i1 + 1, less column i0.
@@ -499,11 +519,8 @@ mod tests {
             // SAFETY: the CPU has AVX2; every entry read and the one right
             // of it are in the table.
             unsafe {
-                let mut cols = super::columns8(&table.sums, super::bytes(at));
-                if seams != 0 {
-                    cols = super::with_seams8(cols, &table.sums, seams, super::bytes(extra));
-                }
-                let v = super::weigh8(&cols, w);
+                let (at, extra) = (super::bytes(at), super::bytes(extra));
+                let v = super::weigh_at8::<true>(&table.sums, at, seams, extra, w);
                 std::arch::x86_64::_mm_storeu_ps(got.as_mut_ptr(), v);
             }
             assert_eq!(got[3], 0.0, "{at:?} {w:?}");
