@@ -8,6 +8,7 @@ use txtmp::sample::{
     Bilinear, Ewa, Footprint, MipPyramid, Point, Repeated, RepeatedTable, Sampler, Sat,
     SatAdaptive, SumTable, Super, Tables, Trilinear,
 };
+use txtmp::sample::{Order, Samples};
 use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
@@ -73,28 +74,16 @@ fn run<S: Sampler>(sampler: &S, t: &Tables, fps: &[Footprint]) {
     }
 }
 
-/// No filter at all: what the loop, the stores and black_box cost, to
-/// subtract from the others.
-struct Harness;
-
-impl Sampler for Harness {
-    const NEEDS_DERIVATIVES: bool = false;
-    fn sample(&self, _: &Tables, _: Wrap, fp: &Footprint) -> [u8; 3] {
-        [fp.s as u8, 0, 0]
-    }
-
-    fn mean(&self, _: &Tables, _: Wrap, fp: &Footprint) -> [f32; 3] {
-        [fp.s, 0.0, 0.0]
-    }
-}
-
 fn per_sample(c: &mut Criterion) {
     let base = texture(1024);
     let point = Tables::for_filter(base.clone(), Filter::Point);
     let tri = Tables::for_filter(base.clone(), Filter::Trilinear);
-    let sat = Tables::for_filter(base.clone(), Filter::RepeatedIntegration(1));
-    let ri2 = Tables::for_filter(base.clone(), Filter::RepeatedIntegration(2));
-    let ri4 = Tables::for_filter(base, Filter::RepeatedIntegration(4));
+    let sat = Tables::for_filter(base.clone(), Filter::SAT);
+    let ri2 = Tables::for_filter(
+        base.clone(),
+        Filter::RepeatedIntegration(Order::new(2).unwrap()),
+    );
+    let ri4 = Tables::for_filter(base, Filter::RepeatedIntegration(Order::new(4).unwrap()));
     let shapes: Vec<(String, f32, f32)> = [1.0, 4.0, 16.0, 64.0, 256.0]
         .iter()
         .map(|&w| (format!("w{w}"), w, 1.0))
@@ -113,16 +102,21 @@ fn per_sample(c: &mut Criterion) {
     };
     for (name, width, aspect) in &shapes {
         let fps = footprints(*width, *aspect);
-        bench("harness", name, &fps, &|f| run(&Harness, &point, f));
         bench("point", name, &fps, &|f| run(&Point, &point, f));
         bench("bilinear", name, &fps, &|f| run(&Bilinear, &point, f));
         bench("trilinear", name, &fps, &|f| run(&Trilinear, &tri, f));
         bench("sat", name, &fps, &|f| run(&Sat, &sat, f));
         bench("sat-adaptive", name, &fps, &|f| run(&SatAdaptive, &sat, f));
-        bench("ri2", name, &fps, &|f| run(&Repeated, &ri2, f));
-        bench("ri4", name, &fps, &|f| run(&Repeated, &ri4, f));
+        bench("ri2", name, &fps, &|f| {
+            run(&Repeated::new(Order::new(2).unwrap()), &ri2, f)
+        });
+        bench("ri4", name, &fps, &|f| {
+            run(&Repeated::new(Order::new(4).unwrap()), &ri4, f)
+        });
         bench("ewa", name, &fps, &|f| run(&Ewa, &tri, f));
-        bench("super4", name, &fps, &|f| run(&Super { n: 4 }, &point, f));
+        bench("super4", name, &fps, &|f| {
+            run(&Super::new(Samples::new(4).unwrap()), &point, f)
+        });
     }
     // The same filters on coherent, scanline-ordered footprints.
     for width in [1.0f32, 4.0] {
@@ -146,7 +140,7 @@ fn spaces(c: &mut Criterion) {
         let tables = |filter| Tables::for_layers(base.clone(), filter, space, &[Wrap::Repeat]);
         let (point, sat, tri) = (
             tables(Filter::Point),
-            tables(Filter::RepeatedIntegration(1)),
+            tables(Filter::SAT),
             tables(Filter::Trilinear),
         );
         let mut bench = |filter: &str, each: &dyn Fn(&[Footprint])| {
@@ -178,7 +172,14 @@ fn tables(c: &mut Criterion) {
         if n <= 2048 {
             let mips = MipPyramid::new(&t);
             group.bench_with_input(BenchmarkId::new("ri4", n), &t, |b, t| {
-                b.iter(|| black_box(RepeatedTable::new(t, &mips, 4, Wrap::Repeat)))
+                b.iter(|| {
+                    black_box(RepeatedTable::new(
+                        t,
+                        &mips,
+                        Order::new(4).unwrap(),
+                        Wrap::Repeat,
+                    ))
+                })
             });
         }
     }

@@ -2,9 +2,10 @@
 //! area integrals, constant textures, independent pyramid levels.
 
 use txtmp::sample::{
-    Auto, Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SumTable, Super, Tables,
+    Auto, Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sat, SumTable, Super, Tables,
     Trilinear,
 };
+use txtmp::sample::{Level, Order, Samples};
 use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
@@ -90,7 +91,7 @@ fn box_sums_are_exact_up_to_8192_squared() {
     let n = 8192;
     // All 255: the sum of any box is 255 × its area, far past 2³².
     let white = Texture::from_top_rows(n, n, &vec![[255; 3]; (n * n) as usize]).unwrap();
-    let tables = Tables::for_filter(white, Filter::RepeatedIntegration(1));
+    let tables = Tables::for_filter(white, Filter::SAT);
     let table = tables.sat.as_ref().unwrap();
     for (a, b) in far_corner_boxes(n) {
         let want = 255 * u64::from(a) * u64::from(b);
@@ -110,10 +111,10 @@ fn box_sums_are_exact_up_to_8192_squared() {
         })
         .collect();
     let mut out = vec![[0u8; 3]; fps.len()];
-    Sat.sample_batch(&tables, Wrap::Repeat, &fps, &mut out);
+    tables.sample_batch(&Sat, Wrap::Repeat, &fps, &mut out);
     for (fp, c) in fps.iter().zip(&out) {
         assert_eq!(*c, [255; 3], "batch {fp:?}");
-        assert_eq!(Sat.sample(&tables, Wrap::Repeat, fp), [255; 3], "{fp:?}");
+        assert_eq!(tables.sample(&Sat, Wrap::Repeat, fp), [255; 3], "{fp:?}");
     }
     drop(tables);
     let mut rng = Rng::new(5);
@@ -147,6 +148,7 @@ fn wrapped(t: &Texture, wrap: Wrap, i: i64, k: i64) -> [u8; 3] {
                 let m = x.rem_euclid(2 * n);
                 if m < n { m } else { 2 * n - 1 - m }
             }
+            other => panic!("no reference for wrap {other:?}"),
         }
     };
     t.texel(map(i, t.width()) as u32, map(k, t.height()) as u32)
@@ -206,14 +208,14 @@ fn tables(t: Texture) -> [Tables; 5] {
     let ri = |n| {
         Tables::for_layers(
             t.clone(),
-            Filter::RepeatedIntegration(n),
+            Filter::RepeatedIntegration(Order::new(n).unwrap()),
             FilterSpace::Rgb,
             &WRAPS,
         )
     };
     [
         Tables::for_filter(t.clone(), Filter::Trilinear),
-        Tables::for_filter(t.clone(), Filter::RepeatedIntegration(1)),
+        Tables::for_filter(t.clone(), Filter::SAT),
         ri(2),
         ri(3),
         ri(4),
@@ -264,20 +266,26 @@ pub(crate) fn footprints(rng: &mut Rng) -> Vec<Footprint> {
 type FilterFn<'a> = &'a dyn Fn(&Tables, Wrap, &Footprint) -> [u8; 3];
 
 fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
-    f("point", &|t, w, fp| Point.sample(t, w, fp));
-    f("bilinear", &|t, w, fp| Bilinear.sample(t, w, fp));
-    f("trilinear", &|t, w, fp| Trilinear.sample(t, w, fp));
-    f("sat", &|t, w, fp| Sat.sample(t, w, fp));
+    f("point", &|t, w, fp| t.sample(&Point, w, fp));
+    f("bilinear", &|t, w, fp| t.sample(&Bilinear, w, fp));
+    f("trilinear", &|t, w, fp| t.sample(&Trilinear, w, fp));
+    f("sat", &|t, w, fp| t.sample(&Sat, w, fp));
     f("sat-adaptive", &|t, w, fp| {
-        txtmp::sample::SatAdaptive.sample(t, w, fp)
+        t.sample(&txtmp::sample::SatAdaptive, w, fp)
     });
-    f("ewa", &|t, w, fp| Ewa.sample(t, w, fp));
-    f("ri2-4", &|t, w, fp| Repeated.sample(t, w, fp));
-    f("super:3", &|t, w, fp| Super { n: 3 }.sample(t, w, fp));
-    f("jitter:4", &|t, w, fp| Jitter { n: 4 }.sample(t, w, fp));
+    f("ewa", &|t, w, fp| t.sample(&Ewa, w, fp));
+    f("ri2-4", &|t, w, fp| {
+        t.sample(&Repeated::new(Order::new(2).unwrap()), w, fp)
+    });
+    f("super:3", &|t, w, fp| {
+        t.sample(&Super::new(Samples::new(3).unwrap()), w, fp)
+    });
+    f("jitter:4", &|t, w, fp| {
+        t.sample(&Jitter::new(Samples::new(4).unwrap()), w, fp)
+    });
     for level in [1, 3, 4] {
         f(&format!("auto level {level}"), &|t, w, fp| {
-            Auto { level }.sample(t, w, fp)
+            t.sample(&Auto::new(Level::new(level).unwrap()), w, fp)
         });
     }
 }
@@ -332,14 +340,23 @@ fn magnified_pixels_reconstruct_bilinearly() {
         };
         for t in &tabs {
             for wrap in WRAPS {
-                let b = Bilinear.sample(t, wrap, &fp);
-                assert_eq!(Trilinear.sample(t, wrap, &fp), b);
-                assert_eq!(Sat.sample(t, wrap, &fp), b);
-                assert_eq!(txtmp::sample::SatAdaptive.sample(t, wrap, &fp), b);
-                assert_eq!(Ewa.sample(t, wrap, &fp), b);
-                assert_eq!(Repeated.sample(t, wrap, &fp), b);
-                assert_eq!(Super { n: 4 }.sample(t, wrap, &fp), b);
-                assert_eq!(Jitter { n: 4 }.sample(t, wrap, &fp), b);
+                let b = t.sample(&Bilinear, wrap, &fp);
+                assert_eq!(t.sample(&Trilinear, wrap, &fp), b);
+                assert_eq!(t.sample(&Sat, wrap, &fp), b);
+                assert_eq!(t.sample(&txtmp::sample::SatAdaptive, wrap, &fp), b);
+                assert_eq!(t.sample(&Ewa, wrap, &fp), b);
+                assert_eq!(
+                    t.sample(&Repeated::new(Order::new(2).unwrap()), wrap, &fp),
+                    b
+                );
+                assert_eq!(
+                    t.sample(&Super::new(Samples::new(4).unwrap()), wrap, &fp),
+                    b
+                );
+                assert_eq!(
+                    t.sample(&Jitter::new(Samples::new(4).unwrap()), wrap, &fp),
+                    b
+                );
             }
         }
     }
@@ -351,7 +368,7 @@ fn magnified_pixels_reconstruct_bilinearly() {
 #[test]
 fn sat_keeps_white_white_past_the_tables_padding() {
     let white = Texture::from_top_rows(200, 150, &vec![[255; 3]; 200 * 150]).unwrap();
-    let tabs = Tables::for_filter(white, Filter::RepeatedIntegration(1));
+    let tabs = Tables::for_filter(white, Filter::SAT);
     let mut fps = vec![];
     for side in (60..460).step_by(9) {
         for aspect in [0.9, 1.0, 1.1] {
@@ -368,10 +385,10 @@ fn sat_keeps_white_white_past_the_tables_padding() {
     }
     for wrap in WRAPS {
         let mut out = vec![[0u8; 3]; fps.len()];
-        Sat.sample_batch(&tabs, wrap, &fps, &mut out);
+        tabs.sample_batch(&Sat, wrap, &fps, &mut out);
         for (fp, c) in fps.iter().zip(&out) {
             assert_eq!(*c, [255; 3], "batch {wrap:?} {fp:?}");
-            assert_eq!(Sat.sample(&tabs, wrap, fp), [255; 3], "{wrap:?} {fp:?}");
+            assert_eq!(tabs.sample(&Sat, wrap, fp), [255; 3], "{wrap:?} {fp:?}");
         }
     }
 }
@@ -380,7 +397,7 @@ fn sat_keeps_white_white_past_the_tables_padding() {
 fn the_sat_filter_is_the_rounded_mean_of_the_footprints_box() {
     let mut rng = Rng::new(41);
     let tex = random_texture(&mut rng, 31, 29);
-    let t = Tables::for_filter(tex.clone(), Filter::RepeatedIntegration(1));
+    let t = Tables::for_filter(tex.clone(), Filter::SAT);
     for wrap in WRAPS {
         for _ in 0..2000 {
             let (a, b) = (rng.range(1.5, 60.0) as f32, rng.range(0.0, 20.0) as f32);
@@ -397,7 +414,7 @@ fn the_sat_filter_is_the_rounded_mean_of_the_footprints_box() {
             let (hx, hy) = (f64::from(hx.max(0.5)), f64::from(hy.max(0.5)));
             let (s, tt) = (f64::from(fp.s), f64::from(fp.t));
             let want = brute_mean(&tex, wrap, s - hx, s + hx, tt - hy, tt + hy);
-            let got = Sat.sample(&t, wrap, &fp);
+            let got = t.sample(&Sat, wrap, &fp);
             for c in 0..3 {
                 assert!(
                     (f64::from(got[c]) - want[c]).abs() <= 0.5 + 1e-6,
@@ -414,7 +431,7 @@ fn the_sat_filter_is_the_rounded_mean_of_the_footprints_box() {
 fn the_sat_filter_inside_the_texture_is_the_rounded_mean_too() {
     let mut rng = Rng::new(47);
     let tex = random_texture(&mut rng, 300, 220);
-    let t = Tables::for_filter(tex.clone(), Filter::RepeatedIntegration(1));
+    let t = Tables::for_filter(tex.clone(), Filter::SAT);
     for _ in 0..3000 {
         let (a, b) = (rng.range(1.01, 90.0) as f32, rng.range(0.0, 40.0) as f32);
         let fp = Footprint {
@@ -426,7 +443,7 @@ fn the_sat_filter_inside_the_texture_is_the_rounded_mean_too() {
         let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
         let (s, tt) = (f64::from(fp.s), f64::from(fp.t));
         let want = brute_mean(&tex, Wrap::Repeat, s - hx, s + hx, tt - hy, tt + hy);
-        let got = Sat.sample(&t, Wrap::Repeat, &fp);
+        let got = t.sample(&Sat, Wrap::Repeat, &fp);
         for c in 0..3 {
             assert!(
                 (f64::from(got[c]) - want[c]).abs() <= 0.5 + 1e-3,
@@ -481,8 +498,8 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
         };
         for wrap in WRAPS {
             assert_eq!(
-                Trilinear.sample(&t, wrap, &fp),
-                Bilinear.sample(&bilinear_on_level, wrap, &on_level)
+                t.sample(&Trilinear, wrap, &fp),
+                bilinear_on_level.sample(&Bilinear, wrap, &on_level)
             );
         }
     }
@@ -559,7 +576,7 @@ fn ewa_matches_the_weighted_sum_written_out() {
             let major = rng.range(1.2, 15.0) as f32;
             let minor = rng.range(f64::from(major) / 15.9, 0.99) as f32;
             let fp = elliptic(&mut rng, major, minor);
-            let got = Ewa.sample(&t, wrap, &fp);
+            let got = t.sample(&Ewa, wrap, &fp);
             let want = brute_ewa(&random, wrap, &fp);
             for c in 0..3 {
                 let e = (f64::from(got[c]) - want[c]).abs();
@@ -579,7 +596,7 @@ fn ewa_matches_the_weighted_sum_written_out() {
         let major = rng.range(4.0, 24.0) as f32;
         let minor = major / rng.range(1.0, 4.0) as f32;
         let fp = elliptic(&mut rng, major, minor);
-        let got = Ewa.sample(&t, Wrap::Repeat, &fp);
+        let got = t.sample(&Ewa, Wrap::Repeat, &fp);
         let want = brute_ewa(&smooth, Wrap::Repeat, &fp);
         for c in 0..3 {
             assert!(
@@ -612,7 +629,7 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
                         t: fp.t + fx * fp.d_dx[1] + fy * fp.d_dy[1],
                         ..*fp
                     };
-                    let c = Bilinear.sample(t, Wrap::Repeat, &p);
+                    let c = t.sample(&Bilinear, Wrap::Repeat, &p);
                     for ch in 0..3 {
                         acc[ch] += u32::from(c[ch]);
                     }
@@ -627,7 +644,8 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
         for n in [2u8, 5] {
             let want = grid_mean(&t, &fp, u32::from(n), &|_, _| (0.5, 0.5));
             assert_eq!(
-                Super { n }.sample(&t, Wrap::Repeat, &fp).map(u32::from),
+                t.sample(&Super::new(Samples::new(n).unwrap()), Wrap::Repeat, &fp)
+                    .map(u32::from),
                 want
             );
         }
@@ -635,8 +653,8 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
         // texture they can resolve.
         let reference = grid_mean(&smooth, &fp, 64, &|_, _| (0.5, 0.5));
         for got in [
-            Super { n: 16 }.sample(&smooth, Wrap::Repeat, &fp),
-            Jitter { n: 16 }.sample(&smooth, Wrap::Repeat, &fp),
+            smooth.sample(&Super::new(Samples::new(16).unwrap()), Wrap::Repeat, &fp),
+            smooth.sample(&Jitter::new(Samples::new(16).unwrap()), Wrap::Repeat, &fp),
         ] {
             for c in 0..3 {
                 assert!(
@@ -647,8 +665,8 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
         }
         // Jitter is deterministic.
         assert_eq!(
-            Jitter { n: 3 }.sample(&t, Wrap::Repeat, &fp),
-            Jitter { n: 3 }.sample(&t, Wrap::Repeat, &fp)
+            t.sample(&Jitter::new(Samples::new(3).unwrap()), Wrap::Repeat, &fp),
+            t.sample(&Jitter::new(Samples::new(3).unwrap()), Wrap::Repeat, &fp)
         );
     }
 }
@@ -753,8 +771,8 @@ fn adaptive_sat_approximates_the_parallelogram_better_than_its_box() {
                 fp.d_dy[1] + skew * fp.d_dx[1],
             ];
             let truth = parallelogram_mean(&tex, wrap, &fp);
-            let got = SatAdaptive.sample(&t, wrap, &fp);
-            let boxed = Sat.sample(&t, wrap, &fp);
+            let got = t.sample(&SatAdaptive, wrap, &fp);
+            let boxed = t.sample(&Sat, wrap, &fp);
             for c in 0..3 {
                 let e = (f64::from(got[c]) - truth[c]).abs();
                 // A share TOLERANCE of the area misplaced, at full contrast,
@@ -822,13 +840,13 @@ fn batches_equal_single_samples() {
     for wrap in WRAPS {
         for len in [fps.len(), 7, 8, 9, 23, 77, 130] {
             let mut out = vec![[0u8; 3]; len];
-            Bilinear.sample_batch(&tabs, wrap, &fps[..len], &mut out);
+            tabs.sample_batch(&Bilinear, wrap, &fps[..len], &mut out);
             for (fp, got) in fps[..len].iter().zip(&out) {
-                assert_eq!(*got, Bilinear.sample(&tabs, wrap, fp), "{wrap:?} {fp:?}");
+                assert_eq!(*got, tabs.sample(&Bilinear, wrap, fp), "{wrap:?} {fp:?}");
             }
-            Point.sample_batch(&tabs, wrap, &fps[..len], &mut out);
+            tabs.sample_batch(&Point, wrap, &fps[..len], &mut out);
             for (fp, got) in fps[..len].iter().zip(&out) {
-                assert_eq!(*got, Point.sample(&tabs, wrap, fp), "point {wrap:?} {fp:?}");
+                assert_eq!(*got, tabs.sample(&Point, wrap, fp), "point {wrap:?} {fp:?}");
             }
         }
     }
@@ -842,7 +860,7 @@ fn batches_equal_single_samples() {
 fn table_filter_batches_equal_single_samples() {
     let mut rng = Rng::new(73);
     let tex = random_texture(&mut rng, 90, 70);
-    let sat = Tables::for_filter(tex, Filter::RepeatedIntegration(1));
+    let sat = Tables::for_filter(tex, Filter::SAT);
     let fps: Vec<Footprint> = (0..3000)
         .map(|_| {
             let size = 2f64.powf(rng.range(-2.0, 7.0)) as f32;
@@ -862,11 +880,11 @@ fn table_filter_batches_equal_single_samples() {
     sorted.sort_by(|a, b| a.width().total_cmp(&b.width()));
     let mut out = vec![[0u8; 3]; fps.len()];
     for wrap in WRAPS {
-        Trilinear.sample_batch(&tri, wrap, &fps, &mut out);
+        tri.sample_batch(&Trilinear, wrap, &fps, &mut out);
         for (fp, got) in fps.iter().zip(&out) {
             assert_eq!(
                 *got,
-                Trilinear.sample(&tri, wrap, fp),
+                tri.sample(&Trilinear, wrap, fp),
                 "trilinear {wrap:?} {fp:?}"
             );
         }
@@ -874,13 +892,13 @@ fn table_filter_batches_equal_single_samples() {
         // lengths leave a remainder after the runs of eight.
         for set in [&fps, &sorted] {
             for len in [set.len(), 13, 7] {
-                Sat.sample_batch(&sat, wrap, &set[..len], &mut out[..len]);
+                sat.sample_batch(&Sat, wrap, &set[..len], &mut out[..len]);
                 for (fp, got) in set[..len].iter().zip(&out) {
-                    assert_eq!(*got, Sat.sample(&sat, wrap, fp), "sat {wrap:?} {fp:?}");
+                    assert_eq!(*got, sat.sample(&Sat, wrap, fp), "sat {wrap:?} {fp:?}");
                 }
-                Ewa.sample_batch(&tri, wrap, &set[..len], &mut out[..len]);
+                tri.sample_batch(&Ewa, wrap, &set[..len], &mut out[..len]);
                 for (fp, got) in set[..len].iter().zip(&out) {
-                    assert_eq!(*got, Ewa.sample(&tri, wrap, fp), "ewa {wrap:?} {fp:?}");
+                    assert_eq!(*got, tri.sample(&Ewa, wrap, fp), "ewa {wrap:?} {fp:?}");
                 }
             }
         }
@@ -899,16 +917,16 @@ fn auto_batches_route_each_footprint_to_its_filter() {
     sorted.sort_by(|a, b| a.width().total_cmp(&b.width()));
     let mut out = vec![[0u8; 3]; mixed.len()];
     for (level, fps) in (0..=4).flat_map(|l| [(l, &mixed), (l, &sorted)]) {
-        let tables = Tables::for_filter(tex.clone(), Filter::Auto(level));
-        let auto = Auto { level };
+        let tables = Tables::for_filter(tex.clone(), Filter::Auto(Level::new(level).unwrap()));
+        let auto = Auto::new(Level::new(level).unwrap());
         for wrap in WRAPS {
             // Odd lengths: batches are cut in 64s inside.
             for len in [fps.len(), 63, 65, 1] {
-                auto.sample_batch(&tables, wrap, &fps[..len], &mut out[..len]);
+                tables.sample_batch(&auto, wrap, &fps[..len], &mut out[..len]);
                 for (fp, got) in fps[..len].iter().zip(&out) {
                     assert_eq!(
                         *got,
-                        auto.sample(&tables, wrap, fp),
+                        tables.sample(&auto, wrap, fp),
                         "level {level} {wrap:?} {fp:?}"
                     );
                 }

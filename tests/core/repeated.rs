@@ -1,7 +1,8 @@
 //! Repeated integration (`ri2`–`ri4`) against brute force: kernel sums
 //! written out as explicit convolutions of boxes, exact bit for bit.
 
-use txtmp::sample::{Footprint, MAX_WIDTH, Repeated, RepeatedTable, Sampler, Tables, pad};
+use txtmp::sample::Order;
+use txtmp::sample::{Footprint, MAX_WIDTH, Repeated, RepeatedTable, Tables, pad};
 use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
@@ -44,7 +45,7 @@ fn brute(t: &Texture, wrap: Wrap, n: u32, i: i64, k: i64, wx: u32, wy: u32) -> [
 fn table(t: &Texture, n: u8, wrap: Wrap) -> RepeatedTable {
     let tabs = Tables::for_layers(
         t.clone(),
-        Filter::RepeatedIntegration(n),
+        Filter::RepeatedIntegration(Order::new(n).unwrap()),
         FilterSpace::Rgb,
         &[wrap],
     );
@@ -111,7 +112,7 @@ fn the_filter_blends_exact_kernel_sums_on_the_base_level() {
         for wrap in WRAPS {
             let tabs = Tables::for_layers(
                 t.clone(),
-                Filter::RepeatedIntegration(n),
+                Filter::RepeatedIntegration(Order::new(n).unwrap()),
                 FilterSpace::Rgb,
                 &[wrap],
             );
@@ -123,7 +124,7 @@ fn the_filter_blends_exact_kernel_sums_on_the_base_level() {
                     d_dx: [side, 0.0],
                     d_dy: [0.0, side * rng.range(0.3, 1.0) as f32],
                 };
-                let got = Repeated.sample(&tabs, wrap, &fp);
+                let got = tabs.sample(&Repeated::new(Order::new(n).unwrap()), wrap, &fp);
                 // The definition, in f64.
                 let [hx, hy] = fp.half_box().map(|h| 2.0 * f64::from(h.max(0.5)));
                 let root = f64::from(nn).sqrt();

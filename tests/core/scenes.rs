@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DVec2, DVec3};
 use txtmp::mesh::{Transform, world_from_object};
+use txtmp::sample::{Level, Samples};
 use txtmp::scene::{Filter, Hidden, Mapping, Mode, Projection, Shading, TextureSource, Wrap};
 use txtmp::{Geometry, Scene};
 
@@ -117,7 +118,7 @@ flip_v = true
     );
     assert_eq!(scene.camera.up, DVec3::Y);
     assert_eq!(scene.light.intensity, 0.5);
-    assert_eq!(scene.render.filter, Filter::Super(4));
+    assert_eq!(scene.render.filter, Filter::Super(Samples::new(4).unwrap()));
     assert_eq!(scene.render.shading, Shading::None);
     assert!(!scene.render.culling);
     assert_eq!(scene.render.hidden, Hidden::DepthSort);
@@ -183,11 +184,15 @@ fn the_quality_knob_sets_the_auto_level() {
     };
     for (q, level) in [(0.0, 0), (0.2, 1), (0.5, 2), (0.75, 3), (1.0, 4)] {
         let s = scene(&format!("filter = \"auto\"\nquality = {q}")).unwrap();
-        assert_eq!(s.render.filter, Filter::Auto(level), "quality {q}");
+        assert_eq!(
+            s.render.filter,
+            Filter::Auto(Level::new(level).unwrap()),
+            "quality {q}"
+        );
     }
     assert_eq!(
         scene("filter = \"auto\"").unwrap().render.filter,
-        Filter::Auto(2)
+        Filter::Auto(Level::new(2).unwrap())
     );
     for (name, level) in [
         ("auto:0", 0),
@@ -196,7 +201,7 @@ fn the_quality_knob_sets_the_auto_level() {
         ("auto:1", 4),
     ] {
         let f = Filter::parse(name).unwrap();
-        assert_eq!(f, Filter::Auto(level));
+        assert_eq!(f, Filter::Auto(Level::new(level).unwrap()));
         assert_eq!(f.to_string(), name);
     }
     for bad in ["auto:x", "auto:1.5", "auto:-0.1", "auto:"] {

@@ -7,6 +7,7 @@ use txtmp::sample::{
     Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Tables,
     Trilinear,
 };
+use txtmp::sample::{Order, Samples};
 use txtmp::scene::{Filter, FilterSpace, Wrap};
 use txtmp::texture::Texture;
 
@@ -18,26 +19,40 @@ const SPACES: [FilterSpace; 2] = [FilterSpace::Linear, FilterSpace::Uvw];
 /// Runs `check` with every filter, its scene name and the filter kind its
 /// tables are built for.
 fn each_filter(
-    check: &mut impl FnMut(&str, Filter, &dyn Fn(&Tables, Wrap, &Footprint) -> ([u8; 3], [f32; 3])),
+    check: &mut impl FnMut(
+        &str,
+        Filter,
+        &dyn Fn(&Tables, Wrap, &Footprint) -> ([u8; 3], Option<[f32; 3]>),
+    ),
 ) {
-    fn both<S: Sampler>(s: &S) -> impl Fn(&Tables, Wrap, &Footprint) -> ([u8; 3], [f32; 3]) + '_ {
-        move |t, w, fp| (t.sample(s, w, fp), s.mean(t, w, fp))
+    fn both<S: Sampler>(
+        s: &S,
+    ) -> impl Fn(&Tables, Wrap, &Footprint) -> ([u8; 3], Option<[f32; 3]>) + '_ {
+        move |t, w, fp| (t.sample(s, w, fp), t.mean(s, w, fp))
     }
     check("point", Filter::Point, &both(&Point));
     check("bilinear", Filter::Bilinear, &both(&Bilinear));
     check("trilinear", Filter::Trilinear, &both(&Trilinear));
-    check("sat", Filter::RepeatedIntegration(1), &both(&Sat));
+    check("sat", Filter::SAT, &both(&Sat));
     check("sat-adaptive", Filter::SatAdaptive, &both(&SatAdaptive));
     check("ewa", Filter::Ewa, &both(&Ewa));
     for n in 2..=4 {
         check(
             &format!("ri{n}"),
-            Filter::RepeatedIntegration(n),
-            &both(&Repeated),
+            Filter::RepeatedIntegration(Order::new(n).unwrap()),
+            &both(&Repeated::new(Order::new(n).unwrap())),
         );
     }
-    check("super:3", Filter::Super(3), &both(&Super { n: 3 }));
-    check("jitter:4", Filter::Jitter(4), &both(&Jitter { n: 4 }));
+    check(
+        "super:3",
+        Filter::Super(Samples::new(3).unwrap()),
+        &both(&Super::new(Samples::new(3).unwrap())),
+    );
+    check(
+        "jitter:4",
+        Filter::Jitter(Samples::new(4).unwrap()),
+        &both(&Jitter::new(Samples::new(4).unwrap())),
+    );
 }
 
 /// What rounding on the way may add to `mean`'s distance from `sample`.
@@ -60,6 +75,7 @@ fn the_unrounded_mean_is_what_the_filter_rounds() {
         for wrap in WRAPS {
             for fp in &fps {
                 let (c, m) = f(&tables, wrap, fp);
+                let m = m.expect("tables in RGB have a mean");
                 for k in 0..3 {
                     let d = (m[k] - f32::from(c[k])).abs();
                     assert!(
@@ -108,12 +124,7 @@ fn code(l: f64) -> f64 {
 fn sat_in_linear_light_is_the_box_mean_of_the_decoded_texels() {
     let mut rng = Rng::new(47);
     let texture = random_texture(&mut rng, 29, 19);
-    let tables = Tables::for_layers(
-        texture.clone(),
-        Filter::RepeatedIntegration(1),
-        FilterSpace::Linear,
-        &WRAPS,
-    );
+    let tables = Tables::for_layers(texture.clone(), Filter::SAT, FilterSpace::Linear, &WRAPS);
     let decoded = |c: [u8; 3]| c.map(|v| srgb_decode(f64::from(v) / 255.0));
     for wrap in WRAPS {
         for _ in 0..2000 {
@@ -166,12 +177,10 @@ fn a_fine_black_and_white_checker_averages_to_half_the_light() {
             let half = uvw_star([1.0; 3]).map(|v| 0.5 * v);
             rgb_of_uvw_star(half).map(|l| code(l).round() as u8)
         }
+        other => panic!("no reference for {other:?}"),
     };
     for space in [FilterSpace::Rgb, FilterSpace::Linear, FilterSpace::Uvw] {
-        for (name, filter) in [
-            ("sat", Filter::RepeatedIntegration(1)),
-            ("sat-adaptive", Filter::SatAdaptive),
-        ] {
+        for (name, filter) in [("sat", Filter::SAT), ("sat-adaptive", Filter::SatAdaptive)] {
             let tables = Tables::for_layers(texture.clone(), filter, space, &[Wrap::Repeat]);
             let got = if name == "sat" {
                 tables.sample(&Sat, Wrap::Repeat, &fp)
@@ -191,12 +200,7 @@ fn sat_in_uvw_averages_u_v_w_star() {
         let a = [0; 3].map(|_: u8| (rng.next_f64() * 256.0) as u8);
         let b = [0; 3].map(|_: u8| (rng.next_f64() * 256.0) as u8);
         let texture = Texture::from_top_rows(2, 1, &[a, b]).unwrap();
-        let tables = Tables::for_layers(
-            texture,
-            Filter::RepeatedIntegration(1),
-            FilterSpace::Uvw,
-            &[Wrap::Clamp],
-        );
+        let tables = Tables::for_layers(texture, Filter::SAT, FilterSpace::Uvw, &[Wrap::Clamp]);
         let fp = Footprint {
             s: 1.0,
             t: 0.5,

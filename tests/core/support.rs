@@ -83,5 +83,6 @@ pub fn wrapped(i: i64, n: u32, wrap: Wrap) -> u32 {
             let m = i.rem_euclid(2 * n);
             if m < n { m } else { 2 * n - 1 - m }
         }
+        other => panic!("no reference for wrap {other:?}"),
     }) as u32
 }

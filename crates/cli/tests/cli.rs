@@ -272,7 +272,7 @@ fn render_writes_the_frame_the_library_draws() {
     let png = image::open(&lin).unwrap().to_rgb8();
     let mut scene = Scene::from_file(&checkers).unwrap();
     scene.output.size = [64, 48];
-    scene.render.filter = txtmp_core::scene::Filter::RepeatedIntegration(1);
+    scene.render.filter = txtmp_core::scene::Filter::SAT;
     let frame = |scene: &Scene| {
         let p = r.prepare(scene).unwrap();
         let mut t = p.new_target().unwrap();

@@ -15,6 +15,7 @@ mod huge_pages;
 pub mod io;
 pub mod limits;
 pub mod mesh;
+mod named;
 mod pool;
 pub mod quality;
 mod raster;

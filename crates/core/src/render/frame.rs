@@ -12,10 +12,8 @@ use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
 use crate::pool::{Pool, Shards};
 use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
-use crate::sample::{
-    Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Trilinear,
-};
-use crate::scene::{Filter, Hidden, Mode, Shading};
+use crate::sample::{Sampler, WithSampler};
+use crate::scene::{Hidden, Mode, Shading};
 use crate::target::Target;
 
 /// Vertices per task of the vertex phase.
@@ -330,23 +328,13 @@ fn draw_bands(
                 ),
                 ..Counts::default()
             },
-            Pass::Shade => match p.filter {
-                Filter::Point => shade_band(p, Point, tris(), y0, y1, &mut rows),
-                Filter::Trilinear => shade_band(p, Trilinear, tris(), y0, y1, &mut rows),
-                Filter::RepeatedIntegration(1) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
-                Filter::SatAdaptive => shade_band(p, SatAdaptive, tris(), y0, y1, &mut rows),
-                Filter::Ewa => shade_band(p, Ewa, tris(), y0, y1, &mut rows),
-                Filter::Super(n) => shade_band(p, Super { n }, tris(), y0, y1, &mut rows),
-                Filter::Jitter(n) => shade_band(p, Jitter { n }, tris(), y0, y1, &mut rows),
-                Filter::RepeatedIntegration(_) => {
-                    shade_band(p, Repeated, tris(), y0, y1, &mut rows)
-                }
-                Filter::Bilinear => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
-                // Levels 0 and 2 are bilinear and sat (see sample/auto.rs).
-                Filter::Auto(0) => shade_band(p, Bilinear, tris(), y0, y1, &mut rows),
-                Filter::Auto(1 | 2) => shade_band(p, Sat, tris(), y0, y1, &mut rows),
-                Filter::Auto(level) => shade_band(p, Auto { level }, tris(), y0, y1, &mut rows),
-            },
+            Pass::Shade => p.filter.with_sampler(ShadeBand {
+                p,
+                tris: tris(),
+                y0,
+                y1,
+                rows: &mut rows,
+            }),
         };
         shaded.fetch_add(c.shaded, Ordering::Relaxed);
         samples.fetch_add(c.samples, Ordering::Relaxed);
@@ -359,6 +347,23 @@ fn draw_bands(
         samples: samples.into_inner(),
         magnified: magnified.into_inner(),
         blends: blends.into_inner(),
+    }
+}
+
+/// [`shade_band`] with the scene's sampler, through
+/// [`crate::sample::Filter::with_sampler`].
+struct ShadeBand<'a, 'r, I> {
+    p: &'a Prepared,
+    tris: I,
+    y0: u32,
+    y1: u32,
+    rows: &'a mut BandRows<'r>,
+}
+
+impl<'t, I: Iterator<Item = &'t RasterTri> + Clone> WithSampler for ShadeBand<'_, '_, I> {
+    type Output = Counts;
+    fn with<S: Sampler>(self, sampler: S) -> Counts {
+        shade_band(self.p, sampler, self.tris, self.y0, self.y1, self.rows)
     }
 }
 

@@ -12,9 +12,9 @@
 //! [`TOLERANCE`] of the footprint's area. Every strip and the footprint as
 //! a whole are at least one texel across, so thin footprints do not alias.
 
+use super::Wrap;
 use super::sat::Way;
-use super::{Footprint, Sampler, Tables, Unrounded, clean, round_byte};
-use crate::scene::Wrap;
+use super::{Footprint, Kernel, Needs, Tables, Unrounded, clean, round_byte};
 
 /// Most strips per footprint.
 pub const MAX_STRIPS: usize = 32;
@@ -66,8 +66,15 @@ fn at_least_one(a: f64, b: f64) -> (f64, f64) {
     }
 }
 
-impl Sampler for SatAdaptive {
+impl Kernel for SatAdaptive {
     const NEEDS_DERIVATIVES: bool = true;
+
+    fn needs(&self) -> Needs {
+        Needs {
+            sat: true,
+            ..Needs::default()
+        }
+    }
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         adaptive(tables, wrap, fp).rounded(wrap, round_byte)

@@ -33,10 +33,11 @@
 //! A batch is split by choice, each part through its filter's own batch
 //! path, and put back in order: on stack arrays, nothing allocated.
 
+use super::Wrap;
 use super::{
-    Bilinear, Footprint, Jitter, Sampler, Sat, SatAdaptive, Super, Tables, bilinear, bilinear_mean,
+    Bilinear, Footprint, Jitter, Kernel, Level, Needs, Samples, Sat, SatAdaptive, Super, Tables,
+    bilinear, bilinear_mean,
 };
-use crate::scene::Wrap;
 
 /// Anisotropy (major over minor axis of the footprint's parallelogram)
 /// from which a footprint counts as anisotropic.
@@ -55,7 +56,15 @@ pub const WIDE: f32 = 32.0;
 /// The `auto` filter at one level (0 = fastest … 4 = best).
 #[derive(Clone, Copy, Debug)]
 pub struct Auto {
-    pub level: u8,
+    pub(crate) level: u8,
+}
+
+impl Auto {
+    /// `auto` at `level`.
+    #[must_use]
+    pub const fn new(level: Level) -> Self {
+        Self { level: level.get() }
+    }
 }
 
 /// What one footprint is served by.
@@ -78,8 +87,9 @@ impl Choice {
     ];
 }
 
-const SUPER: Super = Super { n: 4 };
-const JITTER: Jitter = Jitter { n: 4 };
+const FOUR: Samples = Samples::new(4).unwrap();
+const SUPER: Super = Super::new(FOUR);
+const JITTER: Jitter = Jitter::new(FOUR);
 
 impl Auto {
     fn choose(self, fp: &Footprint) -> Choice {
@@ -133,8 +143,15 @@ fn box_fit(fp: &Footprint) -> f32 {
     if fit.is_finite() { fit } else { 0.0 }
 }
 
-impl Sampler for Auto {
+impl Kernel for Auto {
     const NEEDS_DERIVATIVES: bool = true;
+
+    fn needs(&self) -> Needs {
+        Needs {
+            sat: self.level > 0,
+            ..Needs::default()
+        }
+    }
 
     fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         match self.choose(fp) {

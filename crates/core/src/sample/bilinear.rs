@@ -7,15 +7,15 @@
 //! Elsewhere the same integer formula runs lane by lane; a test holds the
 //! two equal.
 
-use super::{Footprint, Sampler, Tables, floor_clamped, wrap_pair};
-use crate::scene::Wrap;
+use super::Wrap;
+use super::{Footprint, Kernel, Tables, floor_clamped, wrap_pair};
 use crate::texture::{Texture, unpack};
 
 /// Bilinear interpolation of the four texels around the position.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Bilinear;
 
-impl Sampler for Bilinear {
+impl Kernel for Bilinear {
     const NEEDS_DERIVATIVES: bool = false;
 
     #[inline]

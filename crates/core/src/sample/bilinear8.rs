@@ -7,10 +7,10 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
+use super::Wrap;
 use super::bilinear::LIMIT;
 use super::lanes8::{all_below, floor_clamped8, lanes_i, positions, row_major, wrap8};
 use super::{Footprint, bilinear};
-use crate::scene::Wrap;
 use crate::texture::Texture;
 
 /// floor((x − 0.5) · 256) per lane as (texel index, 8-bit fraction), with

@@ -16,9 +16,11 @@
 
 use std::sync::OnceLock;
 
+use super::Wrap;
 use super::mip::MipPyramid;
-use super::{Footprint, Sampler, Tables, Unrounded, clean, floor_index, round_byte, wrap_index};
-use crate::scene::Wrap;
+use super::{
+    Footprint, Kernel, Needs, Tables, Unrounded, clean, floor_index, round_byte, wrap_index,
+};
 use crate::texture::Texture;
 
 /// Largest major/minor axis ratio filtered as is.
@@ -187,8 +189,15 @@ pub(crate) fn ellipse(dx: [f32; 2], dy: [f32; 2]) -> (f32, f32, f32) {
     (a * inv_f, b * inv_f, c * inv_f)
 }
 
-impl Sampler for Ewa {
+impl Kernel for Ewa {
     const NEEDS_DERIVATIVES: bool = true;
+
+    fn needs(&self) -> Needs {
+        Needs {
+            mips: true,
+            ..Needs::default()
+        }
+    }
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         ewa(tables, wrap, fp).rounded(wrap, round_byte)

@@ -8,10 +8,10 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
+use super::Wrap;
 use super::ewa::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
 use super::lanes8::{REM8_LIMIT, wrap8};
 use super::wrap_index;
-use crate::scene::Wrap;
 use crate::texture::Texture;
 
 /// Σ w·texel and Σ w over the texels of the box inside the ellipse.
@@ -272,10 +272,10 @@ fn rows8(
 
 #[cfg(test)]
 mod tests {
+    use super::Wrap;
     use super::walk8;
     use crate::sample::ewa::{Walk, ellipse, walk_lanes};
     use crate::sample::{random_texture, xorshift};
-    use crate::scene::Wrap;
 
     /// The AVX2 walk gives the portable walk's sums bit for bit: boxes
     /// inside, across seams and edges of every wrap, wider than the list

@@ -8,14 +8,14 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
+use super::Wrap;
 use super::ewa::{Ewa, MAX_ANISOTROPY, Walk, mean};
 use super::ewa8::walk8;
 use super::lanes8::{
     clean, fields, floor_clamped8, lanes_f, lanes_i, load_f, load_i, minified, sq,
 };
 use super::mip::MipPyramid;
-use super::{Footprint, INDEX_LIMIT, Sampler, Tables, bilinear, bilinear_many, round_byte};
-use crate::scene::Wrap;
+use super::{Footprint, INDEX_LIMIT, Kernel, Tables, bilinear, bilinear_many, round_byte};
 use crate::texture::Texture;
 
 /// Most levels the lane lookup holds (two vectors); an 8192² pyramid has

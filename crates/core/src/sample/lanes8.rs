@@ -5,8 +5,8 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
+use super::Wrap;
 use super::{Footprint, MAX_FOOTPRINT};
-use crate::scene::Wrap;
 
 /// Four floats of footprint j from float `at` on.
 #[target_feature(enable = "avx2")]

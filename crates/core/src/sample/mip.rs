@@ -6,8 +6,8 @@
 //! footprint's width in base texels; the two nearest levels are sampled
 //! bilinearly and blended with an 8-bit weight.
 
-use super::{Footprint, Sampler, Tables, bilinear, bilinear_many, bilinear_mean};
-use crate::scene::Wrap;
+use super::Wrap;
+use super::{Footprint, Kernel, Needs, Tables, bilinear, bilinear_many, bilinear_mean};
 use crate::texture::{Texture, pack};
 
 /// Levels 1, 2, … of a texture (level 0 is the texture itself).
@@ -146,8 +146,15 @@ fn mix(a: [u8; 3], b: [u8; 3], f: u32) -> [u8; 3] {
     out
 }
 
-impl Sampler for Trilinear {
+impl Kernel for Trilinear {
     const NEEDS_DERIVATIVES: bool = true;
+
+    fn needs(&self) -> Needs {
+        Needs {
+            mips: true,
+            ..Needs::default()
+        }
+    }
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {

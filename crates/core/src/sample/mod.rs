@@ -26,6 +26,8 @@ mod ewa;
 mod ewa8;
 #[cfg(target_arch = "x86_64")]
 mod ewa_batch8;
+mod filter;
+mod kernel;
 #[cfg(target_arch = "x86_64")]
 mod lanes8;
 mod mip;
@@ -44,6 +46,9 @@ pub use auto::{ANISOTROPIC, Auto, FITS, STRONG, WIDE};
 pub use bilinear::Bilinear;
 pub(crate) use bilinear::{bilinear, bilinear_many, bilinear_mean};
 pub use ewa::{Ewa, MAX_ANISOTROPY, WEIGHTS};
+pub use filter::{Filter, FilterSpace, Level, MAX_SUPERSAMPLES, Order, Samples, Wrap};
+pub(crate) use filter::{Needs, WithSampler};
+pub(crate) use kernel::Kernel;
 pub use mip::{MipPyramid, Trilinear};
 pub use point::Point;
 pub use repeated::{MAX_WIDTH, Repeated, RepeatedTable, pad};
@@ -51,7 +56,6 @@ pub use sat::{PAD, Sat, SumTable};
 pub use supersample::{Jitter, Super};
 pub use wide::Wide;
 
-use crate::scene::{Filter, FilterSpace, Wrap};
 use crate::texture::Texture;
 
 /// Largest footprint side considered, in texels; larger derivatives are
@@ -76,14 +80,6 @@ pub struct Tables {
     pub wide: Option<Box<Wide>>,
 }
 
-/// Whether `filter` reads a mip pyramid.
-fn needs_mips(filter: Filter) -> bool {
-    matches!(
-        filter,
-        Filter::Trilinear | Filter::Ewa | Filter::RepeatedIntegration(2..)
-    )
-}
-
 impl Tables {
     /// The texture with the tables `filter` needs, for layers that wrap
     /// by repeat, filtering in RGB.
@@ -102,12 +98,13 @@ impl Tables {
         space: FilterSpace,
         wraps: &[Wrap],
     ) -> Self {
+        let needs = filter.needs();
         let mut tables = if space == FilterSpace::Rgb {
-            let mips = needs_mips(filter).then(|| MipPyramid::new(&texture));
-            Self::with_mips(texture, filter, mips)
+            let mips = needs.mips.then(|| MipPyramid::new(&texture));
+            Self::with_mips(texture, needs, mips)
         } else {
-            let wide = Wide::new(&texture, filter, space, needs_mips(filter));
-            let mut tables = Self::with_mips(texture, Filter::Bilinear, None);
+            let wide = Wide::new(&texture, needs, space);
+            let mut tables = Self::with_mips(texture, Needs::default(), None);
             tables.wide = Some(Box::new(wide));
             tables
         };
@@ -117,14 +114,10 @@ impl Tables {
         tables
     }
 
-    /// `texture` with `mips` and the summed-area table if `filter` reads
-    /// it.
-    fn with_mips(texture: Texture, filter: Filter, mips: Option<MipPyramid>) -> Self {
-        let sat = matches!(
-            filter,
-            Filter::RepeatedIntegration(1) | Filter::SatAdaptive | Filter::Auto(1..)
-        )
-        .then(|| SumTable::new(&texture));
+    /// `texture` with `mips` and the summed-area table if the filter
+    /// `needs` it.
+    fn with_mips(texture: Texture, needs: Needs, mips: Option<MipPyramid>) -> Self {
+        let sat = needs.sat.then(|| SumTable::new(&texture));
         Self {
             texture,
             mips,
@@ -148,7 +141,7 @@ impl Tables {
             wide.low.add_wrap(filter, wrap);
             return;
         }
-        let Filter::RepeatedIntegration(n @ 2..) = filter else {
+        let Some(order) = filter.needs().repeated else {
             return;
         };
         if self.repeated.iter().any(|t| t.wrap() == wrap) {
@@ -157,7 +150,7 @@ impl Tables {
         let mips = self
             .mips
             .get_or_insert_with(|| MipPyramid::new(&self.texture));
-        let table = RepeatedTable::new(&self.texture, mips, u32::from(n), wrap);
+        let table = RepeatedTable::new(&self.texture, mips, order, wrap);
         self.repeated.push(table);
     }
 
@@ -165,14 +158,24 @@ impl Tables {
     /// [`Tables::sample_batch`]).
     pub fn sample<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         match &self.wide {
-            None => sampler.sample(self, wrap, fp),
+            None => Kernel::sample(sampler, self, wrap, fp),
             Some(wide) => wide.sample(sampler, wrap, fp),
         }
     }
 
+    /// `sampler`'s value over `fp` before its final rounding, per channel
+    /// in 8-bit units (0 to 255), for tables that filter in RGB; `None`
+    /// for tables in another space, whose values are working values (see
+    /// [`Wide`]).
+    #[must_use]
+    pub fn mean<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> Option<[f32; 3]> {
+        self.wide
+            .is_none()
+            .then(|| Kernel::mean(sampler, self, wrap, fp))
+    }
+
     /// `out[i]` = `sampler`'s colour over `fps[i]`, filtered in the
-    /// tables' space: the entry point that honours it (the [`Sampler`]
-    /// methods filter the values they are given).
+    /// tables' space.
     pub fn sample_batch<S: Sampler>(
         &self,
         sampler: &S,
@@ -181,7 +184,7 @@ impl Tables {
         out: &mut [[u8; 3]],
     ) {
         match &self.wide {
-            None => sampler.sample_batch(self, wrap, fps, out),
+            None => Kernel::sample_batch(sampler, self, wrap, fps, out),
             Some(wide) => {
                 for (o, fp) in out.iter_mut().zip(fps) {
                     *o = wide.sample(sampler, wrap, fp);
@@ -263,32 +266,13 @@ pub struct Footprint {
     pub d_dy: [f32; 2],
 }
 
-/// A texture filter.
-pub trait Sampler: Sync {
-    /// Whether the filter reads the derivatives; if not, the rasterizer
-    /// does not compute them.
-    const NEEDS_DERIVATIVES: bool;
+/// A texture filter: one of this module's sampler types ([`Point`],
+/// [`Bilinear`], [`Sat`], …), handed to [`Tables::sample`] or
+/// [`Tables::sample_batch`], which filter in the tables' colour space.
+/// Sealed: its methods are the crate's own.
+pub trait Sampler: Kernel {}
 
-    /// The filtered colour of `tex` over `fp`.
-    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3];
-
-    /// The filtered value before its final rounding, per channel in texel
-    /// units (0 to 255): what [`Sampler::sample`] rounds, except that the
-    /// steps `sample` rounds on the way (trilinear's two levels,
-    /// supersampling's sub-samples) stay unrounded here too. Filtering in
-    /// another colour space averages working values through this.
-    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3];
-
-    /// `out[i] = self.sample(tex, wrap, &fps[i])` for every i (up to the
-    /// shorter length): filters with a vector path override this, with
-    /// the same results.
-    #[inline]
-    fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-        for (fp, o) in fps.iter().zip(out) {
-            *o = self.sample(tex, wrap, fp);
-        }
-    }
-}
+impl<T: Kernel> Sampler for T {}
 
 /// A filter's result before its final rounding: the mean it computed, or
 /// a position where it reconstructs bilinearly instead (magnified
@@ -299,7 +283,7 @@ pub(crate) enum Unrounded<'a> {
 }
 
 impl Unrounded<'_> {
-    /// The value unrounded, as [`Sampler::mean`] returns it.
+    /// The value unrounded, as [`Kernel::mean`] returns it.
     pub(crate) fn mean(self, wrap: Wrap) -> [f32; 3] {
         match self {
             Self::Mean(m) => m.map(|v| v as f32),

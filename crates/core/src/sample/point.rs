@@ -3,8 +3,8 @@
 //! each texel [`AHEAD`] samples before reading it, so that cache misses at
 //! scattered positions overlap instead of coming one after another.
 
-use super::{Footprint, Sampler, Tables, floor_index, wrap_index};
-use crate::scene::Wrap;
+use super::Wrap;
+use super::{Footprint, Kernel, Tables, floor_index, wrap_index};
 use crate::texture::{Texture, unpack};
 
 /// Nearest texel.
@@ -17,7 +17,7 @@ const RUN: usize = 64;
 /// Samples between a texel's prefetch and its read.
 const AHEAD: usize = 16;
 
-impl Sampler for Point {
+impl Kernel for Point {
     const NEEDS_DERIVATIVES: bool = false;
 
     #[inline]

@@ -19,9 +19,9 @@
 //! per wrap mode in use; memory is 16 bytes per padded entry over all
 //! levels (about 28 MB for a 1024² texture at order 4).
 
+use super::Wrap;
 use super::mip::MipPyramid;
-use super::{Footprint, Sampler, Tables, Unrounded, floor_index, wrap_index};
-use crate::scene::Wrap;
+use super::{Footprint, Kernel, Needs, Order, Tables, Unrounded, floor_index, wrap_index};
 use crate::texture::Texture;
 
 /// Widest box at a level, in texels.
@@ -122,10 +122,11 @@ pub struct RepeatedTable {
 }
 
 impl RepeatedTable {
-    /// Tables of order `n` (2–4; clamped) for `base` and its pyramid.
+    /// Tables of order `order` for `base` and its pyramid (order 1, which
+    /// the summed-area table serves, builds order 2).
     #[must_use]
-    pub fn new(base: &Texture, mips: &MipPyramid, n: u32, wrap: Wrap) -> Self {
-        let n = n.clamp(2, 4);
+    pub fn new(base: &Texture, mips: &MipPyramid, order: Order, wrap: Wrap) -> Self {
+        let n = u32::from(order.get().max(2));
         let levels = (0..mips.len())
             .map(|l| Level::new(mips.level(base, l), n, wrap))
             .collect();
@@ -204,11 +205,22 @@ fn fold(u: f32, n: u32, wrap: Wrap, q: f32) -> f32 {
     }
 }
 
-/// Heckbert's repeated-integration filter of the table's order.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Repeated;
+/// Heckbert's repeated-integration filter of order 2–4 (order 1 is
+/// [`super::Sat`]), read from the table of its order.
+#[derive(Clone, Copy, Debug)]
+pub struct Repeated {
+    pub(crate) order: Order,
+}
 
-impl Sampler for Repeated {
+impl Repeated {
+    /// The filter of order `order`.
+    #[must_use]
+    pub const fn new(order: Order) -> Self {
+        Self { order }
+    }
+}
+
+impl Kernel for Repeated {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
@@ -217,6 +229,14 @@ impl Sampler for Repeated {
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
         repeated(tables, wrap, fp).mean(wrap)
+    }
+
+    fn needs(&self) -> Needs {
+        Needs {
+            mips: true,
+            repeated: Some(self.order),
+            ..Needs::default()
+        }
     }
 }
 

@@ -27,10 +27,10 @@
 //! the general path splits it at wrap seams and works in f64. Batches go
 //! eight at a time through `sat8.rs` where the CPU has AVX2.
 
+use super::Wrap;
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat_fast::Plan;
-use super::{Footprint, Sampler, Tables, bilinear, bilinear_mean, round_byte};
-use crate::scene::Wrap;
+use super::{Footprint, Kernel, Needs, Tables, bilinear, bilinear_mean, round_byte};
 use crate::texture::Texture;
 
 /// Block side of the coarse table.
@@ -346,8 +346,15 @@ fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 
     general_mean(table, tex, wrap, fp).map(round_byte)
 }
 
-impl Sampler for Sat {
+impl Kernel for Sat {
     const NEEDS_DERIVATIVES: bool = true;
+
+    fn needs(&self) -> Needs {
+        Needs {
+            sat: true,
+            ..Needs::default()
+        }
+    }
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let tex = &tables.texture;

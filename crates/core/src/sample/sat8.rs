@@ -12,10 +12,10 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
+use super::Wrap;
 use super::lanes8::{abs, bits, clean, fields, lanes_f, lanes_i, minified};
 use super::sat_fast::{ENTRY, weigh_at8};
 use super::{Footprint, SumTable, bilinear_many};
-use crate::scene::Wrap;
 use crate::texture::Texture;
 
 /// `floor_rough` of `sat_fast.rs` per lane: the truncation's indefinite
@@ -336,9 +336,9 @@ pub(super) fn sample_batch8(
 
 #[cfg(test)]
 mod tests {
+    use super::Wrap;
     use super::{Plans8, plans8};
     use crate::sample::{Footprint, SumTable, xorshift};
-    use crate::scene::Wrap;
     use crate::texture::Texture;
 
     #[test]

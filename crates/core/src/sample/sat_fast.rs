@@ -13,9 +13,9 @@
 //! which the AVX2 code follows operation for operation.
 
 use super::Footprint;
+use super::Wrap;
 use super::pieces::{MAX_PIECES, pieces};
 use super::sat::SumTable;
-use crate::scene::Wrap;
 
 /// Most pieces a box split at seams may have for the one-pass path (a
 /// corner seam cuts it in four).
@@ -499,9 +499,9 @@ fn weigh8(cols: &[[std::arch::x86_64::__m256i; 4]; 2], w: [f32; 6]) -> std::arch
 
 #[cfg(test)]
 mod tests {
+    use super::Wrap;
     use super::weigh_lanes;
     use crate::sample::{Footprint, SumTable, random_texture, xorshift};
-    use crate::scene::Wrap;
 
     /// The AVX2 weighing gives the definition's bits, for random corner
     /// entries and weights and for the plans of random footprints.

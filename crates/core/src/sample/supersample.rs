@@ -5,21 +5,35 @@
 //! the sample's index, so frames stay deterministic and identical for any
 //! thread count.
 
-use super::{Bilinear, Footprint, Sampler, Tables, bilinear, bilinear_mean, clean};
-use crate::scene::Wrap;
+use super::Wrap;
+use super::{Bilinear, Footprint, Kernel, Samples, Tables, bilinear, bilinear_mean, clean};
 
 /// Regular N×N supersampling.
 #[derive(Clone, Copy, Debug)]
 pub struct Super {
-    /// Samples per side, 1 to 16.
-    pub n: u8,
+    pub(crate) n: Samples,
+}
+
+impl Super {
+    /// N×N samples.
+    #[must_use]
+    pub const fn new(n: Samples) -> Self {
+        Self { n }
+    }
 }
 
 /// Stratified (jittered) N×N supersampling.
 #[derive(Clone, Copy, Debug)]
 pub struct Jitter {
-    /// Samples per side, 1 to 16.
-    pub n: u8,
+    pub(crate) n: Samples,
+}
+
+impl Jitter {
+    /// N×N samples.
+    #[must_use]
+    pub const fn new(n: Samples) -> Self {
+        Self { n }
+    }
 }
 
 /// SplitMix64: a well-mixed 64-bit hash.
@@ -127,26 +141,26 @@ fn jittered(fp: &Footprint) -> impl Fn(u32, u32) -> (f32, f32) {
     }
 }
 
-impl Sampler for Super {
+impl Kernel for Super {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        average(tables, wrap, fp, self.n, centres)
+        average(tables, wrap, fp, self.n.get(), centres)
     }
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
-        average_mean(tables, wrap, fp, self.n, centres)
+        average_mean(tables, wrap, fp, self.n.get(), centres)
     }
 }
 
-impl Sampler for Jitter {
+impl Kernel for Jitter {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        average(tables, wrap, fp, self.n, jittered(fp))
+        average(tables, wrap, fp, self.n.get(), jittered(fp))
     }
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
-        average_mean(tables, wrap, fp, self.n, jittered(fp))
+        average_mean(tables, wrap, fp, self.n.get(), jittered(fp))
     }
 }

@@ -4,15 +4,15 @@
 //! textures, their high and low bytes, each with the tables the filter
 //! needs; the pyramid is built from the 16-bit values and then split.
 //! Every filter is linear in the texel values, so 256·mean(high) +
-//! mean(low), from the filters' unrounded means ([`Sampler::mean`]), is
+//! mean(low), from the filters' unrounded means ([`Kernel::mean`]), is
 //! the filtered working value. It goes back to 8-bit sRGB, clamped to the
 //! texture's range channel by channel (an average in U\*V\*W\* may leave
 //! it; one in linear light cannot).
 
 use super::mip::{MipPyramid, halve};
-use super::{Footprint, Sampler, Tables};
+use super::{FilterSpace, Needs, Wrap};
+use super::{Footprint, Kernel, Tables};
 use crate::color_space::{decode, encode};
-use crate::scene::{Filter, FilterSpace, Wrap};
 use crate::texture::{Texture, pack, unpack};
 
 /// The high- and low-byte tables of a texture's working values.
@@ -69,14 +69,9 @@ impl Work {
 }
 
 impl Wide {
-    /// The working values of `texture` in `space`, with what `filter`
-    /// reads (`needs_mips`: whether it reads a pyramid).
-    pub(super) fn new(
-        texture: &Texture,
-        filter: Filter,
-        space: FilterSpace,
-        needs_mips: bool,
-    ) -> Self {
+    /// The working values of `texture` in `space`, with the tables a
+    /// filter `needs`.
+    pub(super) fn new(texture: &Texture, needs: Needs, space: FilterSpace) -> Self {
         let base = Work {
             width: texture.width(),
             height: texture.height(),
@@ -86,7 +81,7 @@ impl Wide {
                 .map(|&w| encode(space, unpack(w)))
                 .collect(),
         };
-        let mips = needs_mips.then(|| {
+        let mips = needs.mips.then(|| {
             let (mut high, mut low) = (Vec::new(), Vec::new());
             let mut last: Option<Work> = None;
             loop {
@@ -112,15 +107,15 @@ impl Wide {
         }
         Self {
             space,
-            high: Tables::with_mips(high, filter, high_mips),
-            low: Tables::with_mips(low, filter, low_mips),
+            high: Tables::with_mips(high, needs, high_mips),
+            low: Tables::with_mips(low, needs, low_mips),
             range,
         }
     }
 
     /// `sampler`'s colour over `fp`, filtered in the working space.
     #[inline]
-    pub fn sample<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+    pub fn sample<S: Kernel>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let hi = sampler.mean(&self.high, wrap, fp);
         let lo = sampler.mean(&self.low, wrap, fp);
         let c = decode(self.space, [0, 1, 2].map(|k| 256.0 * hi[k] + lo[k]));

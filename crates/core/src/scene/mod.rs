@@ -6,10 +6,9 @@ mod options;
 mod read;
 mod texture;
 
-pub use options::{
-    Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, MAX_SUPERSAMPLES, Mapping, Mode,
-    Shading, Wrap,
-};
+/// The filter's own choices, named in scenes; they live with the filters.
+pub use crate::sample::{Filter, FilterSpace, Level, MAX_SUPERSAMPLES, Order, Samples, Wrap};
+pub use options::{Colormap, Dither, Hidden, Interpolation, Mapping, Mode, Shading};
 pub use texture::TextureSource;
 
 use std::path::{Path, PathBuf};

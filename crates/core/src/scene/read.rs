@@ -6,8 +6,9 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{
-    Camera, Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, Layer, Light, Mapping,
-    Mode, Output, Projection, RenderOptions, Scene, SceneModel, Shading, TextureSource, Wrap,
+    Camera, Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, Layer, Level, Light,
+    Mapping, Mode, Output, Projection, RenderOptions, Scene, SceneModel, Shading, TextureSource,
+    Wrap,
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
@@ -150,7 +151,7 @@ fn render(t: &mut Table<'_>) -> Result<RenderOptions> {
         .unwrap_or(d.filter);
     // The quality knob sets auto's level (thesis ch. 6).
     let filter = match (t.with("quality", |v| unit_or_more(&v, 1.0))?, filter) {
-        (Some(q), Filter::Auto(_)) => Filter::Auto(Filter::auto_level(q)),
+        (Some(q), Filter::Auto(_)) => Filter::Auto(Level::of_quality(q)),
         (Some(_), other) => {
             return Err(t.error(
                 "quality",
