@@ -3,7 +3,7 @@
 
 use std::sync::atomic::Ordering;
 
-use txtmp::io::frame::{exr_bytes, png_bytes};
+use txtmp::render::write::{exr_bytes, png_bytes};
 use txtmp::{Control, Renderer};
 
 use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, render};

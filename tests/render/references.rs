@@ -13,7 +13,7 @@ use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, output_dir, render};
 fn check(name: &str, t: &Target) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/images/render");
     let path = dir.join(format!("{name}.png"));
-    let png = txtmp::io::frame::png_bytes(t).unwrap();
+    let png = txtmp::render::write::png_bytes(t).unwrap();
     if std::env::var_os("TXTMP_BLESS").is_some() {
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(&path, &png).unwrap();

@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use clap::Args;
 use txtmp_core::colormap::{display, to_png};
-use txtmp_core::io::frame::{FrameFormat, write_frame};
 use txtmp_core::io::write_atomic;
+use txtmp_core::render::write::{FrameFormat, write_frame};
 use txtmp_core::scene::{Colormap, Dither, Filter, FilterSpace};
 use txtmp_core::{Control, Error, Location, Renderer, Scene};
 

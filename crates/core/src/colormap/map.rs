@@ -4,8 +4,8 @@
 //! only: the same indices on every run and machine.
 
 use super::{Indexed8, Nearest, adaptive_palette, fill_palette, uniform_palette};
+use crate::render::Target;
 use crate::scene::{Colormap, Dither};
-use crate::target::Target;
 
 /// Bayer's 8×8 threshold matrix, values 0–63.
 const BAYER: [[i32; 8]; 8] = {

@@ -3,7 +3,6 @@
 //! atomic writing (a temporary file, then a rename, so a failed save never
 //! leaves a partial file or clobbers the old one).
 
-pub mod frame;
 pub mod model_file;
 pub mod obj;
 

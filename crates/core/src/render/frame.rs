@@ -6,15 +6,15 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::Target;
+use super::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
+use super::pool::{Pool, Shards};
+use super::raster::{PixelOp, RasterTri, ScreenVert, Setup};
 use super::shade::{BandRows, Counts, Coverage, Pending, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
-use crate::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use crate::error::{Error, Location, Result};
-use crate::pool::{Pool, Shards};
-use crate::raster::{PixelOp, RasterTri, ScreenVert, Setup};
 use crate::sample::{Sampler, WithSampler};
 use crate::scene::{Hidden, Mode, Shading};
-use crate::target::Target;
 
 /// Vertices per task of the vertex phase.
 const VERTEX_CHUNK: usize = 16_384;
@@ -188,7 +188,7 @@ fn build_triangles(
             let mut back = false;
             for k in 1..n - 1 {
                 let v = [sv[0], sv[k], sv[k + 1]];
-                let area = crate::raster::signed_area(&v[0], &v[1], &v[2]);
+                let area = super::raster::signed_area(&v[0], &v[1], &v[2]);
                 if p.culling && area < 0 {
                     back = true;
                     continue;
@@ -221,7 +221,7 @@ fn build_triangles(
 /// Phase 3 (serial): the draw order (painter's order for the depth sort:
 /// farthest first by each triangle's farthest vertex, as the thesis), then
 /// each band's list of triangles in that order.
-fn bin(p: &Prepared, s: &mut crate::target::Scratch, chunks: usize) {
+fn bin(p: &Prepared, s: &mut super::target::Scratch, chunks: usize) {
     let bands = p.bands();
     s.order.clear();
     if p.hidden == Hidden::DepthSort && p.mode == Mode::Textured {
@@ -440,7 +440,7 @@ fn wire_edges(
     rows: &mut BandRows<'_>,
 ) {
     let setup = Setup::new(t, w, perspective);
-    let sub = f32::from(1u16 << crate::raster::SUBPIXEL);
+    let sub = f32::from(1u16 << super::raster::SUBPIXEL);
     for k in 0..3 {
         let (a, b) = (&t.v[k], &t.v[(k + 1) % 3]);
         let (ax, ay, bx, by) = (

@@ -10,9 +10,21 @@
 //! vertices, then triangles (cull, clip, project) in fixed chunks, then a
 //! serial binning into 16-row bands, then the bands — and every result is
 //! independent of the thread count, so frames are bit-identical for any.
+//!
+//! Its files are the stages in order: `clip` (homogeneous clipping),
+//! `raster` (triangle setup and scan conversion), `shade` (what a pixel
+//! does), `frame` (the four phases), `pool` (the threads), `target` (the
+//! frame and its scratch) and `write` (PNG and EXR files of a target).
 
+mod clip;
 mod frame;
+mod pool;
+mod raster;
 mod shade;
+mod target;
+pub mod write;
+
+pub use target::{Target, check_size};
 
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
@@ -20,12 +32,11 @@ use glam::{DVec3, Vec3};
 
 use crate::error::{Error, Location, Result};
 use crate::mesh::Mesh;
-use crate::pool::Pool;
 use crate::sample::Tables;
 use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, TextureSource, Wrap};
-use crate::target::Target;
 use crate::texture::Texture;
 use crate::view::View;
+use pool::Pool;
 
 /// Rows per band: the unit of parallel work and of progress.
 pub const BAND_ROWS: u32 = 16;
@@ -208,7 +219,7 @@ impl Renderer {
     /// this release does not implement yet (mappings other than `uv`).
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
-        crate::target::check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
+        check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
         let opts = &scene.render;
         let mut sources: Vec<&TextureSource> = Vec::new();
         let mut textures: Vec<Tables> = Vec::new();

@@ -8,8 +8,8 @@
 //! per call (vector code), and are written in arrival order when the batch
 //! fills, the model changes or the band ends ([`Shade::flush`]).
 
+use super::raster::{Fragment, PixelOp};
 use super::{Prepared, PreparedLayer};
-use crate::raster::{Fragment, PixelOp};
 use crate::sample::{Footprint, Sampler};
 
 /// The colour of a surface without texture layers.

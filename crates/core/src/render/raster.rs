@@ -15,7 +15,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::clip::ClipVert;
+use super::clip::ClipVert;
 
 /// Sub-pixel bits of snapped vertex coordinates.
 pub const SUBPIXEL: i32 = 8;

@@ -5,8 +5,8 @@
 use std::io::Cursor;
 use std::path::Path;
 
+use super::Target;
 use crate::error::{Error, Location, Result};
-use crate::target::Target;
 use crate::view::View;
 
 /// The output formats, by file extension.
@@ -118,5 +118,5 @@ pub fn write_frame(path: &Path, target: &Target, view: &View) -> Result<()> {
         FrameFormat::Png => png_bytes(target)?,
         FrameFormat::Exr => exr_bytes(target, view)?,
     };
-    super::write_atomic(path, &bytes)
+    crate::io::write_atomic(path, &bytes)
 }

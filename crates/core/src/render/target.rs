@@ -2,15 +2,15 @@
 //! the scratch memory the renderer reuses from frame to frame (so that a
 //! render allocates nothing once a target has seen a scene).
 
+use super::raster::RasterTri;
 use crate::error::{Error, Location, Result};
 use crate::limits::MAX_IMAGE_SIDE;
-use crate::raster::RasterTri;
 
 /// Per-frame working memory, kept between frames.
 #[derive(Default)]
 pub(crate) struct Scratch {
     /// Clip-space vertices of every model, concatenated.
-    pub verts: Vec<crate::clip::ClipVert>,
+    pub verts: Vec<super::clip::ClipVert>,
     /// Triangles after culling and clipping, one list per geometry chunk.
     pub chunks: Vec<Vec<RasterTri>>,
     /// Draw order as (chunk, index) pairs: chunk order, or painter's
