@@ -1,17 +1,16 @@
 //! Building scenes and rendering them in tests.
 
+/// The workspace root, where `examples/` lives.
+pub const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
 use std::path::{Path, PathBuf};
 
-use txtmp::{Control, RenderStats, Renderer, Scene, Target};
+use txtmp_core::{Control, RenderStats, Renderer, Scene, Target};
 
 /// A scene from TOML text (paths relative to the workspace).
 pub fn scene(text: &str) -> Scene {
-    Scene::from_toml(
-        text,
-        Path::new("test.toml"),
-        Path::new(env!("CARGO_MANIFEST_DIR")),
-    )
-    .unwrap_or_else(|e| panic!("{e}\n{text}"))
+    Scene::from_toml(text, Path::new("test.toml"), Path::new(WORKSPACE))
+        .unwrap_or_else(|e| panic!("{e}\n{text}"))
 }
 
 /// A one-model scene: `model` is the body of a `[[model]]` table, `camera`

@@ -3,8 +3,8 @@
 
 use std::sync::atomic::Ordering;
 
-use txtmp::render::write::{exr_bytes, png_bytes};
-use txtmp::{Control, Renderer};
+use txtmp_core::render::write::{exr_bytes, png_bytes};
+use txtmp_core::{Control, Renderer};
 
 use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, render};
 
@@ -252,7 +252,7 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
                 );
                 let ri: Vec<_> = own.repeated.iter().map(|r| (r.order(), r.wrap())).collect();
                 let want = if filter == "ri3" {
-                    vec![(3, txtmp::scene::Wrap::Repeat)]
+                    vec![(3, txtmp_core::scene::Wrap::Repeat)]
                 } else {
                     vec![]
                 };
@@ -265,7 +265,7 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
 /// A superellipsoid seen from (3, −4, 2), with `render` and `layers`
 /// (bodies of `[render]` and of the model's layer tables), and maybe a
 /// second model.
-fn skipping_scene(render: &str, layers: &str, extra: &str) -> txtmp::Scene {
+fn skipping_scene(render: &str, layers: &str, extra: &str) -> txtmp_core::Scene {
     crate::support::scene(&format!(
         "[output]\nsize = [96, 72]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[render]\n{render}\n[[model]]\nkind = \"superellipsoid\"\nsegments = [32, 16]\n{layers}\n{extra}"
     ))
@@ -276,7 +276,7 @@ const ONE_LAYER: &str = "[[model.layer]]\ntexture = \"checker:64:8\"\n";
 #[test]
 fn a_frame_skips_what_its_scene_does_not_need() {
     let r = Renderer::new(2);
-    let run = |scene: &txtmp::Scene| {
+    let run = |scene: &txtmp_core::Scene| {
         let p = r.prepare(scene).unwrap();
         let mut t = p.new_target().unwrap();
         let stats = r.render(&p, &mut t, &Control::default()).unwrap();
@@ -290,7 +290,7 @@ fn a_frame_skips_what_its_scene_does_not_need() {
     ));
     assert_eq!(
         built,
-        txtmp::PrepareStats {
+        txtmp_core::PrepareStats {
             textures: 1,
             ..Default::default()
         }

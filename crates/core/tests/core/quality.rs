@@ -4,10 +4,10 @@
 use std::path::Path;
 
 use glam::DVec2;
-use txtmp::quality::{AreaTexture, Reference, compare, dense, exact};
-use txtmp::render::Renderer;
-use txtmp::scene::{Scene, Wrap};
-use txtmp::texture::Texture;
+use txtmp_core::quality::{AreaTexture, Reference, compare, dense, exact};
+use txtmp_core::render::Renderer;
+use txtmp_core::scene::{Scene, Wrap};
+use txtmp_core::texture::Texture;
 
 use crate::support::{Rng, wrapped};
 
@@ -255,7 +255,7 @@ fn exact_reference_refuses_curved_and_shaded_scenes() {
     let e = exact(&p).unwrap_err().to_string();
     assert!(e.contains("shading"), "{e}");
     let mut scene = Scene::default_scene();
-    scene.render.shading = txtmp::scene::Shading::None;
+    scene.render.shading = txtmp_core::scene::Shading::None;
     let e = exact(&renderer.prepare(&scene).unwrap())
         .unwrap_err()
         .to_string();
@@ -288,7 +288,7 @@ fn metrics_of_known_errors() {
 
 #[test]
 fn zone_plate_rings_reach_nyquist_at_the_edges() {
-    use txtmp::scene::TextureSource;
+    use txtmp_core::scene::TextureSource;
     let n = 256;
     let tex = Texture::zoneplate(n);
     let v = |i: u32, k: u32| f64::from(tex.texel(i, k)[0]);
@@ -318,7 +318,7 @@ fn zone_plate_rings_reach_nyquist_at_the_edges() {
 
 #[test]
 fn frontier_is_what_a_sweep_by_time_keeps() {
-    use txtmp::quality::{frontier, slowdown};
+    use txtmp_core::quality::{frontier, slowdown};
     let mut rng = Rng::new(4242);
     for _ in 0..200 {
         // A coarse grid, so that ties in time and error happen.

@@ -1,13 +1,13 @@
 //! Texture filters against independent truths: brute-force box sums and
 //! area integrals, constant textures, independent pyramid levels.
 
-use txtmp::sample::{
+use txtmp_core::sample::{
     Auto, Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sat, SumTable, Super, Tables,
     Trilinear,
 };
-use txtmp::sample::{Level, Order, Samples};
-use txtmp::scene::{Filter, FilterSpace, Wrap};
-use txtmp::texture::Texture;
+use txtmp_core::sample::{Level, Order, Samples};
+use txtmp_core::scene::{Filter, FilterSpace, Wrap};
+use txtmp_core::texture::Texture;
 
 use crate::support::Rng;
 
@@ -271,7 +271,7 @@ fn each_filter(f: &mut dyn FnMut(&str, FilterFn<'_>)) {
     f("trilinear", &|t, w, fp| t.sample(&Trilinear, w, fp));
     f("sat", &|t, w, fp| t.sample(&Sat, w, fp));
     f("sat-adaptive", &|t, w, fp| {
-        t.sample(&txtmp::sample::SatAdaptive, w, fp)
+        t.sample(&txtmp_core::sample::SatAdaptive, w, fp)
     });
     f("ewa", &|t, w, fp| t.sample(&Ewa, w, fp));
     f("ri2-4", &|t, w, fp| {
@@ -343,7 +343,7 @@ fn magnified_pixels_reconstruct_bilinearly() {
                 let b = t.sample(&Bilinear, wrap, &fp);
                 assert_eq!(t.sample(&Trilinear, wrap, &fp), b);
                 assert_eq!(t.sample(&Sat, wrap, &fp), b);
-                assert_eq!(t.sample(&txtmp::sample::SatAdaptive, wrap, &fp), b);
+                assert_eq!(t.sample(&txtmp_core::sample::SatAdaptive, wrap, &fp), b);
                 assert_eq!(t.sample(&Ewa, wrap, &fp), b);
                 assert_eq!(
                     t.sample(&Repeated::new(Order::new(2).unwrap()), wrap, &fp),
@@ -673,7 +673,7 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
 
 #[test]
 fn wrap_pairs_are_the_wrapped_index_and_its_neighbour() {
-    use txtmp::sample::{wrap_index, wrap_pair};
+    use txtmp_core::sample::{wrap_index, wrap_pair};
     for n in [1u32, 2, 3, 7, 8, 64] {
         for wrap in WRAPS {
             for i in -300..300 {
@@ -754,7 +754,7 @@ fn parallelogram_mean(tex: &Texture, wrap: Wrap, fp: &Footprint) -> [f64; 3] {
 
 #[test]
 fn adaptive_sat_approximates_the_parallelogram_better_than_its_box() {
-    use txtmp::sample::{SatAdaptive, TOLERANCE};
+    use txtmp_core::sample::{SatAdaptive, TOLERANCE};
     let mut rng = Rng::new(59);
     let tex = random_texture(&mut rng, 27, 23);
     let t = Tables::for_filter(tex.clone(), Filter::SatAdaptive);

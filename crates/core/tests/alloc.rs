@@ -7,7 +7,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use txtmp::{Control, Renderer, Scene};
+use txtmp_core::{Control, Renderer, Scene};
 
 struct Counting;
 

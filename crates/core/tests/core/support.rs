@@ -1,8 +1,11 @@
 //! Shared helpers: independent truths the tests compare against.
 
+/// The workspace root, where `examples/` lives.
+pub const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
 use glam::DVec3;
-use txtmp::mesh::{Shape, Superquadric};
-use txtmp::scene::Wrap;
+use txtmp_core::mesh::{Shape, Superquadric};
+use txtmp_core::scene::Wrap;
 
 /// `|c|^e`, written out for the implicit forms.
 fn p(c: f64, e: f64) -> f64 {

@@ -3,11 +3,11 @@
 use std::path::Path;
 
 use glam::{DVec2, DVec3};
-use txtmp::Model;
-use txtmp::io::model_file::{model_text, parse_model_str, read_model_file, write_model_file};
-use txtmp::io::obj::{obj_text, parse_obj};
-use txtmp::limits::{MAX_BEZIER_POINTS, MAX_BSPLINE_POINTS};
-use txtmp::mesh::{
+use txtmp_core::Model;
+use txtmp_core::io::model_file::{model_text, parse_model_str, read_model_file, write_model_file};
+use txtmp_core::io::obj::{obj_text, parse_obj};
+use txtmp_core::limits::{MAX_BEZIER_POINTS, MAX_BSPLINE_POINTS};
+use txtmp_core::mesh::{
     BSplineSurface, BezierSurface, ControlGrid, Geometry, Shape, Superquadric, Transform,
     TriangleMesh,
 };
@@ -177,9 +177,9 @@ f -5 -4 -3 -2 -1
 
 #[test]
 fn example_obj_is_a_closed_outward_tetrahedron() {
-    let tm = txtmp::io::obj::read_obj(Path::new(concat!(
+    let tm = txtmp_core::io::obj::read_obj(Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/examples/models/tetrahedron.obj"
+        "/../../examples/models/tetrahedron.obj"
     )))
     .unwrap();
     let mesh = tm.to_mesh().unwrap();

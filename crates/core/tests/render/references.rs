@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use txtmp::scene::Filter;
-use txtmp::{Scene, Target};
+use txtmp_core::scene::Filter;
+use txtmp_core::{Scene, Target};
 
 use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, output_dir, render};
 
@@ -13,7 +13,7 @@ use crate::support::{AXONOMETRIC, PERSPECTIVE, one_model, output_dir, render};
 fn check(name: &str, t: &Target) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/images/render");
     let path = dir.join(format!("{name}.png"));
-    let png = txtmp::render::write::png_bytes(t).unwrap();
+    let png = txtmp_core::render::write::png_bytes(t).unwrap();
     if std::env::var_os("TXTMP_BLESS").is_some() {
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(&path, &png).unwrap();
@@ -125,7 +125,7 @@ fn every_kind_in_every_mode() {
 
 #[test]
 fn thesis_figures() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
+    let dir = Path::new(crate::support::WORKSPACE).join("examples/scenes");
     for name in [
         "fig3_1_bezier",
         "fig3_2_bspline",

@@ -1,7 +1,7 @@
 //! The hand-built triangle mesh of thesis A.2.
 
 use glam::DVec3;
-use txtmp::mesh::TriangleMesh;
+use txtmp_core::mesh::TriangleMesh;
 
 use crate::support::Rng;
 

@@ -1,8 +1,8 @@
 //! Bézier and B-spline surfaces against independent evaluations.
 
 use glam::DVec3;
-use txtmp::limits::{MAX_BEZIER_POINTS, MAX_BSPLINE_POINTS};
-use txtmp::mesh::{BSplineSurface, BezierSurface, ControlGrid, bspline_basis, bspline_knots};
+use txtmp_core::limits::{MAX_BEZIER_POINTS, MAX_BSPLINE_POINTS};
+use txtmp_core::mesh::{BSplineSurface, BezierSurface, ControlGrid, bspline_basis, bspline_knots};
 
 use crate::support::Rng;
 

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use txtmp::io::model_file::read_model_file;
-use txtmp::io::obj::read_obj;
-use txtmp::{Error, Scene};
+use txtmp_core::io::model_file::read_model_file;
+use txtmp_core::io::obj::read_obj;
+use txtmp_core::{Error, Scene};
 
 use crate::files::tempdir;
 
@@ -190,7 +190,7 @@ fn scene_bspline_order_beyond_its_points() {
 fn scene_truncated_file() {
     let full = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/examples/scenes/fig3_1_bezier.toml"
+        "/../../examples/scenes/fig3_1_bezier.toml"
     ))
     .unwrap();
     // Cut inside the control-point array: a syntax error at the end.

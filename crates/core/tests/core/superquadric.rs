@@ -1,7 +1,7 @@
 //! Superquadric vertices against their implicit equations; normals against
 //! the implicit gradient.
 
-use txtmp::mesh::{Shape, Superquadric};
+use txtmp_core::mesh::{Shape, Superquadric};
 
 use crate::support::{gradient, implicit_terms, shapes};
 

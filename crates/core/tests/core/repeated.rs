@@ -1,10 +1,10 @@
 //! Repeated integration (`ri2`–`ri4`) against brute force: kernel sums
 //! written out as explicit convolutions of boxes, exact bit for bit.
 
-use txtmp::sample::Order;
-use txtmp::sample::{Footprint, MAX_WIDTH, Repeated, RepeatedTable, Tables, pad};
-use txtmp::scene::{Filter, FilterSpace, Wrap};
-use txtmp::texture::Texture;
+use txtmp_core::sample::Order;
+use txtmp_core::sample::{Footprint, MAX_WIDTH, Repeated, RepeatedTable, Tables, pad};
+use txtmp_core::scene::{Filter, FilterSpace, Wrap};
+use txtmp_core::texture::Texture;
 
 use crate::filters::{WRAPS, random_texture};
 use crate::support::{Rng, wrapped};

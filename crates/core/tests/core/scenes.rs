@@ -3,13 +3,13 @@
 use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DVec2, DVec3};
-use txtmp::mesh::{Transform, world_from_object};
-use txtmp::sample::{Level, Samples};
-use txtmp::scene::{Filter, Hidden, Mapping, Mode, Projection, Shading, TextureSource, Wrap};
-use txtmp::{Geometry, Scene};
+use txtmp_core::mesh::{Transform, world_from_object};
+use txtmp_core::sample::{Level, Samples};
+use txtmp_core::scene::{Filter, Hidden, Mapping, Mode, Projection, Shading, TextureSource, Wrap};
+use txtmp_core::{Geometry, Scene};
 
 fn examples() -> Vec<PathBuf> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(crate::support::WORKSPACE);
     let mut files: Vec<PathBuf> = ["examples/scenes", "examples/quality"]
         .iter()
         .flat_map(|d| std::fs::read_dir(root.join(d)).unwrap())
@@ -278,7 +278,7 @@ transform = [{ scale = [-1, 1, 1] }]
 
 #[test]
 fn mesh_paths_resolve_against_the_scene_folder() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes/mesh_files.toml");
+    let path = Path::new(crate::support::WORKSPACE).join("examples/scenes/mesh_files.toml");
     let scene = Scene::from_file(&path).unwrap();
     // The model file's own rotation comes before the scene's translation.
     let pillow = &scene.models[1].model;

@@ -1,9 +1,9 @@
 //! Extreme parameters and degenerate input still give finite meshes.
 
 use glam::{DVec3, Vec3};
-use txtmp::Mesh;
-use txtmp::limits::MAX_BEZIER_POINTS;
-use txtmp::mesh::{BSplineSurface, BezierSurface, ControlGrid};
+use txtmp_core::Mesh;
+use txtmp_core::limits::MAX_BEZIER_POINTS;
+use txtmp_core::mesh::{BSplineSurface, BezierSurface, ControlGrid};
 
 use crate::support::shapes;
 
@@ -85,7 +85,7 @@ fn degenerate_control_grids() {
 
 #[test]
 fn near_zero_area_triangles_get_a_defined_normal() {
-    let mut tm = txtmp::mesh::TriangleMesh::new();
+    let mut tm = txtmp_core::mesh::TriangleMesh::new();
     tm.add_triangle(DVec3::ZERO, DVec3::X, DVec3::new(0.5, 1e-12, 0.0));
     tm.add_triangle(DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
     let mesh = tm.to_mesh().unwrap();

@@ -2,8 +2,8 @@
 //! and watertight scan conversion.
 
 use glam::{DVec3, Vec2};
-use txtmp::view::View;
-use txtmp::{Renderer, Target};
+use txtmp_core::view::View;
+use txtmp_core::{Renderer, Target};
 
 use crate::support::{one_model, render, scene};
 
@@ -39,7 +39,7 @@ fn a_vertex_projected_by_hand_lands_on_its_pixel() {
 
 /// The unit square [0, 1]² at z = 0 with (u, v) = (x, y), seen from above
 /// so that pixel (x, y) of an n×n image covers texel (x, y), unshaded.
-fn square(n: u32, texture: &str, filter: &str) -> txtmp::Scene {
+fn square(n: u32, texture: &str, filter: &str) -> txtmp_core::Scene {
     square_with(
         n,
         &format!("filter = \"{filter}\"\nshading = \"none\""),
@@ -75,7 +75,7 @@ fn a_checker_square_reproduces_its_texels_exactly() {
     assert_eq!(t.color, p.color);
 }
 
-fn coverage(scene: &txtmp::Scene) -> Target {
+fn coverage(scene: &txtmp_core::Scene) -> Target {
     let r = Renderer::new(2);
     let p = r.prepare(scene).unwrap();
     let mut t = p.new_target().unwrap();
@@ -171,7 +171,7 @@ fn closed_meshes_are_covered_watertight_at_many_orientations() {
 
 /// The square of `square`, with `[render]` and `[light]` keys and layers
 /// (point sampling unless `render_opts` says otherwise).
-fn square_with(n: u32, render_opts: &str, light: &str, layers: &str) -> txtmp::Scene {
+fn square_with(n: u32, render_opts: &str, light: &str, layers: &str) -> txtmp_core::Scene {
     scene(&format!(
         r#"
 [output]
@@ -313,7 +313,7 @@ fn an_image_texture_appears_upright() {
     let img = image::RgbImage::from_raw(2, 2, vec![255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255])
         .unwrap();
     img.save(&path).unwrap();
-    let tex = txtmp::texture::Texture::load(&path).unwrap();
+    let tex = txtmp_core::texture::Texture::load(&path).unwrap();
     // Rows are stored from the bottom (t = 0): texel (0, 0) is bottom-left.
     assert_eq!(tex.texel(0, 0), [0, 0, 255]);
     assert_eq!(tex.texel(1, 1), [0, 255, 0]);

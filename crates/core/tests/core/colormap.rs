@@ -1,11 +1,11 @@
 //! The 8-bit colormap: nearest entries against a scan of every entry,
 //! the thesis's file against corrupt input, the strategies' guarantees.
 
-use txtmp::colormap::{
+use txtmp_core::colormap::{
     Indexed8, MAGIC, Nearest, from_bytes, quantize, read_indexed, to_bytes, uniform_palette,
     write_indexed,
 };
-use txtmp::scene::{Colormap, Dither};
+use txtmp_core::scene::{Colormap, Dither};
 
 fn fill(w: u32, h: u32, rgb: &[[u8; 3]]) -> Indexed8 {
     quantize(w, h, rgb, Colormap::Fill, Dither::None, 256)
@@ -430,7 +430,9 @@ fn indexed_pngs_of_every_bit_depth_read_back() {
             enc.set_palette(palette.clone());
             enc.write_header().unwrap().write_image_data(&data).unwrap();
         }
-        let img = txtmp::colormap::from_png(&bytes).unwrap().expect("indexed");
+        let img = txtmp_core::colormap::from_png(&bytes)
+            .unwrap()
+            .expect("indexed");
         assert_eq!(img.index(), &index[..], "{bits} bits");
         for k in 0..colours {
             assert_eq!(img.clut[k], [k as u8, 255 - k as u8, 17]);
@@ -440,8 +442,11 @@ fn indexed_pngs_of_every_bit_depth_read_back() {
             "unused entries are black"
         );
         // Written back by txtmp and read again: the same image.
-        let again = txtmp::colormap::to_png(&img).unwrap();
-        assert_eq!(txtmp::colormap::from_png(&again).unwrap().unwrap(), img);
+        let again = txtmp_core::colormap::to_png(&img).unwrap();
+        assert_eq!(
+            txtmp_core::colormap::from_png(&again).unwrap().unwrap(),
+            img
+        );
     }
     // An RGB PNG is not indexed; garbage is an error.
     let mut rgb = Vec::new();
@@ -453,8 +458,8 @@ fn indexed_pngs_of_every_bit_depth_read_back() {
             .write_image_data(&[9; 12])
             .unwrap();
     }
-    assert!(txtmp::colormap::from_png(&rgb).unwrap().is_none());
-    let e = txtmp::colormap::from_png(b"\x89PNG nonsense")
+    assert!(txtmp_core::colormap::from_png(&rgb).unwrap().is_none());
+    let e = txtmp_core::colormap::from_png(b"\x89PNG nonsense")
         .unwrap_err()
         .to_string();
     assert!(e.contains("cannot decode"), "{e}");

@@ -2,14 +2,14 @@
 //! against the rounded filters, constants, and box averages of the decoded
 //! texels written out.
 
-use txtmp::color_space::{rgb_of_uvw_star, srgb_decode, srgb_encode, uvw_star};
-use txtmp::sample::{
+use txtmp_core::color_space::{rgb_of_uvw_star, srgb_decode, srgb_encode, uvw_star};
+use txtmp_core::sample::{
     Bilinear, Ewa, Footprint, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Tables,
     Trilinear,
 };
-use txtmp::sample::{Order, Samples};
-use txtmp::scene::{Filter, FilterSpace, Wrap};
-use txtmp::texture::Texture;
+use txtmp_core::sample::{Order, Samples};
+use txtmp_core::scene::{Filter, FilterSpace, Wrap};
+use txtmp_core::texture::Texture;
 
 use crate::filters::{WRAPS, brute_mean_by, footprints, random_texture};
 use crate::support::Rng;

@@ -11,7 +11,7 @@ fn case(
     camera: &str,
     render_opts: &str,
     model: &str,
-) -> (txtmp::Target, txtmp::RenderStats) {
+) -> (txtmp_core::Target, txtmp_core::RenderStats) {
     let s = one_model(size, camera, render_opts, &format!("{model}{CHECKER}"));
     let (t, stats) = render(&s, 2);
     assert_finite(&t, what);
