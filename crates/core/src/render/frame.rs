@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::Target;
 use super::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
-use super::pool::{Pool, Shards};
+use super::pool::{Cut, Pool};
 use super::raster::{PixelOp, RasterTri, ScreenVert, Setup};
 use super::shade::{BandRows, Counts, Coverage, Pending, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
@@ -102,12 +102,9 @@ fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) -> u
     let (light, diffuse, ambient) = p.light;
     // A wireframe shows no shading.
     let lit = p.shading == Shading::Gouraud && p.mode != Mode::Wireframe;
-    let out = Shards::new(verts);
-    pool.run(total.div_ceil(VERTEX_CHUNK), &|c| {
+    let chunks = Cut::new(verts, VERTEX_CHUNK);
+    pool.for_each_chunk_mut(total.div_ceil(VERTEX_CHUNK), chunks, &|c, out| {
         let start = c * VERTEX_CHUNK;
-        let end = (start + VERTEX_CHUNK).min(total);
-        // SAFETY: chunk c alone writes start..end.
-        let out = unsafe { out.range(start, end) };
         let mut m = model_of(&p.vertex_start, start);
         for (k, o) in out.iter_mut().enumerate() {
             let g = start + k;
@@ -146,11 +143,10 @@ fn build_triangles(
         scratch.chunks.resize_with(count, Vec::new);
     }
     let verts = &scratch.verts;
-    let out = Shards::new(&mut scratch.chunks[..count]);
+    let lists = Cut::new(&mut scratch.chunks[..count], 1);
     let [outside, culled, clipped, drawn, empty] = [0; 5].map(AtomicU64::new);
-    pool.run(count, &|c| {
-        // SAFETY: chunk c alone writes its list.
-        let list = &mut unsafe { out.range(c, c + 1) }[0];
+    pool.for_each_chunk_mut(count, lists, &|c, list| {
+        let list = &mut list[0];
         list.clear();
         let start = c * TRIANGLE_CHUNK;
         let end = (start + TRIANGLE_CHUNK).min(total);
@@ -284,34 +280,36 @@ fn draw_bands(
     let w_us = w as usize;
     let scratch = &target.scratch;
     let lists = &scratch.chunks[..chunks];
-    let color = Shards::new(&mut target.color);
-    let depth = Shards::new(&mut target.depth);
-    let coverage = Shards::new(&mut target.coverage);
+    // Band b owns rows b·BAND_ROWS onwards of each buffer; the coverage
+    // counts only in the coverage pass.
+    let band_len = BAND_ROWS as usize * w_us;
+    let coverage: &mut [u16] = if pass == Pass::Coverage {
+        &mut target.coverage
+    } else {
+        &mut []
+    };
+    let cuts = (
+        Cut::new(&mut target.color, band_len),
+        Cut::new(&mut target.depth, band_len),
+        Cut::new(coverage, band_len),
+    );
     let (shaded, samples, magnified, blends) = (
         AtomicU64::new(0),
         AtomicU64::new(0),
         AtomicU64::new(0),
         AtomicU64::new(0),
     );
-    pool.run(p.bands(), &|b| {
+    pool.for_each_chunk_mut(p.bands(), cuts, &|b, (color, depth, coverage)| {
         if control.cancel.load(Ordering::Relaxed) {
             return;
         }
         let y0 = b as u32 * BAND_ROWS;
         let y1 = (y0 + BAND_ROWS).min(h);
-        let (lo, hi) = (y0 as usize * w_us, y1 as usize * w_us);
-        // SAFETY: band b alone owns rows y0..y1.
-        let mut rows = unsafe {
-            BandRows {
-                color: color.range(lo, hi),
-                depth: depth.range(lo, hi),
-                coverage: if pass == Pass::Coverage {
-                    coverage.range(lo, hi)
-                } else {
-                    &mut []
-                },
-                row: 0,
-            }
+        let mut rows = BandRows {
+            color,
+            depth,
+            coverage,
+            row: 0,
         };
         let entries =
             &scratch.bin[scratch.bin_start[b] as usize..scratch.bin_start[b + 1] as usize];

@@ -9,6 +9,7 @@
 //! which is what makes lending the pointer sound. Mutex and Condvar do not
 //! allocate.
 
+use std::marker::PhantomData;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
@@ -184,33 +185,159 @@ impl Drop for Pool {
     }
 }
 
-/// Mutable access to disjoint elements of a slice from parallel tasks.
-pub(crate) struct Shards<T> {
+/// A mutable slice cut into numbered chunks of `size` elements (the last
+/// shorter, those past the end empty), for [`Pool::for_each_chunk_mut`].
+pub(crate) struct Cut<'a, T> {
     ptr: *mut T,
     len: usize,
+    size: usize,
+    _slice: PhantomData<&'a mut [T]>,
 }
 
-// SAFETY: callers of `get`/`range` promise disjoint access per task.
-unsafe impl<T: Send> Sync for Shards<T> {}
-unsafe impl<T: Send> Send for Shards<T> {}
+// SAFETY: a `Cut` hands out disjoint chunks of a `&mut [T]` to tasks on
+// other threads, as `split_at_mut` would: sound for `T: Send`.
+unsafe impl<T: Send> Sync for Cut<'_, T> {}
+// SAFETY: as above; it owns the unique borrow of the slice.
+unsafe impl<T: Send> Send for Cut<'_, T> {}
 
-impl<T> Shards<T> {
-    pub(crate) fn new(slice: &mut [T]) -> Self {
+impl<'a, T> Cut<'a, T> {
+    /// `slice` in chunks of `size` elements (at least 1).
+    pub(crate) fn new(slice: &'a mut [T], size: usize) -> Self {
         Self {
             ptr: slice.as_mut_ptr(),
             len: slice.len(),
+            size: size.max(1),
+            _slice: PhantomData,
+        }
+    }
+}
+
+/// Slices cut alike into numbered chunks: one [`Cut`] or a tuple of them.
+pub(crate) trait Chunks: Sync {
+    /// Chunk i of each slice.
+    type Chunk;
+
+    /// Chunk `i`.
+    ///
+    /// # Safety
+    /// No index may be taken twice while an earlier result lives.
+    unsafe fn chunk(&self, i: usize) -> Self::Chunk;
+}
+
+impl<'a, T: Send> Chunks for Cut<'a, T> {
+    type Chunk = &'a mut [T];
+
+    unsafe fn chunk(&self, i: usize) -> &'a mut [T] {
+        let start = i.saturating_mul(self.size).min(self.len);
+        let end = start.saturating_add(self.size).min(self.len);
+        // SAFETY: in bounds of the borrowed slice, which lives for 'a;
+        // chunks of distinct indices are disjoint, and the caller takes
+        // each index once.
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), end - start) }
+    }
+}
+
+impl<A: Chunks, B: Chunks> Chunks for (A, B) {
+    type Chunk = (A::Chunk, B::Chunk);
+
+    unsafe fn chunk(&self, i: usize) -> Self::Chunk {
+        // SAFETY: the caller's promise, passed on.
+        unsafe { (self.0.chunk(i), self.1.chunk(i)) }
+    }
+}
+
+impl<A: Chunks, B: Chunks, C: Chunks> Chunks for (A, B, C) {
+    type Chunk = (A::Chunk, B::Chunk, C::Chunk);
+
+    unsafe fn chunk(&self, i: usize) -> Self::Chunk {
+        // SAFETY: the caller's promise, passed on.
+        unsafe { (self.0.chunk(i), self.1.chunk(i), self.2.chunk(i)) }
+    }
+}
+
+impl Pool {
+    /// Calls `task(i, chunk i)` for every i in `0..count`, spread over the
+    /// pool: a safe way for tasks to write disjoint parts of slices.
+    ///
+    /// # Panics
+    /// As [`Pool::run`].
+    pub(crate) fn for_each_chunk_mut<C: Chunks>(
+        &self,
+        count: usize,
+        chunks: C,
+        task: &(dyn Fn(usize, C::Chunk) + Sync),
+    ) {
+        // SAFETY: `run` calls each index of 0..count exactly once.
+        self.run(count, &|i| task(i, unsafe { chunks.chunk(i) }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Run under Miri too: `cargo +nightly miri test -p txtmp-core pool`.
+
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    use super::{Cut, Pool};
+
+    #[test]
+    fn pool_runs_every_task_once_on_every_thread_count() {
+        for threads in 1..=3 {
+            let pool = Pool::new(threads);
+            for count in [0, 1, 2, 7] {
+                let hits: Vec<AtomicUsize> = (0..count).map(|_| AtomicUsize::new(0)).collect();
+                pool.run(count, &|i| {
+                    hits[i].fetch_add(1, Ordering::Relaxed);
+                });
+                assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == 1));
+            }
         }
     }
 
-    /// The elements `start..end`.
-    ///
-    /// # Safety
-    /// No other live reference may overlap the range, and the slice given
-    /// to [`Shards::new`] must outlive the result.
-    #[allow(clippy::mut_from_ref)]
-    pub(crate) unsafe fn range(&self, start: usize, end: usize) -> &mut [T] {
-        assert!(start <= end && end <= self.len, "shard out of range");
-        // SAFETY: in bounds; exclusivity is the caller's promise.
-        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), end - start) }
+    #[test]
+    fn pool_chunks_cover_each_slice_once() {
+        let pool = Pool::new(3);
+        let mut a = vec![0u32; 23];
+        let mut b = vec![0u8; 46];
+        let mut none: Vec<u16> = Vec::new();
+        // Chunks of 5 and 10: five tasks, the last ones short, the sixth
+        // past the end and empty.
+        let cuts = (
+            Cut::new(&mut a, 5),
+            Cut::new(&mut b, 10),
+            Cut::new(&mut none, 5),
+        );
+        pool.for_each_chunk_mut(6, cuts, &|i, (a, b, none)| {
+            assert!(none.is_empty());
+            for v in a.iter_mut() {
+                *v += i as u32 + 1;
+            }
+            for v in b.iter_mut() {
+                *v += i as u8 + 1;
+            }
+        });
+        let want = |k: usize, size: usize| (k / size) as u32 + 1;
+        assert!(a.iter().enumerate().all(|(k, &v)| v == want(k, 5)), "{a:?}");
+        assert!(
+            b.iter()
+                .enumerate()
+                .all(|(k, &v)| u32::from(v) == want(k, 10)),
+            "{b:?}"
+        );
+    }
+
+    #[test]
+    fn pool_passes_a_task_panic_on_after_every_thread_stops() {
+        let pool = Pool::new(2);
+        let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            pool.run(4, &|i| assert_ne!(i, 2, "task 2 fails"));
+        }));
+        assert!(result.is_err());
+        // The pool still works after a panic.
+        let n = AtomicUsize::new(0);
+        pool.run(4, &|_| {
+            n.fetch_add(1, Ordering::Relaxed);
+        });
+        assert_eq!(n.into_inner(), 4);
     }
 }
