@@ -13,6 +13,17 @@ fn txtmp(args: &[&str]) -> Output {
         .expect("txtmp runs")
 }
 
+/// Asserts that `run` exited 0, showing its error output if not.
+#[track_caller]
+fn assert_ok(run: &Output) {
+    assert!(
+        run.status.success(),
+        "exit {:?}\n{}",
+        run.status.code(),
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
 fn workspace(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../..")
@@ -37,11 +48,7 @@ fn mesh_writes_every_model_of_a_scene_as_obj() {
         "-o",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let text = std::fs::read_to_string(&out).unwrap();
     // One group per model, named as in the scene, with the library's meshes.
     let groups: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("o ")).collect();
@@ -79,11 +86,7 @@ fn mesh_reads_model_files_too() {
         out.to_str().unwrap(),
         "-v",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     assert!(String::from_utf8_lossy(&run.stderr).contains("triangles"));
     assert!(parse_obj(&std::fs::read_to_string(&out).unwrap()).is_ok());
 }
@@ -149,7 +152,7 @@ fn a_failed_export_keeps_the_old_file() {
 #[test]
 fn help_explains_the_mesh_command() {
     let run = txtmp(&["mesh", "--help"]);
-    assert!(run.status.success());
+    assert_ok(&run);
     let help = String::from_utf8_lossy(&run.stdout);
     for word in ["OBJ", "--output", "vt", "vn", "atomically"] {
         assert!(help.contains(word), "no {word} in:\n{help}");
@@ -233,11 +236,7 @@ fn render_writes_the_frame_the_library_draws() {
         "3",
         "--verbose",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     assert!(String::from_utf8_lossy(&run.stderr).contains("pixels shaded"));
     let png = image::open(&out).unwrap().to_rgb8();
     let mut scene = Scene::from_file(&scene_path).unwrap();
@@ -264,11 +263,7 @@ fn render_writes_the_frame_the_library_draws() {
         "--filter-space",
         "linear",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let png = image::open(&lin).unwrap().to_rgb8();
     let mut scene = Scene::from_file(&checkers).unwrap();
     scene.output.size = [64, 48];
@@ -294,11 +289,7 @@ fn render_writes_the_frame_the_library_draws() {
         "--filter",
         "point",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     assert!(
         std::fs::read(&exr)
             .unwrap()
@@ -413,11 +404,7 @@ fn quality_measures_every_filter_on_every_scene() {
     std::fs::write(scenes.join("photo_plane.toml"), photo).unwrap();
     let report = dir.join("report");
     let run = quality(&scenes, &report, "point,sat,super:4", 4, &[]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let csv = std::fs::read_to_string(report.join("results.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
@@ -493,11 +480,7 @@ fn quality_measures_the_peer_in_the_same_run() {
         "--filter",
         "trilinear",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let script = dir.join("fake_peer.sh");
     std::fs::write(
         &script,
@@ -520,11 +503,7 @@ fn quality_measures_the_peer_in_the_same_run() {
     ];
     let peer_args = [&peer[..], &[script.to_str().unwrap()]].concat();
     let run = quality(&scenes, &report, "trilinear,sat", 4, &peer_args);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let csv = std::fs::read_to_string(report.join("results.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
@@ -570,11 +549,7 @@ fn quantize_writes_indexed_png_and_the_thesis_format_and_reports() {
         "--size",
         "96x64",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let original = image::open(&src).unwrap().to_rgb8();
     for (strategy, dither) in [("adaptive", "none"), ("uniform", "fs"), ("fill", "ordered")] {
         let png = dir.join(format!("{strategy}_{dither}.png"));
@@ -591,11 +566,7 @@ fn quantize_writes_indexed_png_and_the_thesis_format_and_reports() {
                 dither,
                 "--report",
             ]);
-            assert!(
-                run.status.success(),
-                "{}",
-                String::from_utf8_lossy(&run.stderr)
-            );
+            assert_ok(&run);
             let report = String::from_utf8_lossy(&run.stdout);
             assert!(
                 report.contains("PSNR") && report.contains("ΔE00"),
@@ -669,11 +640,7 @@ fn render_shows_the_frame_through_the_colormap() {
         "--dither",
         "fs",
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    assert_ok(&run);
     let indexed = txtmp_core::colormap::from_png(&std::fs::read(&eight).unwrap())
         .unwrap()
         .unwrap();
@@ -717,11 +684,7 @@ fn render_shows_the_frame_through_the_colormap() {
                 ]
                 .concat(),
             );
-            assert!(
-                run.status.success(),
-                "{}",
-                String::from_utf8_lossy(&run.stderr)
-            );
+            assert_ok(&run);
             std::fs::read(&out).unwrap()
         })
         .collect();

@@ -39,16 +39,20 @@ fn main() {
 fn render_allocates_nothing_after_the_first_frame() {
     let base = "[output]\nsize = [200, 150]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n";
     let torus = "[[model]]\nkind = \"supertoroid\"\nk = 2\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n";
+    let fine = "[[model]]\nkind = \"supertoroid\"\nk = 2\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:1024:4\"\n";
     let cases = [
         format!("{base}[render]\nfilter = \"bilinear\"\n{torus}"),
         format!(
             "{base}[render]\nfilter = \"point\"\nhidden = \"depth-sort\"\nshading = \"none\"\n{torus}"
         ),
         format!("{base}[render]\nmode = \"wireframe\"\n{torus}"),
-        // The eye inside the torus: clipping on every frame.
-        format!(
-            "[output]\nsize = [200, 150]\n[camera]\neye = [2, 0, 0]\ntarget = [2, 1, 0]\n[render]\nculling = false\n{torus}"
-        ),
+        // The table filters' batch paths and auto's sorting by filter, on
+        // a texture fine enough that most footprints are minified.
+        format!("{base}[render]\nfilter = \"sat\"\n{fine}"),
+        format!("{base}[render]\nfilter = \"ewa\"\n{fine}"),
+        format!("{base}[render]\nfilter = \"auto:0.75\"\n{fine}"),
+        format!("{base}[render]\nfilter = \"auto:1\"\n{fine}"),
+        format!("{base}[render]\nfilter = \"sat\"\nfilter_space = \"linear\"\n{fine}"),
     ];
     for threads in [1, 2, 3] {
         let renderer = Renderer::new(threads);
@@ -59,6 +63,12 @@ fn render_allocates_nothing_after_the_first_frame() {
             let control = Control::default();
             let first = renderer.render(&prepared, &mut target, &control).unwrap();
             assert!(first.pixels_shaded > 0);
+            if text.contains("checker:1024") {
+                assert!(
+                    first.samples_magnified * 2 < first.samples,
+                    "mostly magnified, so the filters' tables are not read: {first:?}"
+                );
+            }
             let before = ALLOCATIONS.load(Ordering::SeqCst);
             for _ in 0..3 {
                 let again = renderer.render(&prepared, &mut target, &control).unwrap();

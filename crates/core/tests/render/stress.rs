@@ -1,6 +1,10 @@
 //! Hard cases: the eye inside or on a surface, geometry behind it, huge and
 //! tiny scales, tiny and huge images, millions of triangles.
 
+use txtmp_core::glam::DVec3;
+use txtmp_core::scene::Projection;
+use txtmp_core::{Control, Renderer};
+
 use crate::support::{assert_finite, one_model, render};
 
 const CHECKER: &str = "\n[[model.layer]]\ntexture = \"checker:64:8\"";
@@ -18,9 +22,113 @@ fn case(
     (t, stats)
 }
 
+/// The distance along the line of sight to the first point beyond `near`
+/// where `f` changes sign on the ray from `eye` along the unit `d`
+/// (`forward` the unit line of sight), by marching in steps of `step` up to
+/// `reach` and bisecting; `None` if the ray meets nothing.
+fn ray_cast(
+    f: &dyn Fn(DVec3) -> f64,
+    eye: DVec3,
+    d: DVec3,
+    forward: DVec3,
+    near: f64,
+) -> Option<f64> {
+    let (step, reach) = (1e-3, 20.0);
+    let mut t0 = near / d.dot(forward);
+    let mut f0 = f(eye + t0 * d);
+    while t0 < reach {
+        let t1 = t0 + step;
+        let f1 = f(eye + t1 * d);
+        if f0 == 0.0 || (f0 < 0.0) != (f1 < 0.0) {
+            let (mut lo, mut hi) = (t0, t1);
+            for _ in 0..50 {
+                let mid = 0.5 * (lo + hi);
+                if (f(eye + mid * d) < 0.0) == (f0 < 0.0) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return Some(0.5 * (lo + hi) * d.dot(forward));
+        }
+        (t0, f0) = (t1, f1);
+    }
+    None
+}
+
+/// Renders a one-model scene and compares every pixel with a ray cast of
+/// the model's implicit form `f` through the pixel's centre: where both
+/// see the surface, the distance along the line of sight from the depth
+/// buffer (near / depth) is the cast one within `tolerance` (relative;
+/// the mesh's facets stand in for the curve); the two disagree about
+/// whether there is a surface on at most `edges` of the pixels (the
+/// silhouettes). Returns the pixels the cast sees.
+fn against_ray_cast(
+    what: &str,
+    size: [u32; 2],
+    camera: &str,
+    model: &str,
+    f: &dyn Fn(DVec3) -> f64,
+    tolerance: f64,
+    edges: f64,
+) -> usize {
+    let scene = one_model(
+        size,
+        camera,
+        "culling = false",
+        &format!("{model}{CHECKER}"),
+    );
+    let renderer = Renderer::new(2);
+    let prepared = renderer.prepare(&scene).unwrap();
+    let mut t = prepared.new_target().unwrap();
+    renderer
+        .render(&prepared, &mut t, &Control::default())
+        .unwrap();
+    assert_finite(&t, what);
+    let near = prepared.view().near;
+    let cam = &scene.camera;
+    let Projection::Perspective { fov_y_deg } = cam.projection else {
+        panic!("{what}: a perspective camera");
+    };
+    let forward = (cam.target - cam.eye).normalize();
+    let right = forward.cross(cam.up).normalize();
+    let up = right.cross(forward);
+    let half = (fov_y_deg.to_radians() / 2.0).tan();
+    let [w, h] = size.map(f64::from);
+    let (mut seen, mut disagree, mut worst) = (0, 0, 0.0f64);
+    for y in 0..size[1] {
+        for x in 0..size[0] {
+            let ndc_x = 2.0 * (f64::from(x) + 0.5) / w - 1.0;
+            let ndc_y = 1.0 - 2.0 * (f64::from(y) + 0.5) / h;
+            let d = (forward + right * (ndc_x * half * w / h) + up * (ndc_y * half)).normalize();
+            let cast = ray_cast(f, cam.eye, d, forward, near);
+            let depth = f64::from(t.depth[(y * size[0] + x) as usize]);
+            match (cast, depth > 0.0) {
+                (Some(z), true) => {
+                    seen += 1;
+                    worst = worst.max((near / depth - z).abs() / z);
+                }
+                (None, false) => {}
+                _ => disagree += 1,
+            }
+        }
+    }
+    let pixels = (size[0] * size[1]) as usize;
+    assert!(
+        (disagree as f64) <= edges * pixels as f64,
+        "{what}: {disagree} of {pixels} pixels disagree with the ray cast about coverage"
+    );
+    assert!(
+        worst <= tolerance,
+        "{what}: distance off the ray cast by {worst:.4} (relative), over {tolerance}"
+    );
+    seen
+}
+
 #[test]
 fn the_eye_inside_or_on_a_surface() {
-    // Inside the tube of a supertoroid, looking along it.
+    // Inside the tube of a supertoroid, looking along it: walled in on
+    // every side, so every pixel sees the tube.
     let (_, s) = case(
         "inside torus",
         [128, 96],
@@ -28,18 +136,32 @@ fn the_eye_inside_or_on_a_surface() {
         "culling = false",
         "kind = \"supertoroid\"\nk = 2.5\nsegments = [64, 32]",
     );
-    // Walled in on every side: every pixel is shaded.
     assert!(s.outside > 0 && s.pixels_shaded == 128 * 96, "{s:?}");
-    // Exactly on a sphere, looking at its centre.
-    let (_, s) = case(
+    // The torus (√(x² + y²) − k)² + z² = 1, k = 2.5.
+    let torus = |k: f64| move |p: DVec3| (p.truncate().length() - k).powi(2) + p.z * p.z - 1.0;
+    let seen = against_ray_cast(
+        "inside torus",
+        [128, 96],
+        "eye = [2.5, 0, 0]\ntarget = [2.5, 1, 0]",
+        "kind = \"supertoroid\"\nk = 2.5\nsegments = [64, 32]",
+        &torus(2.5),
+        0.02,
+        0.0,
+    );
+    assert_eq!(seen, 128 * 96);
+    // Exactly on the unit sphere, looking at its centre: every ray meets
+    // the far side, at 2·cos θ from the eye.
+    let seen = against_ray_cast(
         "on sphere",
         [128, 96],
         "eye = [1, 0, 0]\ntarget = [0, 0, 0]",
-        "culling = false",
         "kind = \"superellipsoid\"\nsegments = [64, 32]",
+        &|p: DVec3| p.length_squared() - 1.0,
+        0.005,
+        0.0,
     );
-    assert!(s.pixels_shaded > 0, "{s:?}");
-    // Half the scene behind the eye.
+    assert_eq!(seen, 128 * 96);
+    // In the hole of a torus (k = 3), with half of it behind the eye.
     let (_, s) = case(
         "behind",
         [128, 96],
@@ -47,7 +169,17 @@ fn the_eye_inside_or_on_a_surface() {
         "",
         "kind = \"supertoroid\"\nk = 3\nsegments = [64, 32]",
     );
-    assert!(s.outside > 0 && s.pixels_shaded > 0, "{s:?}");
+    assert!(s.outside > 0, "{s:?}");
+    let seen = against_ray_cast(
+        "behind",
+        [128, 96],
+        "eye = [0, 0, 0]\ntarget = [1, 0, 0]",
+        "kind = \"supertoroid\"\nk = 3\nsegments = [64, 32]",
+        &torus(3.0),
+        0.03,
+        0.002,
+    );
+    assert!(seen > 128 * 96 / 10, "the tube covers {seen} pixels");
 }
 
 #[test]

@@ -38,12 +38,27 @@ pub fn output_dir() -> PathBuf {
     dir
 }
 
-/// Asserts that no buffer holds a NaN.
+/// Asserts what every buffer of a rendered target guarantees: colour and
+/// depth hold one value a pixel, every depth is finite and in [0, 1] (1 at
+/// the near plane, 0 where nothing was drawn), and the coverage counts are
+/// empty or one a pixel. (Colours are bytes: always in range.)
 pub fn assert_finite(t: &Target, what: &str) {
+    let n = t.width() as usize * t.height() as usize;
+    assert_eq!(t.color.len(), n, "{what}: colour buffer size");
+    assert_eq!(t.depth.len(), n, "{what}: depth buffer size");
     assert!(
-        t.depth.iter().all(|d| d.is_finite()),
-        "{what}: NaN or infinite depth"
+        t.coverage.is_empty() || t.coverage.len() == n,
+        "{what}: coverage buffer size {}",
+        t.coverage.len()
     );
+    if let Some((i, d)) = t
+        .depth
+        .iter()
+        .enumerate()
+        .find(|(_, d)| !(0.0..=1.0).contains(*d))
+    {
+        panic!("{what}: depth {d} at pixel {i}, outside [0, 1] or not finite");
+    }
 }
 
 pub const PERSPECTIVE: &str = "eye = [3.0, -4.0, 2.5]\ntarget = [0, 0, 0]\nfov_y_deg = 40";
