@@ -13,14 +13,18 @@
 //! a whole are at least one texel across, so thin footprints do not alias.
 
 use super::Wrap;
+
 use super::sat::Way;
-use super::{Footprint, Kernel, Needs, Tables, Unrounded, clean, round_byte};
+
+use super::footprint::{Footprint, clean};
+use super::round::{Unrounded, round_byte};
+use super::tables::{Kernel, Needs, Tables};
 
 /// Most strips per footprint.
-pub const MAX_STRIPS: usize = 32;
+pub(crate) const MAX_STRIPS: usize = 32;
 
 /// Largest share of the footprint's area the rectangles may get wrong.
-pub const TOLERANCE: f64 = 1.0 / 64.0;
+pub(crate) const TOLERANCE: f64 = 1.0 / 64.0;
 
 /// Glassner's adaptive summed-area-table filter.
 #[derive(Clone, Copy, Debug, Default)]

@@ -34,24 +34,25 @@
 //! path, and put back in order: on stack arrays, nothing allocated.
 
 use super::Wrap;
-use super::{
-    Bilinear, Footprint, Jitter, Kernel, Level, Needs, Samples, Sat, SatAdaptive, Super, Tables,
-    bilinear, bilinear_mean,
-};
+
+use super::bilinear::{bilinear, bilinear_mean};
+use super::footprint::Footprint;
+use super::tables::{Kernel, Needs, Tables};
+use super::{Bilinear, Jitter, Level, Samples, Sat, SatAdaptive, Super};
 
 /// Anisotropy (major over minor axis of the footprint's parallelogram)
 /// from which a footprint counts as anisotropic.
-pub const ANISOTROPIC: f32 = 2.0;
+pub(crate) const ANISOTROPIC: f32 = 2.0;
 
 /// The least box fit (footprint area over bounding-box area) for which
 /// levels 3 and 4 take `sat`.
-pub const FITS: f32 = 0.75;
+pub(crate) const FITS: f32 = 0.75;
 
 /// Anisotropy from which level 4 takes `sat` or `sat-adaptive` …
-pub const STRONG: f32 = 8.0;
+pub(crate) const STRONG: f32 = 8.0;
 
 /// … for footprints at least this many texels long.
-pub const WIDE: f32 = 32.0;
+pub(crate) const WIDE: f32 = 32.0;
 
 /// The `auto` filter at one level (0 = fastest … 4 = best).
 #[derive(Clone, Copy, Debug)]
@@ -88,7 +89,9 @@ impl Choice {
 }
 
 const FOUR: Samples = Samples::new(4).unwrap();
+
 const SUPER: Super = Super::new(FOUR);
+
 const JITTER: Jitter = Jitter::new(FOUR);
 
 impl Auto {

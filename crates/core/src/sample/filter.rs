@@ -1,140 +1,18 @@
-//! The filter concept in one place: which filter ([`Filter`], with typed
-//! payloads so that an invalid one cannot be built), how coordinates wrap
-//! ([`Wrap`]), the colour space it averages in ([`FilterSpace`]), the
-//! tables it reads ([`Needs`]) and the one dispatch from a filter to its
-//! sampler type ([`Filter::with_sampler`]). Scene files name these; the
-//! scene layer re-exports them.
+//! The filter concept in one place: which filter ([`Filter`], its payloads
+//! typed), its names in scenes and flags, the tables a filter needs
+//! ([`Tables::for_filter`]) and the one dispatch from a filter to its
+//! sampler type ([`Filter::with_sampler`]).
 
 use std::fmt;
 
-use super::{
-    Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sampler, Sat, SatAdaptive, Super, Trilinear,
-};
-use crate::named::named_enum;
-
-named_enum! {
-    /// The colour space a filter averages in (thesis §5.3).
-    FilterSpace {
-        /// The texels' own (sRGB-encoded) values, channel by channel.
-        Rgb = "rgb",
-        /// Linear light: the sRGB decoding.
-        Linear = "linear",
-        /// CIE U*V*W*, from linear light (thesis eq. (1), (2)).
-        Uvw = "uvw",
-    }
-}
-
-named_enum! {
-    /// What happens to texture coordinates outside [0, 1].
-    Wrap {
-        /// Tile.
-        Repeat = "repeat",
-        /// Hold the edge texel.
-        Clamp = "clamp",
-        /// Tile, mirroring every other copy.
-        Mirror = "mirror",
-    }
-}
-
-/// The order of a repeated-integration filter (Heckbert): 1 to 4; order 1
-/// is Crow's summed-area table.
-///
-/// # Guarantees
-/// [`Order::get`] is from 1 to [`Order::MAX`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Order(u8);
-
-impl Order {
-    /// Order 1: Crow's summed-area table, `sat`.
-    pub const SAT: Self = Self(1);
-    /// The highest order.
-    pub const MAX: u8 = 4;
-
-    /// Order `n`, if it is from 1 to [`Order::MAX`].
-    #[must_use]
-    pub const fn new(n: u8) -> Option<Self> {
-        if n >= 1 && n <= Self::MAX {
-            Some(Self(n))
-        } else {
-            None
-        }
-    }
-
-    /// The order, 1 to [`Order::MAX`].
-    #[must_use]
-    pub const fn get(self) -> u8 {
-        self.0
-    }
-}
-
-/// Samples per side of `super:N` and `jitter:N`.
-///
-/// # Guarantees
-/// [`Samples::get`] is from 1 to [`MAX_SUPERSAMPLES`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Samples(u8);
-
-/// Largest N of `super:N` and `jitter:N`.
-pub const MAX_SUPERSAMPLES: u8 = 16;
-
-impl Samples {
-    /// N samples per side, if N is from 1 to [`MAX_SUPERSAMPLES`].
-    #[must_use]
-    pub const fn new(n: u8) -> Option<Self> {
-        if n >= 1 && n <= MAX_SUPERSAMPLES {
-            Some(Self(n))
-        } else {
-            None
-        }
-    }
-
-    /// Samples per side.
-    #[must_use]
-    pub const fn get(self) -> u8 {
-        self.0
-    }
-}
-
-/// A quality level of `auto`: 0 (fastest) to [`Level::MAX`] (best).
-///
-/// # Guarantees
-/// [`Level::get`] is from 0 to [`Level::MAX`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct Level(u8);
-
-impl Level {
-    /// The best level.
-    pub const MAX: u8 = 4;
-
-    /// Level `level`, if it is at most [`Level::MAX`].
-    #[must_use]
-    pub const fn new(level: u8) -> Option<Self> {
-        if level <= Self::MAX {
-            Some(Self(level))
-        } else {
-            None
-        }
-    }
-
-    /// The level of quality `q` in [0, 1]: round(4·q), `q` clamped (NaN
-    /// gives 0).
-    #[must_use]
-    pub fn of_quality(q: f64) -> Self {
-        Self((q.clamp(0.0, 1.0) * 4.0).round() as u8)
-    }
-
-    /// The level, 0 to [`Level::MAX`].
-    #[must_use]
-    pub const fn get(self) -> u8 {
-        self.0
-    }
-
-    /// The quality in [0, 1] this level stands for: level / 4.
-    #[must_use]
-    pub fn quality(self) -> f64 {
-        f64::from(self.0) / 4.0
-    }
-}
+use super::Wrap;
+use super::mip::pyramid::MipPyramid;
+use super::params::{Level, MAX_SUPERSAMPLES, Order, Samples};
+use super::repeated::table::RepeatedTable;
+use super::tables::{FilterSpace, Working};
+use super::tables::{Needs, Sampler, Tables};
+use super::{Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sat, SatAdaptive, Super, Trilinear};
+use crate::texture::Texture;
 
 /// The texture filter (thesis §5), as named in scenes and `--filter`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -261,19 +139,6 @@ impl fmt::Display for Filter {
     }
 }
 
-/// The tables a sampler reads besides the texels; `prepare` builds only
-/// these.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Needs {
-    /// Williams's pyramid.
-    pub mips: bool,
-    /// Crow's summed-area table.
-    pub sat: bool,
-    /// Heckbert's repeated-integration tables of this order (2–4), one per
-    /// wrap mode.
-    pub repeated: Option<Order>,
-}
-
 /// What to do with a filter's sampler, whatever its type: the argument of
 /// [`Filter::with_sampler`] (a generic closure, which Rust lacks).
 pub trait WithSampler {
@@ -313,5 +178,61 @@ impl Filter {
             }
         }
         self.with_sampler(Of)
+    }
+}
+
+impl Tables {
+    /// The texture with the tables `filter` needs, for layers that wrap
+    /// by repeat, filtering in RGB.
+    #[must_use]
+    pub fn for_filter(texture: Texture, filter: Filter) -> Self {
+        Self::for_layers(texture, filter, FilterSpace::Rgb, &[Wrap::Repeat])
+    }
+
+    /// The texture with the tables `filter` needs in `space` for layers
+    /// wrapping by each of `wraps` (only repeated integration depends on
+    /// the mode).
+    #[must_use]
+    pub fn for_layers(
+        texture: Texture,
+        filter: Filter,
+        space: FilterSpace,
+        wraps: &[Wrap],
+    ) -> Self {
+        let needs = filter.needs();
+        let mut tables = if space == FilterSpace::Rgb {
+            let mips = needs.mips.then(|| MipPyramid::new(&texture));
+            Self::with_mips(texture, needs, mips)
+        } else {
+            let wide = Working::new(&texture, needs, space);
+            let mut tables = Self::with_mips(texture, Needs::default(), None);
+            tables.wide = Some(Box::new(wide));
+            tables
+        };
+        for &w in wraps {
+            tables.add_wrap(filter, w);
+        }
+        tables
+    }
+
+    /// Adds what `filter` needs for a layer wrapping by `wrap`, if missing:
+    /// the repeated-integration table padded for that mode.
+    pub fn add_wrap(&mut self, filter: Filter, wrap: Wrap) {
+        if let Some(wide) = &mut self.wide {
+            wide.high.add_wrap(filter, wrap);
+            wide.low.add_wrap(filter, wrap);
+            return;
+        }
+        let Some(order) = filter.needs().repeated else {
+            return;
+        };
+        if self.repeated.iter().any(|t| t.wrap() == wrap) {
+            return;
+        }
+        let mips = self
+            .mips
+            .get_or_insert_with(|| MipPyramid::new(&self.texture));
+        let table = RepeatedTable::new(&self.texture, mips, order, wrap);
+        self.repeated.push(table);
     }
 }

@@ -6,7 +6,11 @@
 //! thread count.
 
 use super::Wrap;
-use super::{Bilinear, Footprint, Kernel, Samples, Tables, bilinear, bilinear_mean, clean};
+
+use super::bilinear::{bilinear, bilinear_mean};
+use super::footprint::{Footprint, clean};
+use super::tables::{Kernel, Tables};
+use super::{Bilinear, Samples};
 
 /// Regular N×N supersampling.
 #[derive(Clone, Copy, Debug)]

@@ -754,7 +754,10 @@ fn parallelogram_mean(tex: &Texture, wrap: Wrap, fp: &Footprint) -> [f64; 3] {
 
 #[test]
 fn adaptive_sat_approximates_the_parallelogram_better_than_its_box() {
-    use txtmp_core::sample::{SatAdaptive, TOLERANCE};
+    use txtmp_core::sample::SatAdaptive;
+    // sat-adaptive's documented bound on the share of the area it
+    // misplaces (`sample/adaptive.rs`).
+    const TOLERANCE: f64 = 1.0 / 64.0;
     let mut rng = Rng::new(59);
     let tex = random_texture(&mut rng, 27, 23);
     let t = Tables::for_filter(tex.clone(), Filter::SatAdaptive);

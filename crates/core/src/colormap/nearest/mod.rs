@@ -100,16 +100,9 @@ fn block_min(block: &Block, c: [i32; 3]) -> u32 {
     best
 }
 
-/// Whether this CPU runs the AVX2 builds.
+/// Whether this CPU runs the AVX2 builds (the crate's one check).
 pub(super) fn avx2() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    crate::sample::simd::avx2()
 }
 
 impl Nearest {

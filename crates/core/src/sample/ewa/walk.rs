@@ -1,33 +1,20 @@
-//! Elliptical weighted average (Greene & Heckbert, thesis §5.2) over the
-//! mip pyramid.
-//!
-//! The footprint's derivatives define an ellipse (taken as its axes, as
-//! PBRT does); a unit texel is added to both (the reconstruction filter),
-//! eccentricity is capped at [`MAX_ANISOTROPY`] by lengthening the
-//! shorter axis, and the level is chosen so that the minor axis spans
-//! about one texel there — so a sample costs about `2·MAX_ANISOTROPY`
-//! texels at most. Texels inside the ellipse are weighted by a Gaussian
-//! `e^(−α r²) − e^(−α)` (α = 2) from a lookup table of [`WEIGHTS`]
-//! entries indexed by r² (made of two factor tables, see [`Factors`]).
-//! The walk takes eight columns of a row at a step, each lane summing on
-//! its own, the lanes added pairwise at the end (`ewa8.rs` does the same
-//! with AVX2 where the CPU has it, to the same bits). Batches are set up
-//! eight footprints at a time in `ewa_batch8.rs`, again to the same bits.
+//! The EWA filter's definition: the Gaussian weight table, the ellipse
+//! and its level from a footprint, and the walk over the ellipse's box
+//! that sums weighted texels, lane by lane as the vector walk does.
 
 use std::sync::OnceLock;
 
-use super::Wrap;
-use super::mip::MipPyramid;
-use super::{
-    Footprint, Kernel, Needs, Tables, Unrounded, clean, floor_index, round_byte, wrap_index,
-};
+use super::super::footprint::{Footprint, clean};
+use super::super::mip::pyramid::MipPyramid;
+use super::super::round::Unrounded;
+use super::super::{Wrap, floor_index, wrap_index};
 use crate::texture::Texture;
 
 /// Largest major/minor axis ratio filtered as is.
-pub const MAX_ANISOTROPY: f32 = 16.0;
+pub(crate) const MAX_ANISOTROPY: f32 = 16.0;
 
 /// Entries of the Gaussian weight table.
-pub const WEIGHTS: usize = 128;
+pub(crate) const WEIGHTS: usize = 128;
 
 /// Falloff of the Gaussian.
 const ALPHA: f32 = 2.0;
@@ -36,15 +23,15 @@ const ALPHA: f32 = 2.0;
 /// for entry i = 8h + l: entry i is `max(coarse[h] · fine[l] − floor, 0)`
 /// in f32 (floor = e^(−α)), so that vector code can look weights up by
 /// permuting registers instead of gathering, to the same bits.
-pub(super) struct Factors {
-    pub(super) coarse: [f32; WEIGHTS / 8],
-    pub(super) fine: [f32; 8],
-    pub(super) floor: f32,
+pub(crate) struct Factors {
+    pub(crate) coarse: [f32; WEIGHTS / 8],
+    pub(crate) fine: [f32; 8],
+    pub(crate) floor: f32,
 }
 
 const _: () = assert!(WEIGHTS == 128, "the vector lookup holds 16 coarse factors");
 
-pub(super) fn factors() -> &'static Factors {
+pub(crate) fn factors() -> &'static Factors {
     static FACTORS: OnceLock<Factors> = OnceLock::new();
     FACTORS.get_or_init(|| {
         let e = |i: usize| (-ALPHA * (i as f32 / (WEIGHTS - 1) as f32)).exp();
@@ -56,7 +43,7 @@ pub(super) fn factors() -> &'static Factors {
     })
 }
 
-pub(super) fn weights() -> &'static [f32; WEIGHTS] {
+pub(crate) fn weights() -> &'static [f32; WEIGHTS] {
     static TABLE: OnceLock<[f32; WEIGHTS]> = OnceLock::new();
     TABLE.get_or_init(|| {
         let f = factors();
@@ -66,28 +53,28 @@ pub(super) fn weights() -> &'static [f32; WEIGHTS] {
 
 /// Columns of a box wrapped ahead of the walk (wider boxes wrap each
 /// texel as it goes).
-pub(super) const COLUMNS: usize = 128;
+pub(crate) const COLUMNS: usize = 128;
 
 /// Texels a step of the walk: lanes of one row, summed lane by lane.
-pub(super) const LANES: usize = 8;
+pub(crate) const LANES: usize = 8;
 
 /// One footprint's ellipse at its level: `a u² + b u v + c v² < 1` with
 /// u = i − s, v = k − t, over texel columns and rows (inclusive).
-pub(super) struct Walk {
-    pub(super) a: f32,
-    pub(super) b: f32,
-    pub(super) c: f32,
-    pub(super) s: f32,
-    pub(super) t: f32,
-    pub(super) cols: (i32, i32),
-    pub(super) rows: (i32, i32),
+pub(crate) struct Walk {
+    pub(crate) a: f32,
+    pub(crate) b: f32,
+    pub(crate) c: f32,
+    pub(crate) s: f32,
+    pub(crate) t: f32,
+    pub(crate) cols: (i32, i32),
+    pub(crate) rows: (i32, i32),
 }
 
 impl Walk {
     /// The steps of [`LANES`] columns a row takes, or `None` if the box is
     /// empty.
     #[inline(always)]
-    pub(super) fn steps(&self) -> Option<usize> {
+    pub(crate) fn steps(&self) -> Option<usize> {
         let span = i64::from(self.cols.1) - i64::from(self.cols.0) + 1;
         (span > 0 && self.rows.0 <= self.rows.1).then(|| (span as usize).div_ceil(LANES))
     }
@@ -97,7 +84,7 @@ impl Walk {
 /// to fill its `steps`), if they are at most [`COLUMNS`]; whether they
 /// were.
 #[inline(always)]
-pub(super) fn columns(
+pub(crate) fn columns(
     e: &Walk,
     steps: usize,
     width: u32,
@@ -114,21 +101,11 @@ pub(super) fn columns(
     listed
 }
 
-/// Σ w·texel and Σ w over the texels of the box inside the ellipse.
-fn walk(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just now).
-        return unsafe { super::ewa8::walk8(e, tex, wrap) };
-    }
-    walk_lanes(e, tex, wrap)
-}
-
 /// The walk, [`LANES`] columns of a row at a step, each lane with its own
 /// sums, added up pairwise at the end (a fixed order, so every build
 /// gives the same bits). Lanes past the box or outside the ellipse weigh
 /// zero.
-pub(super) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+pub(crate) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let table = weights();
     let (width, words) = (tex.width(), tex.words());
     let Some(steps) = e.steps() else {
@@ -174,10 +151,6 @@ pub(super) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32)
     )
 }
 
-/// The EWA filter.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Ewa;
-
 /// The ellipse of derivatives `dx`, `dy` (texels at some level) after the
 /// reconstruction texel is added: coefficients (A, B, C) of
 /// `A u² + B u v + C v² < 1`.
@@ -189,50 +162,8 @@ pub(crate) fn ellipse(dx: [f32; 2], dy: [f32; 2]) -> (f32, f32, f32) {
     (a * inv_f, b * inv_f, c * inv_f)
 }
 
-impl Kernel for Ewa {
-    const NEEDS_DERIVATIVES: bool = true;
-
-    fn needs(&self) -> Needs {
-        Needs {
-            mips: true,
-            ..Needs::default()
-        }
-    }
-
-    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        ewa(tables, wrap, fp).rounded(wrap, round_byte)
-    }
-
-    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
-        ewa(tables, wrap, fp).mean(wrap)
-    }
-
-    fn sample_batch(&self, tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just now).
-            unsafe { super::ewa_batch8::sample_batch8(tables, wrap, fps, out) };
-            return;
-        }
-        for (o, fp) in out.iter_mut().zip(fps) {
-            *o = self.sample(tables, wrap, fp);
-        }
-    }
-}
-
-/// The weighted mean over the footprint's ellipse.
-fn ewa<'a>(tables: &'a Tables, wrap: Wrap, fp: &Footprint) -> Unrounded<'a> {
-    let base = &tables.texture;
-    let Some(mips) = tables.mips.as_ref().filter(|_| fp.is_minified()) else {
-        return Unrounded::Bilinear(base, fp.s, fp.t);
-    };
-    let (level, e) = setup(mips, base, fp);
-    let tex = mips.level(base, level);
-    mean(tex, &e, walk(&e, tex, wrap))
-}
-
 /// A minified footprint's level and its ellipse there.
-pub(super) fn setup(mips: &MipPyramid, base: &Texture, fp: &Footprint) -> (usize, Walk) {
+pub(crate) fn setup(mips: &MipPyramid, base: &Texture, fp: &Footprint) -> (usize, Walk) {
     let (mut dx, mut dy) = (clean(fp.d_dx), clean(fp.d_dy));
     // The derivatives as the ellipse's axes, longer first (PBRT's
     // convention); cap the eccentricity by lengthening the shorter.
@@ -286,21 +217,21 @@ pub(super) fn setup(mips: &MipPyramid, base: &Texture, fp: &Footprint) -> (usize
 /// makes it ≥ 1; `clean` keeps it finite), at most the coarsest of
 /// `levels`.
 #[inline]
-pub(super) fn level_of(minor: f32, levels: usize) -> usize {
+pub(crate) fn level_of(minor: f32, levels: usize) -> usize {
     let octave = (minor.max(1.0).to_bits() >> 23) as usize - 127;
     octave.min(levels - 1)
 }
 
 /// The longest axis a footprint keeps at level `tex`: twice its size.
 #[inline]
-pub(super) fn limit_of(tex: &Texture) -> f32 {
+pub(crate) fn limit_of(tex: &Texture) -> f32 {
     2.0 * tex.width().max(tex.height()) as f32
 }
 
 /// The colour from a walk's sums over `tex`, or bilinear at the ellipse's
 /// centre when no texel weighed anything.
 #[inline]
-pub(super) fn mean<'a>(tex: &'a Texture, e: &Walk, (sum, total): ([f32; 3], f32)) -> Unrounded<'a> {
+pub(crate) fn mean<'a>(tex: &'a Texture, e: &Walk, (sum, total): ([f32; 3], f32)) -> Unrounded<'a> {
     if total <= 0.0 {
         return Unrounded::Bilinear(tex, e.s + 0.5, e.t + 0.5);
     }
@@ -326,24 +257,5 @@ mod tests {
             assert!(w >= 0.0 && (i == 0 || w <= table[i - 1]), "{i}: {w}");
         }
         assert!(table[0] > 0.86 && table[WEIGHTS - 1] < 1e-6);
-    }
-
-    /// Footprints far wider than the texture (which once cost a 10⁵-texel
-    /// square walk at the coarsest level) average to the mean, at once.
-    #[test]
-    fn huge_footprints_give_the_mean() {
-        let t = crate::texture::Texture::checker(16, 4);
-        let tables = Tables::for_filter(t, crate::scene::Filter::Ewa);
-        for d in [[1e6f32, 1e6], [1e6, 0.0], [3e5, 2e5]] {
-            for dy in [[0.0f32, 0.0], d, [-d[1], d[0]]] {
-                let fp = Footprint {
-                    s: 3.0,
-                    t: 4.0,
-                    d_dx: d,
-                    d_dy: dy,
-                };
-                assert_eq!(Ewa.sample(&tables, Wrap::Repeat, &fp), [128; 3], "{fp:?}");
-            }
-        }
     }
 }

@@ -6,7 +6,7 @@
 //! is the sum over pieces. Repeat and mirror fold whole periods into one
 //! piece with a count; clamp stretches the edge texel.
 
-use super::Wrap;
+use super::super::Wrap;
 
 /// At most this many pieces per interval.
 pub(crate) const MAX_PIECES: usize = 5;

@@ -5,8 +5,8 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::Wrap;
-use super::{Footprint, MAX_FOOTPRINT};
+use super::super::Wrap;
+use super::super::footprint::{Footprint, MAX_FOOTPRINT};
 
 /// Four floats of footprint j from float `at` on.
 #[target_feature(enable = "avx2")]
@@ -49,7 +49,7 @@ fn four_fields(fps: &[Footprint; 8], at: usize) -> [__m256; 4] {
 /// 16-byte loads a footprint and a transpose (`Footprint` is `repr(C)`).
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn fields(fps: &[Footprint; 8]) -> [__m256; 6] {
+pub(crate) fn fields(fps: &[Footprint; 8]) -> [__m256; 6] {
     let [s, t, dx0, dx1] = four_fields(fps, 0);
     let [_, _, dy0, dy1] = four_fields(fps, 2);
     [s, t, dx0, dx1, dy0, dy1]
@@ -57,7 +57,7 @@ pub(super) fn fields(fps: &[Footprint; 8]) -> [__m256; 6] {
 
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn abs(v: __m256) -> __m256 {
+pub(crate) fn abs(v: __m256) -> __m256 {
     _mm256_andnot_ps(_mm256_set1_ps(-0.0), v)
 }
 
@@ -71,7 +71,7 @@ fn finite(v: __m256) -> __m256 {
 /// [`super::clean`] per lane.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn clean(v: __m256) -> __m256 {
+pub(crate) fn clean(v: __m256) -> __m256 {
     let m = _mm256_set1_ps(MAX_FOOTPRINT);
     let clamped = _mm256_min_ps(_mm256_max_ps(v, _mm256_set1_ps(-MAX_FOOTPRINT)), m);
     _mm256_and_ps(finite(v), clamped)
@@ -93,7 +93,7 @@ fn wide(d0: __m256, d1: __m256) -> __m256 {
 /// as [`fields`] gives them.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn minified(f: [__m256; 6]) -> __m256 {
+pub(crate) fn minified(f: [__m256; 6]) -> __m256 {
     let [s, t, dx0, dx1, dy0, dy1] = f;
     _mm256_and_ps(
         _mm256_or_ps(wide(dx0, dx1), wide(dy0, dy1)),
@@ -103,7 +103,7 @@ pub(super) fn minified(f: [__m256; 6]) -> __m256 {
 
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn lanes_f(v: __m256) -> [f32; 8] {
+pub(crate) fn lanes_f(v: __m256) -> [f32; 8] {
     let mut a = [0f32; 8];
     // SAFETY: `a` is eight f32, 32 bytes; storeu has no alignment need.
     unsafe { _mm256_storeu_ps(a.as_mut_ptr(), v) };
@@ -112,7 +112,7 @@ pub(super) fn lanes_f(v: __m256) -> [f32; 8] {
 
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn lanes_i(v: __m256i) -> [u32; 8] {
+pub(crate) fn lanes_i(v: __m256i) -> [u32; 8] {
     let mut a = [0u32; 8];
     // SAFETY: `a` is eight u32, 32 bytes; storeu has no alignment need.
     unsafe { _mm256_storeu_si256(a.as_mut_ptr().cast::<__m256i>(), v) };
@@ -122,7 +122,7 @@ pub(super) fn lanes_i(v: __m256i) -> [u32; 8] {
 /// a² + b² per lane.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn sq(a: __m256, b: __m256) -> __m256 {
+pub(crate) fn sq(a: __m256, b: __m256) -> __m256 {
     _mm256_add_ps(_mm256_mul_ps(a, a), _mm256_mul_ps(b, b))
 }
 
@@ -130,7 +130,7 @@ pub(super) fn sq(a: __m256, b: __m256) -> __m256 {
 /// 2³¹), NaN going to 0.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn floor_clamped8(x: __m256, limit: f32) -> __m256i {
+pub(crate) fn floor_clamped8(x: __m256, limit: f32) -> __m256i {
     let x = _mm256_and_ps(x, _mm256_cmp_ps::<_CMP_ORD_Q>(x, x));
     let x = _mm256_min_ps(
         _mm256_max_ps(x, _mm256_set1_ps(-limit)),
@@ -143,7 +143,7 @@ pub(super) fn floor_clamped8(x: __m256, limit: f32) -> __m256i {
 /// Eight f32 as a vector.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn load_f(v: &[f32; 8]) -> __m256 {
+pub(crate) fn load_f(v: &[f32; 8]) -> __m256 {
     // SAFETY: eight f32, 32 bytes; loadu has no alignment need.
     unsafe { _mm256_loadu_ps(v.as_ptr()) }
 }
@@ -151,7 +151,7 @@ pub(super) fn load_f(v: &[f32; 8]) -> __m256 {
 /// Eight i32 as a vector.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn load_i(v: &[i32; 8]) -> __m256i {
+pub(crate) fn load_i(v: &[i32; 8]) -> __m256i {
     // SAFETY: eight i32, 32 bytes; loadu has no alignment need.
     unsafe { _mm256_loadu_si256(v.as_ptr().cast::<__m256i>()) }
 }
@@ -160,7 +160,7 @@ pub(super) fn load_i(v: &[i32; 8]) -> __m256i {
 /// loads and a transpose (`Footprint` is `repr(C)`, s and t first).
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
+pub(crate) fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
     let load = |j: usize| {
         // SAFETY: a footprint is six f32, so its first four are in bounds;
         // loadu has no alignment need.
@@ -179,7 +179,7 @@ pub(super) fn positions(fps: &[Footprint; 8]) -> (__m256, __m256) {
 /// Whether 0 ≤ x < w and 0 ≤ y < h in every lane.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn all_below(x: __m256i, y: __m256i, w: i32, h: i32) -> bool {
+pub(crate) fn all_below(x: __m256i, y: __m256i, w: i32, h: i32) -> bool {
     let inside = _mm256_and_si256(
         _mm256_and_si256(
             _mm256_cmpgt_epi32(x, _mm256_set1_epi32(-1)),
@@ -196,7 +196,7 @@ pub(super) fn all_below(x: __m256i, y: __m256i, w: i32, h: i32) -> bool {
 /// The row-major index y·w + x of each lane.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn row_major(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
+pub(crate) fn row_major(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
     let idx = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(w)), x);
     let mut at = [0i32; 8];
     // SAFETY: `at` is eight i32, 32 bytes; storeu has no alignment need.
@@ -206,7 +206,7 @@ pub(super) fn row_major(x: __m256i, y: __m256i, w: i32) -> [i32; 8] {
 
 /// The lanes whose bit is set in `mask`, lowest first.
 #[inline]
-pub(super) fn bits(mask: i32) -> impl Iterator<Item = usize> {
+pub(crate) fn bits(mask: i32) -> impl Iterator<Item = usize> {
     let mut left = mask;
     std::iter::from_fn(move || {
         let j = (left != 0).then(|| left.trailing_zeros() as usize)?;
@@ -216,7 +216,7 @@ pub(super) fn bits(mask: i32) -> impl Iterator<Item = usize> {
 }
 
 /// Largest |x| [`rem8`] takes.
-pub(super) const REM8_LIMIT: u32 = 1 << 22;
+pub(crate) const REM8_LIMIT: u32 = 1 << 22;
 
 /// x mod n in [0, n) per lane, for |x| ≤ [`REM8_LIMIT`] and 1 ≤ n ≤ 2¹⁶
 /// (the f32 quotient may be one off; one correction each way makes it
@@ -244,7 +244,7 @@ fn rem8(x: __m256i, n: i32) -> __m256i {
 /// per lane: [`super::wrap_pair`] in vector form.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) fn wrap8(x: __m256i, n: i32, wrap: Wrap) -> (__m256i, __m256i) {
+pub(crate) fn wrap8(x: __m256i, n: i32, wrap: Wrap) -> (__m256i, __m256i) {
     let one = _mm256_set1_epi32(1);
     let next = _mm256_add_epi32(x, one);
     let last = _mm256_set1_epi32(n - 1);

@@ -8,15 +8,14 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::Wrap;
-use super::ewa::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
-use super::lanes8::{REM8_LIMIT, wrap8};
-use super::wrap_index;
+use super::super::simd::lanes::{REM8_LIMIT, wrap8};
+use super::super::{Wrap, wrap_index};
+use super::walk::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
 use crate::texture::Texture;
 
 /// Σ w·texel and Σ w over the texels of the box inside the ellipse.
 #[target_feature(enable = "avx2")]
-pub(super) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+pub(crate) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let Some(steps) = e.steps() else {
         return ([0.0; 3], 0.0);
     };
@@ -274,17 +273,15 @@ fn rows8(
 mod tests {
     use super::Wrap;
     use super::walk8;
-    use crate::sample::ewa::{Walk, ellipse, walk_lanes};
-    use crate::sample::{random_texture, xorshift};
+    use crate::sample::ewa::walk::{Walk, ellipse, walk_lanes};
+    use crate::sample::testing::{random_texture, xorshift};
 
     /// The AVX2 walk gives the portable walk's sums bit for bit: boxes
     /// inside, across seams and edges of every wrap, wider than the list
     /// of wrapped columns, cut short of the ellipse, and empty.
     #[test]
-    fn the_vector_walk_equals_the_lane_walk() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            return;
-        }
+    fn avx2_walk_equals_the_lane_walk() {
+        crate::sample::simd::require_avx2();
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
         let tex = random_texture(61, 37, &mut x);
         let mut next = || xorshift(&mut x);

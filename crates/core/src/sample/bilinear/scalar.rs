@@ -7,46 +7,8 @@
 //! Elsewhere the same integer formula runs lane by lane; a test holds the
 //! two equal.
 
-use super::Wrap;
-use super::{Footprint, Kernel, Tables, floor_clamped, wrap_pair};
+use super::super::{Wrap, floor_clamped, wrap_pair};
 use crate::texture::{Texture, unpack};
-
-/// Bilinear interpolation of the four texels around the position.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Bilinear;
-
-impl Kernel for Bilinear {
-    const NEEDS_DERIVATIVES: bool = false;
-
-    #[inline]
-    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        bilinear(&tex.texture, wrap, fp.s, fp.t)
-    }
-
-    fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-        bilinear_many(&tex.texture, wrap, fps, out);
-    }
-
-    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
-        bilinear_mean(&tex.texture, wrap, fp.s, fp.t)
-    }
-}
-
-/// [`bilinear`] at each footprint's position (derivatives unused), eight
-/// at a time with AVX2 where the CPU has it.
-pub(crate) fn bilinear_many(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-    let n = fps.len().min(out.len());
-    let (fps, out) = (&fps[..n], &mut out[..n]);
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (checked just now).
-        unsafe { super::bilinear8::bilinear_batch(tex, wrap, fps, out) };
-        return;
-    }
-    for (o, fp) in out.iter_mut().zip(fps) {
-        *o = bilinear(tex, wrap, fp.s, fp.t);
-    }
-}
 
 /// Bilinear reconstruction of `tex` at texel-space (s, t).
 #[inline]
@@ -105,7 +67,7 @@ fn corners(tex: &Texture, wrap: Wrap, s: f32, t: f32) -> ([u32; 4], u32, u32) {
 
 /// Largest |x · 256| [`fixed`] resolves: ±2²² texels, where f32 no longer
 /// resolves a quarter texel.
-pub(super) const LIMIT: f32 = (1 << 30) as f32;
+pub(crate) const LIMIT: f32 = (1 << 30) as f32;
 
 /// floor(x · 256) of both coordinates split into the texel index and the
 /// 8-bit fraction; saturating at [`LIMIT`], NaN going to texel 0,
@@ -219,7 +181,7 @@ fn blend_lanes(c: [u32; 4], fu: u32, fv: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::{blend, blend_lanes, fixed, fixed_lanes};
-    use crate::sample::xorshift;
+    use crate::sample::testing::xorshift;
 
     #[test]
     fn simd_blend_equals_the_integer_definition() {

@@ -3,8 +3,12 @@
 //! each texel [`AHEAD`] samples before reading it, so that cache misses at
 //! scattered positions overlap instead of coming one after another.
 
-use super::Wrap;
-use super::{Footprint, Kernel, Tables, floor_index, wrap_index};
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
+use super::footprint::Footprint;
+use super::tables::{Kernel, Tables};
+use super::{Wrap, floor_index, wrap_index};
 use crate::texture::{Texture, unpack};
 
 /// Nearest texel.
@@ -38,11 +42,11 @@ impl Kernel for Point {
             indices(tex, wrap, f, &mut at);
             let n = f.len().min(o.len());
             for &a in &at[..n.min(AHEAD)] {
-                super::prefetch(&raw const words[a as usize]);
+                crate::sample::simd::prefetch(&raw const words[a as usize]);
             }
             for (j, o) in o[..n].iter_mut().enumerate() {
                 if j + AHEAD < n {
-                    super::prefetch(&raw const words[at[j + AHEAD] as usize]);
+                    crate::sample::simd::prefetch(&raw const words[at[j + AHEAD] as usize]);
                 }
                 *o = unpack(words[at[j] as usize]);
             }
@@ -65,37 +69,20 @@ fn index(tex: &Texture, wrap: Wrap, fp: &Footprint) -> u32 {
 fn indices(tex: &Texture, wrap: Wrap, fps: &[Footprint], at: &mut [u32; RUN]) {
     let mut done = 0;
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if crate::sample::simd::avx2() {
         for (f, a) in fps.chunks_exact(8).zip(at.chunks_exact_mut(8)) {
             let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
             let a: &mut [u32; 8] = a.try_into().unwrap_or_else(|_| unreachable!());
             // SAFETY: the CPU has AVX2 (checked just now).
-            unsafe { indices8(tex, wrap, f, a) };
+            if !unsafe { avx2::indices8(tex, f, a) } {
+                for (a, fp) in a.iter_mut().zip(f) {
+                    *a = index(tex, wrap, fp);
+                }
+            }
         }
         done = fps.len() / 8 * 8;
     }
     for (a, fp) in at[done..].iter_mut().zip(&fps[done..]) {
         *a = index(tex, wrap, fp);
-    }
-}
-
-/// [`index`] of eight footprints: vector floors and one multiply-add when
-/// every texel is inside the texture (no wrapping to do), else lane by
-/// lane.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn indices8(tex: &Texture, wrap: Wrap, fps: &[Footprint; 8], at: &mut [u32; 8]) {
-    use super::lanes8::{all_below, floor_clamped8, positions, row_major};
-    let (s, t) = positions(fps);
-    let floor = |v| floor_clamped8(v, super::INDEX_LIMIT);
-    let (x, y) = (floor(s), floor(t));
-    let (w, h) = (tex.width() as i32, tex.height() as i32);
-    if all_below(x, y, w, h) {
-        // Inside, so non-negative.
-        *at = row_major(x, y, w).map(i32::cast_unsigned);
-    } else {
-        for (a, fp) in at.iter_mut().zip(fps) {
-            *a = index(tex, wrap, fp);
-        }
     }
 }

@@ -6,106 +6,13 @@
 //! footprint's width in base texels; the two nearest levels are sampled
 //! bilinearly and blended with an 8-bit weight.
 
+pub(crate) mod pyramid;
+
 use super::Wrap;
-use super::{Footprint, Kernel, Needs, Tables, bilinear, bilinear_many, bilinear_mean};
-use crate::texture::{Texture, pack};
-
-/// Levels 1, 2, … of a texture (level 0 is the texture itself).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct MipPyramid {
-    levels: Vec<Texture>,
-}
-
-/// One level down from a `width × height` grid (rows bottom first) whose
-/// texel (i, k) is `at(i, k)`: the rounded mean of each 2×2 block, the
-/// last row or column repeated for odd sides; returns the new sides and
-/// texels, rows bottom first.
-pub(crate) fn halve<T>(
-    width: u32,
-    height: u32,
-    at: impl Fn(u32, u32) -> [u32; 3],
-    make: impl Fn([u32; 3]) -> T,
-) -> (u32, u32, Vec<T>) {
-    let (w, h) = ((width / 2).max(1), (height / 2).max(1));
-    let mut out = Vec::with_capacity(w as usize * h as usize);
-    for k in 0..h {
-        for i in 0..w {
-            let (i0, k0) = (2 * i, 2 * k);
-            let (i1, k1) = ((i0 + 1).min(width - 1), (k0 + 1).min(height - 1));
-            let c = [(i0, k0), (i1, k0), (i0, k1), (i1, k1)].map(|(a, b)| at(a, b));
-            out.push(make(
-                [0, 1, 2].map(|ch| (c[0][ch] + c[1][ch] + c[2][ch] + c[3][ch] + 2) / 4),
-            ));
-        }
-    }
-    (w, h, out)
-}
-
-/// One level down: the rounded mean of each 2×2 block.
-fn half(t: &Texture) -> Texture {
-    let (w, h, words) = halve(
-        t.width(),
-        t.height(),
-        |i, k| t.texel(i, k).map(u32::from),
-        |c| pack(c.map(|v| v as u8)),
-    );
-    Texture::from_words(w, h, words)
-}
-
-impl MipPyramid {
-    /// Builds every level down to 1×1.
-    #[must_use]
-    pub fn new(base: &Texture) -> Self {
-        let mut levels: Vec<Texture> = Vec::new();
-        loop {
-            let last = levels.last().unwrap_or(base);
-            if last.width() == 1 && last.height() == 1 {
-                break;
-            }
-            let next = half(last);
-            levels.push(next);
-        }
-        Self { levels }
-    }
-
-    /// The pyramid of the given levels 1, 2, … (each half the one before).
-    pub(crate) fn from_levels(levels: Vec<Texture>) -> Self {
-        Self { levels }
-    }
-
-    /// Level `l` (0 is `base`), clamped to the coarsest.
-    #[must_use]
-    pub fn level<'a>(&'a self, base: &'a Texture, l: usize) -> &'a Texture {
-        match l {
-            0 => base,
-            _ => &self.levels[(l - 1).min(self.levels.len().saturating_sub(1))],
-        }
-    }
-
-    /// Level `l` (0 is `base`) and the factors that take base-texel
-    /// coordinates to its texels.
-    #[must_use]
-    pub fn scaled_level<'a>(&'a self, base: &'a Texture, l: usize) -> (&'a Texture, [f32; 2]) {
-        let tex = self.level(base, l);
-        let scale = [
-            tex.width() as f32 / base.width() as f32,
-            tex.height() as f32 / base.height() as f32,
-        ];
-        (tex, scale)
-    }
-
-    /// Number of levels, the base included.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.levels.len() + 1
-    }
-
-    /// Always false: a pyramid has its base.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        false
-    }
-}
+use super::bilinear::{bilinear, bilinear_many, bilinear_mean};
+use super::footprint::Footprint;
+use super::tables::{Kernel, Needs, Tables};
+use pyramid::MipPyramid;
 
 /// Bilinear at level `l`, with base-texel coordinates (s, t).
 fn at_level(tables: &Tables, mips: &MipPyramid, wrap: Wrap, l: usize, s: f32, t: f32) -> [u8; 3] {

@@ -7,10 +7,14 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::Wrap;
-use super::bilinear::LIMIT;
-use super::lanes8::{all_below, floor_clamped8, lanes_i, positions, row_major, wrap8};
-use super::{Footprint, bilinear};
+use super::super::Wrap;
+
+use super::scalar::{LIMIT, bilinear};
+
+use super::super::simd::lanes::{all_below, floor_clamped8, lanes_i, positions, row_major, wrap8};
+
+use super::super::footprint::Footprint;
+
 use crate::texture::Texture;
 
 /// floor((x − 0.5) · 256) per lane as (texel index, 8-bit fraction), with
@@ -39,7 +43,7 @@ const AHEAD: usize = 2;
 /// `out[i]` = the bilinear colour of `fps[i]`, eight at a time (the last
 /// few one at a time).
 #[target_feature(enable = "avx2")]
-pub(super) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+pub(crate) fn bilinear_batch(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
     // Too few groups to prefetch ahead (the table filters send their
     // magnified lanes eight at a time): each group read as it comes.
     if fps.len() < 8 * (AHEAD + 1) {
@@ -187,8 +191,8 @@ fn prefetch(tex: &Texture, idx: &[i32; 8]) {
     let base = tex.words().as_ptr();
     for &i in idx {
         let c = base.wrapping_add(i as usize);
-        super::prefetch(c);
-        super::prefetch(c.wrapping_add(w));
+        crate::sample::simd::prefetch(c);
+        crate::sample::simd::prefetch(c.wrapping_add(w));
     }
 }
 

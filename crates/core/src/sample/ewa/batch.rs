@@ -8,14 +8,17 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::Wrap;
-use super::ewa::{Ewa, MAX_ANISOTROPY, Walk, mean};
-use super::ewa8::walk8;
-use super::lanes8::{
+use super::super::bilinear::{bilinear, bilinear_many};
+use super::super::footprint::Footprint;
+use super::super::mip::pyramid::MipPyramid;
+use super::super::round::round_byte;
+use super::super::simd::lanes::{
     clean, fields, floor_clamped8, lanes_f, lanes_i, load_f, load_i, minified, sq,
 };
-use super::mip::MipPyramid;
-use super::{Footprint, INDEX_LIMIT, Kernel, Tables, bilinear, bilinear_many, round_byte};
+use super::super::tables::Tables;
+use super::super::{INDEX_LIMIT, Wrap};
+use super::avx2::walk8;
+use super::walk::{MAX_ANISOTROPY, Walk, mean};
 use crate::texture::Texture;
 
 /// Most levels the lane lookup holds (two vectors); an 8192² pyramid has
@@ -259,9 +262,16 @@ fn divide8(sums: &[[f32; 8]; 4]) -> (i32, [[u8; 3]; 8]) {
     (weighed, bytes)
 }
 
-/// `out[i]` = the EWA colour of `fps[i]`, equal to [`Ewa::sample`]'s.
+/// `out[i]` = the EWA colour of `fps[i]`, equal to the scalar path's,
+/// which `scalar` is (for lanes this path does not serve).
 #[target_feature(enable = "avx2")]
-pub(super) fn sample_batch8(tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+pub(crate) fn sample_batch8(
+    tables: &Tables,
+    wrap: Wrap,
+    fps: &[Footprint],
+    out: &mut [[u8; 3]],
+    scalar: impl Fn(&Footprint) -> [u8; 3],
+) {
     let base = &tables.texture;
     let Some(mips) = tables.mips.as_ref() else {
         bilinear_many(base, wrap, fps, out);
@@ -269,7 +279,7 @@ pub(super) fn sample_batch8(tables: &Tables, wrap: Wrap, fps: &[Footprint], out:
     };
     let Some(levels) = Levels::new(mips, base) else {
         for (o, fp) in out.iter_mut().zip(fps) {
-            *o = Ewa.sample(tables, wrap, fp);
+            *o = scalar(fp);
         }
         return;
     };
@@ -299,17 +309,18 @@ pub(super) fn sample_batch8(tables: &Tables, wrap: Wrap, fps: &[Footprint], out:
         }
     }
     for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
-        *o = Ewa.sample(tables, wrap, fp);
+        *o = scalar(fp);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::{Levels, divide8, setup8};
-    use crate::sample::ewa::setup;
-    use crate::sample::mip::MipPyramid;
-    use crate::sample::round_byte;
-    use crate::sample::{Footprint, unit_f32};
+    use crate::sample::Footprint;
+    use crate::sample::ewa::walk::setup;
+    use crate::sample::mip::pyramid::MipPyramid;
+    use crate::sample::round::round_byte;
+    use crate::sample::testing::unit_f32;
     use crate::texture::Texture;
 
     /// Each lane's level and ellipse equal the scalar set-up's bit for bit:
@@ -317,10 +328,8 @@ mod tests {
     /// 1000 : 1, parallel and zero axes, and non-finite or huge
     /// derivatives; the minified mask is `is_minified`.
     #[test]
-    fn lane_setups_equal_the_scalar_setup() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            return;
-        }
+    fn avx2_setups_equal_the_scalar_setup() {
+        crate::sample::simd::require_avx2();
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
         let mut unit = || unit_f32(&mut x);
         let odd = [
@@ -388,10 +397,8 @@ mod tests {
     /// by `round_byte`: exact halves, values past the ends, and lanes of
     /// zero, negative or NaN weight (not weighed).
     #[test]
-    fn lane_rounding_equals_round_byte() {
-        if !std::arch::is_x86_feature_detected!("avx2") {
-            return;
-        }
+    fn avx2_rounding_equals_round_byte() {
+        crate::sample::simd::require_avx2();
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
         let mut unit = || unit_f32(&mut x);
         for round in 0..20_000 {

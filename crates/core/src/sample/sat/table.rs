@@ -1,36 +1,8 @@
-//! Crow's summed-area table (thesis §5.2, fig. 5.2) and the `sat` filter.
-//!
-//! S(i, k) is the sum of texels [0, i) × [0, k) per channel, in u32 with
-//! wrapping arithmetic: the four-corner difference of any box is then its
-//! sum modulo 2³². Entry (i, k) holds S(i, k) and S(i, k + 1), so that two
-//! 32-byte loads at columns i and i + 1 (one 64-byte span) give the 2×2
-//! values around a fractional corner. Sums of boxes over 2³² (8-bit boxes
-//! of more than 2²⁴ texels) get their high bits from a second, coarse
-//! table of exact u64 sums over 64×64 blocks: the block-aligned interior
-//! is exact and the rest of the box is bounded, which pins the multiple of
-//! 2³² — so every box sum is exact, bit for bit, for textures up to 8192²
-//! (and far beyond).
-//!
-//! For repeat, the table runs on past the right and top edges by up to
-//! [`PAD`] texels of the repeated texture, so a box that crosses a seam by
-//! less than that is one box of the table, not four.
-//!
-//! The filter averages the footprint's bounding rectangle (at least one
-//! texel each way) with fractional, sub-texel edges: the exact area
-//! integral of the piecewise-constant texture over the rectangle, from
-//! integer box sums and the texels at its corners, divided once. When the
-//! rectangle lies inside the texture (for repeat: starts in it and ends at
-//! most a period past the padding) and its sums stay under 2³¹ (the common
-//! case) the one-pass path of `sat_fast.rs` serves it with the same eight
-//! loads at any size, a few more where it ends past the padding; other
-//! rectangles across edges or seams as up to four such pieces. Otherwise
-//! the general path splits it at wrap seams and works in f64. Batches go
-//! eight at a time through `sat8.rs` where the CPU has AVX2.
+//! The summed-area table itself: its exact u32 entries with the coarse
+//! u64 blocks, built once, and exact box sums and area integrals.
 
-use super::Wrap;
+use super::super::Wrap;
 use super::pieces::{MAX_PIECES, pieces};
-use super::sat_fast::Plan;
-use super::{Footprint, Kernel, Needs, Tables, bilinear, bilinear_mean, round_byte};
 use crate::texture::Texture;
 
 /// Block side of the coarse table.
@@ -38,19 +10,19 @@ const BLOCK: u32 = 64;
 
 /// Texels of the repeated texture the table runs on past the right and top
 /// edges (at most the texture's own width or height).
-pub const PAD: u32 = 256;
+pub(crate) const PAD: u32 = 256;
 
 /// A summed-area table of an RGB8 texture.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SumTable {
-    pub(super) width: u32,
-    pub(super) height: u32,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
     /// Texels of the repeated texture past the right and the top edge.
-    pub(super) pad: [u32; 2],
+    pub(crate) pad: [u32; 2],
     /// (width + pad + 1) × (height + pad) entries of the repeated
     /// texture: entry (i, k) is S(i, k) in lanes 0..3 and S(i, k + 1) in
     /// lanes 4..7 (lanes 3 and 7 are 0).
-    pub(super) sums: Vec<[u32; 8]>,
+    pub(crate) sums: Vec<[u32; 8]>,
     /// Exact sums over whole blocks: (bw + 1) × (bh + 1) entries.
     coarse: Vec<[u64; 3]>,
     coarse_width: u32,
@@ -121,14 +93,14 @@ impl SumTable {
 
     /// Entries a row.
     #[inline]
-    pub(super) fn stride(&self) -> u32 {
+    pub(crate) fn stride(&self) -> u32 {
         self.width + self.pad[0] + 1
     }
 
     /// Rows of entries: S runs to row `rows` in the upper halves of the
     /// last.
     #[inline]
-    pub(super) fn rows(&self) -> u32 {
+    pub(crate) fn rows(&self) -> u32 {
         self.height + self.pad[1]
     }
 
@@ -243,169 +215,5 @@ impl SumTable {
         }
         let area = (x1 - x0) * (y1 - y0);
         sum.map(|s| s / area)
-    }
-}
-
-/// Crow's summed-area-table filter over the footprint's bounding box.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Sat;
-
-/// How a box is served. A split carries nothing: it is cut again when
-/// evaluated (rare, and it keeps the batch's array of ways small).
-#[derive(Clone, Copy)]
-pub(super) enum Way {
-    Magnified,
-    Planned(Plan),
-    Split,
-    General,
-}
-
-impl SumTable {
-    /// How a minified footprint's box is served (one plan, a split at
-    /// seams, or the general path), its reads asked for.
-    #[inline(always)]
-    fn way(&self, wrap: Wrap, fp: &Footprint) -> Way {
-        if let Some(plan) = self.plan(wrap, fp) {
-            self.prefetch(&plan);
-            return Way::Planned(plan);
-        }
-        self.split(wrap, fp).map_or(Way::General, |s| {
-            self.prefetch_split(&s);
-            Way::Split
-        })
-    }
-
-    /// How the box [x0, x1] × [y0, y1] is served, its reads asked for.
-    pub(super) fn way_box(&self, wrap: Wrap, x0: f64, x1: f64, y0: f64, y1: f64) -> Way {
-        if let Some(plan) = self.plan_box(wrap, x0 as f32, x1 as f32, y0 as f32, y1 as f32) {
-            self.prefetch(&plan);
-            return Way::Planned(plan);
-        }
-        self.split_box(wrap, x0, x1, y0, y1)
-            .map_or(Way::General, |s| {
-                self.prefetch_split(&s);
-                Way::Split
-            })
-    }
-
-    /// The unrounded mean a way gives for the box [x0, x1] × [y0, y1].
-    pub(super) fn way_mean(&self, tex: &Texture, wrap: Wrap, way: &Way, b: [f64; 4]) -> [f64; 3] {
-        let [x0, x1, y0, y1] = b;
-        match way {
-            Way::Planned(p) => self.mean_f32(p).map(f64::from),
-            Way::Split => match self.split_box(wrap, x0, x1, y0, y1) {
-                Some(s) => self.split_mean(&s).map(f64::from),
-                None => self.mean(tex, wrap, x0, x1, y0, y1),
-            },
-            _ => self.mean(tex, wrap, x0, x1, y0, y1),
-        }
-    }
-
-    /// The unrounded mean of a minified footprint's box served by `way`.
-    #[inline]
-    fn footprint_mean(&self, tex: &Texture, wrap: Wrap, way: &Way, fp: &Footprint) -> [f32; 3] {
-        match way {
-            Way::Planned(p) => self.mean_f32(p),
-            Way::Split => match self.split(wrap, fp) {
-                Some(s) => self.split_mean(&s),
-                None => general_mean(self, tex, wrap, fp).map(|v| v as f32),
-            },
-            _ => general_mean(self, tex, wrap, fp).map(|v| v as f32),
-        }
-    }
-
-    /// [`SumTable::footprint_mean`], rounded.
-    #[inline(always)]
-    fn footprint_colour(&self, tex: &Texture, wrap: Wrap, way: &Way, fp: &Footprint) -> [u8; 3] {
-        match way {
-            Way::Planned(p) => self.mean_of(p),
-            Way::Split => match self.split(wrap, fp) {
-                Some(s) => round(self.split_mean(&s)),
-                None => general(self, tex, wrap, fp),
-            },
-            _ => general(self, tex, wrap, fp),
-        }
-    }
-}
-
-/// Rounds a mean in texel units.
-#[inline]
-fn round(m: [f32; 3]) -> [u8; 3] {
-    m.map(|v| (v + 0.5).clamp(0.0, 255.0) as u8)
-}
-
-/// The general path for a minified footprint's box: split at seams, f64.
-fn general_mean(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [f64; 3] {
-    let [hx, hy] = fp.half_box().map(|h| f64::from(h.max(0.5)));
-    let (s, t) = (f64::from(fp.s), f64::from(fp.t));
-    table.mean(tex, wrap, s - hx, s + hx, t - hy, t + hy)
-}
-
-/// [`general_mean`], rounded.
-fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-    general_mean(table, tex, wrap, fp).map(round_byte)
-}
-
-impl Kernel for Sat {
-    const NEEDS_DERIVATIVES: bool = true;
-
-    fn needs(&self) -> Needs {
-        Needs {
-            sat: true,
-            ..Needs::default()
-        }
-    }
-
-    fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        let tex = &tables.texture;
-        let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
-            return bilinear(tex, wrap, fp.s, fp.t);
-        };
-        table.footprint_colour(tex, wrap, &table.way(wrap, fp), fp)
-    }
-
-    fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {
-        let tex = &tables.texture;
-        let Some(table) = tables.sat.as_ref().filter(|_| fp.is_minified()) else {
-            return bilinear_mean(tex, wrap, fp.s, fp.t);
-        };
-        table.footprint_mean(tex, wrap, &table.way(wrap, fp), fp)
-    }
-
-    /// Plans a group of footprints and asks for their table rows first,
-    /// so that the memory reads of the group overlap; then evaluates.
-    fn sample_batch(&self, tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
-        const GROUP: usize = 16;
-        let Some(table) = tables.sat.as_ref() else {
-            for (o, fp) in out.iter_mut().zip(fps) {
-                *o = self.sample(tables, wrap, fp);
-            }
-            return;
-        };
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && table.sums.len() < 1 << 27 {
-            let scalar = |fp: &Footprint| self.sample(tables, wrap, fp);
-            // SAFETY: the CPU has AVX2 (checked just now), and the table
-            // has under 2²⁷ entries.
-            unsafe { super::sat8::sample_batch8(table, &tables.texture, wrap, fps, out, scalar) };
-            return;
-        }
-        let tex = &tables.texture;
-        for (f, o) in fps.chunks(GROUP).zip(out.chunks_mut(GROUP)) {
-            // Per footprint: magnified, planned (and prefetched), or left
-            // to the general path.
-            let mut ways = [Way::Magnified; GROUP];
-            for (way, fp) in ways.iter_mut().zip(f) {
-                if fp.is_minified() {
-                    *way = table.way(wrap, fp);
-                }
-            }
-            for ((way, fp), o) in ways.iter().zip(f).zip(o) {
-                *o = match way {
-                    Way::Magnified => bilinear(tex, wrap, fp.s, fp.t),
-                    _ => table.footprint_colour(tex, wrap, way, fp),
-                };
-            }
-        }
     }
 }

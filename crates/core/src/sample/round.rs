@@ -1,0 +1,88 @@
+//! Rounding a filter's mean to a byte, in one place: [`round_byte`] for
+//! f64 means, [`round_byte32`] for f32 ones (the vector paths round the
+//! same way lane by lane), and [`Unrounded`], a mean or a bilinear
+//! fallback before its rounding.
+
+use super::Wrap;
+use super::bilinear::{bilinear, bilinear_mean};
+use crate::texture::Texture;
+
+/// A filter's result before its final rounding: the mean it computed, or
+/// a position where it reconstructs bilinearly instead (magnified
+/// footprints, missing tables, empty kernels).
+pub(crate) enum Unrounded<'a> {
+    Mean([f64; 3]),
+    Bilinear(&'a Texture, f32, f32),
+}
+
+impl Unrounded<'_> {
+    /// The value unrounded, as [`Kernel::mean`] returns it.
+    pub(crate) fn mean(self, wrap: Wrap) -> [f32; 3] {
+        match self {
+            Self::Mean(m) => m.map(|v| v as f32),
+            Self::Bilinear(tex, s, t) => bilinear_mean(tex, wrap, s, t),
+        }
+    }
+
+    /// The value rounded by `round` (a mean) or bilinearly.
+    pub(crate) fn rounded(self, wrap: Wrap, round: impl Fn(f64) -> u8) -> [u8; 3] {
+        match self {
+            Self::Mean(m) => m.map(round),
+            Self::Bilinear(tex, s, t) => bilinear(tex, wrap, s, t),
+        }
+    }
+}
+
+/// `v.round().clamp(0.0, 255.0) as u8` (halves away from zero, NaN to 0)
+/// without the libm call `round` is on x86-64's baseline: the truncation
+/// and the exact remainder.
+#[inline]
+pub(crate) fn round_byte(v: f64) -> u8 {
+    // Clamped first so that the integer part is small and exact (NaN
+    // stays NaN, and truncates to 0).
+    let v = v.clamp(-1.0, 256.0);
+    let i = v as i32;
+    let up = v - f64::from(i) >= 0.5;
+    (i + i32::from(up)).clamp(0, 255) as u8
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_byte;
+    use crate::sample::testing::xorshift;
+
+    /// The definition it replaces, libm's `round` and a clamp.
+    fn by_libm(v: f64) -> u8 {
+        v.round().clamp(0.0, 255.0) as u8
+    }
+
+    #[test]
+    fn round_byte_is_round_and_clamp() {
+        let halfway = 0.5f64;
+        let mut cases = vec![
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            1e300,
+            -1e300,
+            -0.0,
+            halfway.next_down(),
+            255.5f64.next_down(),
+            254.5f64.next_up(),
+        ];
+        cases.extend((-40..=1100).map(|k| f64::from(k) * 0.25));
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        cases.extend(
+            (0..100_000)
+                .map(|_| (xorshift(&mut x) >> 11) as f64 / (1u64 << 53) as f64 * 300.0 - 20.0),
+        );
+        // f32 values, as the filters' means are.
+        cases.extend(
+            (0..100_000)
+                .map(|_| f64::from((xorshift(&mut x) >> 40) as f32 / (1u32 << 24) as f32 * 256.0)),
+        );
+        for v in cases {
+            assert_eq!(round_byte(v), by_libm(v), "{v:e}");
+        }
+    }
+}

@@ -1,0 +1,265 @@
+//! A texture and the prefiltered tables its filter reads ([`Tables`]), in
+//! RGB or, through [`Working`], in linear light or U\*V\*W\*; and the
+//! sealed interface of the filters that read them ([`Sampler`], whose
+//! methods are the crate's own [`Kernel`]).
+
+use super::Wrap;
+use super::footprint::Footprint;
+use super::mip::pyramid::{MipPyramid, halve};
+use super::params::Order;
+use super::repeated::table::RepeatedTable;
+use super::sat::table::SumTable;
+use crate::color_space::{decode, encode};
+use crate::named::named_enum;
+use crate::texture::{Texture, pack, unpack};
+
+named_enum! {
+    /// The colour space a filter averages in (thesis §5.3).
+    FilterSpace {
+        /// The texels' own (sRGB-encoded) values, channel by channel.
+        Rgb = "rgb",
+        /// Linear light: the sRGB decoding.
+        Linear = "linear",
+        /// CIE U*V*W*, from linear light (thesis eq. (1), (2)).
+        Uvw = "uvw",
+    }
+}
+
+/// A texture and the prefiltered tables its filters need; `prepare`
+/// builds only the tables the scene's filter reads.
+#[derive(Clone, Debug)]
+pub struct Tables {
+    /// The texels.
+    pub texture: Texture,
+    /// Williams's pyramid, for `trilinear` and `ewa`.
+    pub mips: Option<MipPyramid>,
+    /// Crow's summed-area table, for `sat` and `sat-adaptive`.
+    pub sat: Option<SumTable>,
+    /// Heckbert's n-fold integrated tables for `ri2`–`ri4`, one per wrap
+    /// mode asked for.
+    pub repeated: Vec<RepeatedTable>,
+    /// For filtering in a space other than RGB: the working values' tables
+    /// (the fields above then hold the texture alone).
+    pub wide: Option<Box<Working>>,
+}
+
+impl Tables {
+    /// `texture` with `mips` and the summed-area table if the filter
+    /// `needs` it.
+    pub(crate) fn with_mips(texture: Texture, needs: Needs, mips: Option<MipPyramid>) -> Self {
+        let sat = needs.sat.then(|| SumTable::new(&texture));
+        Self {
+            texture,
+            mips,
+            sat,
+            repeated: Vec::new(),
+            wide: None,
+        }
+    }
+
+    /// The space the tables filter in.
+    #[must_use]
+    pub fn space(&self) -> FilterSpace {
+        self.wide.as_ref().map_or(FilterSpace::Rgb, |w| w.space)
+    }
+
+    /// `sampler`'s colour over `fp`, filtered in the tables' space (see
+    /// [`Tables::sample_batch`]).
+    pub fn sample<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        match &self.wide {
+            None => Kernel::sample(sampler, self, wrap, fp),
+            Some(wide) => wide.sample(sampler, wrap, fp),
+        }
+    }
+
+    /// `sampler`'s value over `fp` before its final rounding, per channel
+    /// in 8-bit units (0 to 255), for tables that filter in RGB; `None`
+    /// for tables in another space, whose values are working values (see
+    /// [`Working`]).
+    #[must_use]
+    pub fn mean<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> Option<[f32; 3]> {
+        self.wide
+            .is_none()
+            .then(|| Kernel::mean(sampler, self, wrap, fp))
+    }
+
+    /// `out[i]` = `sampler`'s colour over `fps[i]`, filtered in the
+    /// tables' space.
+    pub fn sample_batch<S: Sampler>(
+        &self,
+        sampler: &S,
+        wrap: Wrap,
+        fps: &[Footprint],
+        out: &mut [[u8; 3]],
+    ) {
+        match &self.wide {
+            None => Kernel::sample_batch(sampler, self, wrap, fps, out),
+            Some(wide) => {
+                for (o, fp) in out.iter_mut().zip(fps) {
+                    *o = wide.sample(sampler, wrap, fp);
+                }
+            }
+        }
+    }
+}
+
+/// The tables a sampler reads besides the texels; `prepare` builds only
+/// these.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// Williams's pyramid.
+    pub mips: bool,
+    /// Crow's summed-area table.
+    pub sat: bool,
+    /// Heckbert's repeated-integration tables of this order (2–4), one per
+    /// wrap mode.
+    pub repeated: Option<Order>,
+}
+
+/// A texture filter's kernel: what every sampler type implements.
+pub trait Kernel: Sync {
+    /// Whether the filter reads the derivatives; if not, the rasterizer
+    /// does not compute them.
+    const NEEDS_DERIVATIVES: bool;
+
+    /// The filtered colour of `tex` over `fp`.
+    fn sample(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3];
+
+    /// The filtered value before its final rounding, per channel in texel
+    /// units (0 to 255): what [`Kernel::sample`] rounds, except that the
+    /// steps `sample` rounds on the way (trilinear's two levels,
+    /// supersampling's sub-samples) stay unrounded here too. Filtering in
+    /// another colour space averages working values through this.
+    fn mean(&self, tex: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3];
+
+    /// `out[i] = self.sample(tex, wrap, &fps[i])` for every i (up to the
+    /// shorter length): filters with a vector path override this, with
+    /// the same results.
+    #[inline]
+    fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
+        for (fp, o) in fps.iter().zip(out) {
+            *o = self.sample(tex, wrap, fp);
+        }
+    }
+
+    /// The tables the filter reads besides the texels.
+    fn needs(&self) -> Needs {
+        Needs::default()
+    }
+}
+
+/// A texture filter: one of this module's sampler types ([`Point`],
+/// [`Bilinear`], [`Sat`], …), handed to [`Tables::sample`] or
+/// [`Tables::sample_batch`], which filter in the tables' colour space.
+/// Sealed: its methods are the crate's own.
+pub trait Sampler: Kernel {}
+
+impl<T: Kernel> Sampler for T {}
+
+/// The high- and low-byte tables of a texture's working values.
+#[derive(Clone, Debug)]
+pub struct Working {
+    /// The space the working values are in.
+    pub space: FilterSpace,
+    /// High bytes of the working values, with their tables.
+    pub high: Tables,
+    /// Low bytes of the working values, with their tables.
+    pub low: Tables,
+    /// Least and greatest value of each channel of the texture.
+    range: [[u8; 2]; 3],
+}
+
+/// 16-bit working texels, rows bottom first.
+struct Work {
+    width: u32,
+    height: u32,
+    texels: Vec<[u16; 3]>,
+}
+
+impl Work {
+    fn at(&self, i: u32, k: u32) -> [u32; 3] {
+        self.texels[(k * self.width + i) as usize].map(u32::from)
+    }
+
+    fn half(&self) -> Self {
+        let (width, height, texels) = halve(
+            self.width,
+            self.height,
+            |i, k| self.at(i, k),
+            |c| c.map(|v| v as u16),
+        );
+        Self {
+            width,
+            height,
+            texels,
+        }
+    }
+
+    /// The high- and low-byte textures.
+    fn split(&self) -> (Texture, Texture) {
+        let bytes = |shift: u32| {
+            let words = self
+                .texels
+                .iter()
+                .map(|c| pack(c.map(|v| (v >> shift) as u8)))
+                .collect();
+            Texture::from_words(self.width, self.height, words)
+        };
+        (bytes(8), bytes(0))
+    }
+}
+
+impl Working {
+    /// The working values of `texture` in `space`, with the tables a
+    /// filter `needs`.
+    pub(crate) fn new(texture: &Texture, needs: Needs, space: FilterSpace) -> Self {
+        let base = Work {
+            width: texture.width(),
+            height: texture.height(),
+            texels: texture
+                .words()
+                .iter()
+                .map(|&w| encode(space, unpack(w)))
+                .collect(),
+        };
+        let mips = needs.mips.then(|| {
+            let (mut high, mut low) = (Vec::new(), Vec::new());
+            let mut last: Option<Work> = None;
+            loop {
+                let from = last.as_ref().unwrap_or(&base);
+                if from.width == 1 && from.height == 1 {
+                    break;
+                }
+                let next = from.half();
+                let (h, l) = next.split();
+                high.push(h);
+                low.push(l);
+                last = Some(next);
+            }
+            (MipPyramid::from_levels(high), MipPyramid::from_levels(low))
+        });
+        let (high_mips, low_mips) = mips.unzip();
+        let (high, low) = base.split();
+        let mut range = [[255, 0]; 3];
+        for &w in texture.words() {
+            for (r, v) in range.iter_mut().zip(unpack(w)) {
+                *r = [r[0].min(v), r[1].max(v)];
+            }
+        }
+        Self {
+            space,
+            high: Tables::with_mips(high, needs, high_mips),
+            low: Tables::with_mips(low, needs, low_mips),
+            range,
+        }
+    }
+
+    /// `sampler`'s colour over `fp`, filtered in the working space.
+    #[inline]
+    pub fn sample<S: Kernel>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+        let hi = sampler.mean(&self.high, wrap, fp);
+        let lo = sampler.mean(&self.low, wrap, fp);
+        let c = decode(self.space, [0, 1, 2].map(|k| 256.0 * hi[k] + lo[k]));
+        [0, 1, 2].map(|k| c[k].clamp(self.range[k][0], self.range[k][1]))
+    }
+}
