@@ -169,9 +169,9 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
         for (filter, (_, target, stats, mut times)) in filters.iter().zip(runs) {
             times.sort_by(f64::total_cmp);
             let median = times[times.len() / 2];
-            let errors = compare(&target.color, &reference, &mut scratch);
+            let errors = compare(target.color(), &reference, &mut scratch);
             let heat = heat_dir.join(format!("{name}_{}.png", file_name(&filter.to_string())));
-            quality_plot::heat_map(&heat, &target.color, &reference)?;
+            quality_plot::heat_map(&heat, target.color(), &reference)?;
             rows.push(Row {
                 scene: name.clone(),
                 reference: kind,

@@ -100,7 +100,7 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
             write_atomic(&args.output, &to_png(&img)?)?;
         }
         Some(img) => {
-            target.color = img.to_rgb();
+            target.color_mut().copy_from_slice(&img.to_rgb());
             write_frame(&args.output, &target, prepared.view())?;
         }
         None => write_frame(&args.output, &target, prepared.view())?,

@@ -74,6 +74,7 @@ impl fmt::Display for Location {
 
 /// Everything that can go wrong in `txtmp-core`.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum Error {
     /// The input is wrong: a missing or mistyped field, a value out of range,
     /// a malformed file.

@@ -8,6 +8,7 @@ use crate::error::ParamError;
 
 /// The surface description of a model, one variant per scene `kind`.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Geometry {
     /// `superellipsoid`, `superhyperboloid` or `supertoroid`.
     Superquadric(Superquadric),

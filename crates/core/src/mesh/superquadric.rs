@@ -30,6 +30,7 @@ pub const V_MAX_LIMIT: f64 = 1.55;
 
 /// Which superquadric, with the parameter only it has.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Shape {
     /// Superellipsoid.
     Superellipsoid,

@@ -8,6 +8,7 @@ use crate::error::ParamError;
 
 /// One transformation step.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Transform {
     /// Adds the vector to every position.
     Translate(DVec3),

@@ -43,6 +43,7 @@ pub const BAND_ROWS: u32 = 16;
 
 /// What a frame did, for tests and `--verbose`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct RenderStats {
     /// Triangles of all models.
     pub triangles_in: u64,
@@ -76,6 +77,7 @@ pub struct RenderStats {
 
 /// What `prepare` built: textures and the tables their filter reads.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct PrepareStats {
     /// Distinct textures loaded or generated (one per source, however
     /// many layers name it).

@@ -32,13 +32,9 @@ pub(crate) struct Scratch {
 pub struct Target {
     width: u32,
     height: u32,
-    /// 8-bit RGB, row by row from the top.
-    pub color: Vec<[u8; 3]>,
-    /// Depth z/w per pixel: 1 at the near plane, towards 0 far away, 0 where
-    /// nothing was drawn.
-    pub depth: Vec<f32>,
-    /// Hits per pixel, kept only by [`crate::render::Renderer::coverage`].
-    pub coverage: Vec<u16>,
+    pub(crate) color: Vec<[u8; 3]>,
+    pub(crate) depth: Vec<f32>,
+    pub(crate) coverage: Vec<u16>,
     pub(crate) scratch: Scratch,
 }
 
@@ -70,6 +66,32 @@ impl Target {
     #[must_use]
     pub fn height(&self) -> u32 {
         self.height
+    }
+
+    /// 8-bit RGB, `width × height` of them, row by row from the top.
+    #[must_use]
+    pub fn color(&self) -> &[[u8; 3]] {
+        &self.color
+    }
+
+    /// The colours, to change in place (say, to the colormap's display):
+    /// the size stays `width × height`.
+    pub fn color_mut(&mut self) -> &mut [[u8; 3]] {
+        &mut self.color
+    }
+
+    /// Depth z/w per pixel, `width × height` of them: 1 at the near plane,
+    /// towards 0 far away, 0 where nothing was drawn.
+    #[must_use]
+    pub fn depth(&self) -> &[f32] {
+        &self.depth
+    }
+
+    /// Hits per pixel after [`crate::render::Renderer::coverage`] (then
+    /// `width × height` of them); empty otherwise.
+    #[must_use]
+    pub fn coverage(&self) -> &[u16] {
+        &self.coverage
     }
 
     /// The colour buffer as bytes (RGB, row 0 at the top).

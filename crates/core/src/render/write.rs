@@ -11,6 +11,7 @@ use crate::view::View;
 
 /// The output formats, by file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FrameFormat {
     /// `.png`
     Png,

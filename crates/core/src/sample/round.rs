@@ -46,9 +46,20 @@ pub(crate) fn round_byte(v: f64) -> u8 {
     (i + i32::from(up)).clamp(0, 255) as u8
 }
 
+/// `v` rounded to a byte in f32, as the f32 filters (`sat`, `ri2`–`ri4`)
+/// and their vector lanes round: v + 0.5 in f32, truncated, clamped to
+/// 0–255, NaN to 0. It is [`round_byte`] except where the f32 sum itself
+/// rounds up to a whole number (v just under a half: 0.49999997 gives 1),
+/// so the two cannot be merged without moving pixels of the reference
+/// images.
+#[inline(always)]
+pub(crate) fn round_byte32(v: f32) -> u8 {
+    (v + 0.5).clamp(0.0, 255.0) as u8
+}
+
 #[cfg(test)]
 mod tests {
-    use super::round_byte;
+    use super::{round_byte, round_byte32};
     use crate::sample::testing::xorshift;
 
     /// The definition it replaces, libm's `round` and a clamp.
@@ -84,5 +95,26 @@ mod tests {
         for v in cases {
             assert_eq!(round_byte(v), by_libm(v), "{v:e}");
         }
+    }
+
+    /// f32 rounding agrees with f64 rounding on every f32 but those just
+    /// under a half whose f32 sum rounds up: the reason for two functions.
+    #[test]
+    fn round_byte32_is_round_byte_but_where_the_f32_sum_rounds_up() {
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut cases: Vec<f32> = vec![f32::NAN, f32::INFINITY, -f32::INFINITY, -0.0, 300.0];
+        cases.extend((-40..=1100).map(|k| k as f32 * 0.25));
+        cases.extend(
+            (0..200_000).map(|_| (xorshift(&mut x) >> 40) as f32 / (1u32 << 24) as f32 * 256.0),
+        );
+        for v in cases {
+            let (a, b) = (round_byte32(v), round_byte(f64::from(v)));
+            let sum_rounds_up = (f64::from(v) + 0.5) != f64::from(v + 0.5);
+            assert!(a == b || (sum_rounds_up && a == b + 1), "{v:e}: {a} {b}");
+        }
+        assert_eq!(
+            (round_byte32(0.499_999_97), round_byte(0.499_999_97)),
+            (1, 0)
+        );
     }
 }

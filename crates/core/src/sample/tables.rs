@@ -1,5 +1,5 @@
 //! A texture and the prefiltered tables its filter reads ([`Tables`]), in
-//! RGB or, through [`Working`], in linear light or U\*V\*W\*; and the
+//! RGB or, through `Working`, in linear light or U\*V\*W\*; and the
 //! sealed interface of the filters that read them ([`Sampler`], whose
 //! methods are the crate's own [`Kernel`]).
 
@@ -29,21 +29,48 @@ named_enum! {
 /// builds only the tables the scene's filter reads.
 #[derive(Clone, Debug)]
 pub struct Tables {
-    /// The texels.
-    pub texture: Texture,
-    /// Williams's pyramid, for `trilinear` and `ewa`.
-    pub mips: Option<MipPyramid>,
-    /// Crow's summed-area table, for `sat` and `sat-adaptive`.
-    pub sat: Option<SumTable>,
-    /// Heckbert's n-fold integrated tables for `ri2`–`ri4`, one per wrap
-    /// mode asked for.
-    pub repeated: Vec<RepeatedTable>,
-    /// For filtering in a space other than RGB: the working values' tables
-    /// (the fields above then hold the texture alone).
-    pub wide: Option<Box<Working>>,
+    pub(crate) texture: Texture,
+    pub(crate) mips: Option<MipPyramid>,
+    pub(crate) sat: Option<SumTable>,
+    pub(crate) repeated: Vec<RepeatedTable>,
+    pub(crate) wide: Option<Box<Working>>,
 }
 
 impl Tables {
+    /// The texels.
+    #[must_use]
+    pub fn texture(&self) -> &Texture {
+        &self.texture
+    }
+
+    /// Williams's pyramid, for `trilinear`, `ewa` and `ri2`–`ri4`, if built.
+    #[must_use]
+    pub fn mips(&self) -> Option<&MipPyramid> {
+        self.mips.as_ref()
+    }
+
+    /// Crow's summed-area table, for `sat`, `sat-adaptive` and `auto`, if
+    /// built.
+    #[must_use]
+    pub fn sat(&self) -> Option<&SumTable> {
+        self.sat.as_ref()
+    }
+
+    /// Heckbert's n-fold integrated tables for `ri2`–`ri4`, one per wrap
+    /// mode asked for.
+    #[must_use]
+    pub fn repeated(&self) -> &[RepeatedTable] {
+        &self.repeated
+    }
+
+    /// In a space other than RGB, the tables of the working values' high
+    /// and low bytes, which the filter reads (the tables above then hold
+    /// the texture alone); `None` in RGB.
+    #[must_use]
+    pub fn working(&self) -> Option<[&Tables; 2]> {
+        self.wide.as_ref().map(|w| [&w.high, &w.low])
+    }
+
     /// `texture` with `mips` and the summed-area table if the filter
     /// `needs` it.
     pub(crate) fn with_mips(texture: Texture, needs: Needs, mips: Option<MipPyramid>) -> Self {
@@ -75,7 +102,7 @@ impl Tables {
     /// `sampler`'s value over `fp` before its final rounding, per channel
     /// in 8-bit units (0 to 255), for tables that filter in RGB; `None`
     /// for tables in another space, whose values are working values (see
-    /// [`Working`]).
+    /// `Working`).
     #[must_use]
     pub fn mean<S: Sampler>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> Option<[f32; 3]> {
         self.wide
@@ -158,13 +185,13 @@ impl<T: Kernel> Sampler for T {}
 
 /// The high- and low-byte tables of a texture's working values.
 #[derive(Clone, Debug)]
-pub struct Working {
+pub(crate) struct Working {
     /// The space the working values are in.
-    pub space: FilterSpace,
+    pub(crate) space: FilterSpace,
     /// High bytes of the working values, with their tables.
-    pub high: Tables,
+    pub(crate) high: Tables,
     /// Low bytes of the working values, with their tables.
-    pub low: Tables,
+    pub(crate) low: Tables,
     /// Least and greatest value of each channel of the texture.
     range: [[u8; 2]; 3],
 }

@@ -20,6 +20,7 @@ use crate::mesh::Model;
 
 /// The image to make.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Output {
     /// Width and height in pixels.
     pub size: [u32; 2],
@@ -38,6 +39,7 @@ impl Default for Output {
 
 /// How the camera projects (thesis A.1 PROJECTION).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Projection {
     /// Perspective with a vertical field of view in degrees.
     Perspective {
@@ -53,6 +55,7 @@ pub enum Projection {
 
 /// The camera: a right-handed look-at.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Camera {
     /// Projection and its parameter.
     pub projection: Projection,
@@ -66,6 +69,7 @@ pub struct Camera {
 
 /// A directional light plus ambient.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Light {
     /// Direction towards the light (need not be unit length).
     pub direction: DVec3,
@@ -87,6 +91,7 @@ impl Default for Light {
 
 /// Render options.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct RenderOptions {
     /// Texture filter.
     pub filter: Filter,
@@ -127,6 +132,7 @@ impl Default for RenderOptions {
 /// One texture layer on a model (thesis §5.4: several textures blended by
 /// a transparency coefficient).
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Layer {
     /// The texture.
     pub texture: TextureSource,

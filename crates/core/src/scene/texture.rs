@@ -6,6 +6,7 @@ use crate::limits::MAX_TEXTURE_SIDE;
 
 /// A layer's texture.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum TextureSource {
     /// An image file (PNG, JPEG, EXR or the thesis's format), resolved
     /// against the scene file's folder.

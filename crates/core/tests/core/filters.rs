@@ -92,7 +92,7 @@ fn box_sums_are_exact_up_to_8192_squared() {
     // All 255: the sum of any box is 255 × its area, far past 2³².
     let white = Texture::from_top_rows(n, n, &vec![[255; 3]; (n * n) as usize]).unwrap();
     let tables = Tables::for_filter(white, Filter::SAT);
-    let table = tables.sat.as_ref().unwrap();
+    let table = tables.sat().unwrap();
     for (a, b) in far_corner_boxes(n) {
         let want = 255 * u64::from(a) * u64::from(b);
         assert_eq!(table.box_sum(n - a, n - b, n, n), [want; 3], "{a}×{b}");
@@ -312,7 +312,7 @@ fn every_filter_keeps_a_constant_texture_and_stays_in_range() {
                 for wrap in WRAPS {
                     for fp in &fps {
                         let c = filter(t, wrap, fp);
-                        if t.texture.width() == 17 {
+                        if t.texture().width() == 17 {
                             assert_eq!(c, [37, 200, 255], "{name} {wrap:?} {fp:?}");
                         } else {
                             for ch in 0..3 {
@@ -458,7 +458,7 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
     let mut rng = Rng::new(43);
     let base = random_texture(&mut rng, 64, 32);
     let t = Tables::for_filter(base.clone(), Filter::Trilinear);
-    let mips = t.mips.as_ref().unwrap();
+    let mips = t.mips().unwrap();
     assert_eq!(mips.len(), 7, "64×32 down to 1×1");
     // Level 2 by hand: the rounded mean of 4×4 blocks is not it (rounding
     // twice), but the mean of 2×2 means is.
@@ -878,7 +878,7 @@ fn table_filter_batches_equal_single_samples() {
             }
         })
         .collect();
-    let tri = Tables::for_filter(sat.texture.clone(), Filter::Trilinear);
+    let tri = Tables::for_filter(sat.texture().clone(), Filter::Trilinear);
     let mut sorted = fps.clone();
     sorted.sort_by(|a, b| a.width().total_cmp(&b.width()));
     let mut out = vec![[0u8; 3]; fps.len()];

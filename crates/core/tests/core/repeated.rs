@@ -49,7 +49,7 @@ fn table(t: &Texture, n: u8, wrap: Wrap) -> RepeatedTable {
         FilterSpace::Rgb,
         &[wrap],
     );
-    tabs.repeated[0].clone()
+    tabs.repeated()[0].clone()
 }
 
 #[test]

@@ -24,6 +24,7 @@ pub fn implicit_terms(q: &Superquadric, x: DVec3) -> (f64, f64, f64) {
         Shape::Superellipsoid => (p(ring, m / n), zt, 1.0),
         Shape::Superhyperboloid { .. } => (p(ring, m / n), zt, -1.0),
         Shape::Supertoroid { k } => (p(p(ring, m / 2.0) - k, 2.0 / n), zt, 1.0),
+        other => panic!("no implicit form for {other:?}"),
     }
 }
 

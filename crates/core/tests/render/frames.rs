@@ -21,10 +21,14 @@ fn frames_are_bit_identical_for_any_thread_count() {
         let (one, s1) = render(&s, 1);
         for threads in [2, 7] {
             let (many, sn) = render(&s, threads);
-            assert_eq!(one.color, many.color, "{threads} threads, {render_opts}");
             assert_eq!(
-                one.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
-                many.depth.iter().map(|d| d.to_bits()).collect::<Vec<_>>()
+                one.color(),
+                many.color(),
+                "{threads} threads, {render_opts}"
+            );
+            assert_eq!(
+                one.depth().iter().map(|d| d.to_bits()).collect::<Vec<_>>(),
+                many.depth().iter().map(|d| d.to_bits()).collect::<Vec<_>>()
             );
             assert_eq!(s1, sn);
         }
@@ -73,7 +77,7 @@ fn statistics_show_culling_and_clipping_skip_work() {
     let (t, stats) = render(&behind, 2);
     assert_eq!(stats.outside, stats.triangles_in);
     assert_eq!((stats.drawn, stats.pixels_shaded), (0, 0));
-    assert!(t.color.iter().all(|&c| c == [20, 30, 40]));
+    assert!(t.color().iter().all(|&c| c == [20, 30, 40]));
     // Beside the view (but within the guard band): skipped too.
     let beside = one_model(
         [128, 128],
@@ -110,8 +114,8 @@ fn a_cancelled_frame_returns_with_the_background() {
     let stats = r.render(&p, &mut t, &control).unwrap();
     assert!(stats.cancelled);
     assert_eq!(stats.pixels_shaded, 0);
-    assert!(t.color.iter().all(|&c| c == [20, 30, 40]));
-    assert!(t.depth.iter().all(|&d| d == 0.0));
+    assert!(t.color().iter().all(|&c| c == [20, 30, 40]));
+    assert!(t.depth().iter().all(|&d| d == 0.0));
     // The same target then renders the whole frame, and progress counts it.
     control.cancel.store(false, Ordering::Relaxed);
     let stats = r.render(&p, &mut t, &control).unwrap();
@@ -131,7 +135,7 @@ fn depth_sort_agrees_with_the_z_buffer_on_scenes_without_intersections() {
             &one_model([160, 120], camera, "hidden = \"depth-sort\"", convex),
             2,
         );
-        assert_eq!(z.color, d.color, "convex body");
+        assert_eq!(z.color(), d.color(), "convex body");
         // The torus is not convex: the thesis's farthest-vertex order can
         // misplace a few triangles where the ring overlaps itself.
         let (z, _) = render(
@@ -142,8 +146,13 @@ fn depth_sort_agrees_with_the_z_buffer_on_scenes_without_intersections() {
             &one_model([160, 120], camera, "hidden = \"depth-sort\"", TORUS),
             2,
         );
-        let differ = z.color.iter().zip(&d.color).filter(|(a, b)| a != b).count();
-        assert!(differ * 100 < z.color.len(), "{differ} pixels differ");
+        let differ = z
+            .color()
+            .iter()
+            .zip(d.color())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(differ * 100 < z.color().len(), "{differ} pixels differ");
     }
 }
 
@@ -178,18 +187,18 @@ fn png_and_exr_hold_the_frame() {
     assert_eq!(names, ["B", "G", "R", "Z"]);
     let z = &layer.channel_data.list[3].sample_data;
     let g = &layer.channel_data.list[1].sample_data;
-    for i in 0..t.color.len() {
+    for i in 0..t.color().len() {
         let zi = z.value_by_flat_index(i).to_f32();
-        if t.depth[i] == 0.0 {
+        if t.depth()[i] == 0.0 {
             assert!(zi.is_infinite());
         } else {
             // Depth is near/distance: the distance comes back.
-            let want = p.view().near as f32 / t.depth[i];
+            let want = p.view().near as f32 / t.depth()[i];
             assert!((zi - want).abs() <= want * 1e-6, "{zi} vs {want}");
             assert!(zi > 3.0 && zi < 9.0, "{zi}");
         }
         let gi = g.value_by_flat_index(i).to_f32();
-        let srgb = f32::from(t.color[i][1]) / 255.0;
+        let srgb = f32::from(t.color()[i][1]) / 255.0;
         let lin = if srgb <= 0.04045 {
             srgb / 12.92
         } else {
@@ -236,21 +245,25 @@ fn prepare_builds_only_the_tables_the_filter_reads_once_per_texture() {
                 assert_eq!(t.space().name(), space);
                 // Another space's tables are the working values'; the
                 // texture's own then go unbuilt.
-                let own = match &t.wide {
+                let own = match t.working() {
                     None => t,
-                    Some(wide) => {
-                        assert!(t.mips.is_none() && t.sat.is_none() && t.repeated.is_empty());
-                        assert_eq!(wide.low.mips.is_some(), mips, "{filter} {space}");
-                        assert_eq!(wide.low.sat.is_some(), sat, "{filter} {space}");
-                        &wide.high
+                    Some([high, low]) => {
+                        assert!(t.mips().is_none() && t.sat().is_none() && t.repeated().is_empty());
+                        assert_eq!(low.mips().is_some(), mips, "{filter} {space}");
+                        assert_eq!(low.sat().is_some(), sat, "{filter} {space}");
+                        high
                     }
                 };
                 assert_eq!(
-                    (own.mips.is_some(), own.sat.is_some()),
+                    (own.mips().is_some(), own.sat().is_some()),
                     (mips, sat),
                     "{filter} {space}"
                 );
-                let ri: Vec<_> = own.repeated.iter().map(|r| (r.order(), r.wrap())).collect();
+                let ri: Vec<_> = own
+                    .repeated()
+                    .iter()
+                    .map(|r| (r.order(), r.wrap()))
+                    .collect();
                 let want = if filter == "ri3" {
                     vec![(3, txtmp_core::scene::Wrap::Repeat)]
                 } else {
@@ -288,13 +301,9 @@ fn a_frame_skips_what_its_scene_does_not_need() {
         ONE_LAYER,
         "",
     ));
-    assert_eq!(
-        built,
-        txtmp_core::PrepareStats {
-            textures: 1,
-            ..Default::default()
-        }
-    );
+    let mut one_texture = txtmp_core::PrepareStats::default();
+    one_texture.textures = 1;
+    assert_eq!(built, one_texture);
     assert!(s.pixels_shaded > 300, "{s:?}");
     assert_eq!((s.vertices_lit, s.blends, s.samples_magnified), (0, 0, 0));
     assert_eq!(s.samples, s.pixels_shaded);
@@ -343,7 +352,7 @@ fn magnified_pixels_take_no_table() {
         let p = r.prepare(&close(filter)).unwrap();
         let mut t = p.new_target().unwrap();
         let stats = r.render(&p, &mut t, &Control::default()).unwrap();
-        (stats, t.color)
+        (stats, t.color().to_vec())
     };
     let (sat, sat_frame) = frame("sat");
     let (_, bilinear_frame) = frame("bilinear");

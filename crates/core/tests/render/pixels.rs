@@ -62,7 +62,7 @@ fn a_checker_square_reproduces_its_texels_exactly() {
                     [0; 3]
                 };
                 assert_eq!(
-                    t.color[(y * n + x) as usize],
+                    t.color()[(y * n + x) as usize],
                     want,
                     "{n}/{checks} pixel ({x}, {y})"
                 );
@@ -72,7 +72,7 @@ fn a_checker_square_reproduces_its_texels_exactly() {
     // Bilinear at texel centres is the texel itself.
     let (t, _) = render(&square(32, "checker:32:4", "bilinear"), 1);
     let (p, _) = render(&square(32, "checker:32:4", "point"), 1);
-    assert_eq!(t.color, p.color);
+    assert_eq!(t.color(), p.color());
 }
 
 fn coverage(scene: &txtmp_core::Scene) -> Target {
@@ -132,9 +132,9 @@ fn closed_meshes_are_covered_watertight_at_many_orientations() {
                     &model,
                 );
                 let t = coverage(&s);
-                let covered = t.coverage.iter().filter(|&&c| c > 0).count();
+                let covered = t.coverage().iter().filter(|&&c| c > 0).count();
                 assert!(covered > 500, "{kind}: only {covered} pixels covered");
-                for (i, &c) in t.coverage.iter().enumerate() {
+                for (i, &c) in t.coverage().iter().enumerate() {
                     let (x, y) = (i % 97, i / 97);
                     if culling && convex {
                         assert!(
@@ -158,7 +158,7 @@ fn closed_meshes_are_covered_watertight_at_many_orientations() {
                         &model,
                     );
                     let u = coverage(&without);
-                    for (a, b) in t.coverage.iter().zip(&u.coverage) {
+                    for (a, b) in t.coverage().iter().zip(u.coverage()) {
                         assert_eq!(u32::from(*a) * 2, u32::from(*b));
                     }
                 }
@@ -207,7 +207,11 @@ fn gouraud_intensity_is_ambient_plus_diffuse() {
         "",
     );
     let (t, _) = render(&s, 1);
-    assert!(t.color.iter().all(|&c| c == [152; 3]), "{:?}", t.color[0]);
+    assert!(
+        t.color().iter().all(|&c| c == [152; 3]),
+        "{:?}",
+        t.color()[0]
+    );
     // Light at 60° to the normal: 0.1 + 0.5·cos 60° = 0.35 → ⌊89.6⌋ = 89 → 89.
     let s = square_with(
         16,
@@ -217,9 +221,9 @@ fn gouraud_intensity_is_ambient_plus_diffuse() {
     );
     let (t, _) = render(&s, 1);
     assert!(
-        t.color.iter().all(|&c| c[0].abs_diff(89) <= 1),
+        t.color().iter().all(|&c| c[0].abs_diff(89) <= 1),
         "{:?}",
-        t.color[0]
+        t.color()[0]
     );
     // Shading off: the texture colour itself.
     let s = square_with(
@@ -229,7 +233,7 @@ fn gouraud_intensity_is_ambient_plus_diffuse() {
         "",
     );
     let (t, _) = render(&s, 1);
-    assert!(t.color.iter().all(|&c| c == [255; 3]));
+    assert!(t.color().iter().all(|&c| c == [255; 3]));
 }
 
 #[test]
@@ -244,7 +248,7 @@ fn layers_blend_by_transparency() {
     for y in 0..32usize {
         for x in 0..32usize {
             let want = if (x + y) % 2 == 0 { 255 } else { 64 };
-            assert_eq!(t.color[y * 32 + x], [want; 3], "({x}, {y})");
+            assert_eq!(t.color()[y * 32 + x], [want; 3], "({x}, {y})");
         }
     }
 }
@@ -285,7 +289,7 @@ fn perspective_correct_texels_match_ray_casting_and_affine_does_not() {
     let wrong = |t: &Target| {
         expected
             .iter()
-            .zip(&t.color)
+            .zip(t.color())
             .filter(|(e, c)| e.is_some_and(|e| e != **c))
             .count()
     };
@@ -320,7 +324,7 @@ fn an_image_texture_appears_upright() {
     // On the square seen from above, the picture is upright: its top-left
     // texel fills the image's top-left quarter.
     let (t, _) = render(&square(8, path.to_str().unwrap(), "point"), 1);
-    let at = |x: usize, y: usize| t.color[y * 8 + x];
+    let at = |x: usize, y: usize| t.color()[y * 8 + x];
     assert_eq!(
         (at(1, 1), at(6, 1), at(1, 6), at(6, 6)),
         ([255, 0, 0], [0, 255, 0], [0, 0, 255], [255; 3])
@@ -331,7 +335,7 @@ fn an_image_texture_appears_upright() {
         path.display()
     ));
     let (f, _) = render(&flipped, 1);
-    assert_eq!(f.color[8 + 1], [0, 0, 255]);
+    assert_eq!(f.color()[8 + 1], [0, 0, 255]);
     // A file that is no image: a clear error naming it, at prepare.
     let junk = dir.join("junk.png");
     std::fs::write(&junk, b"not a png at all").unwrap();

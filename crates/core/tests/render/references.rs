@@ -26,11 +26,11 @@ fn check(name: &str, t: &Target) {
     let differ = if same_size {
         want.as_raw()
             .chunks(3)
-            .zip(&t.color)
+            .zip(t.color())
             .filter(|(a, b)| *a != b.as_slice())
             .count()
     } else {
-        t.color.len()
+        t.color().len()
     };
     if differ > 0 {
         let out = output_dir().join(format!("{name}.png"));
@@ -39,7 +39,7 @@ fn check(name: &str, t: &Target) {
         if same_size {
             // The difference: differing pixels in red over a dimmed copy.
             let mut diff = image::RgbImage::new(t.width(), t.height());
-            for (i, (w, c)) in want.as_raw().chunks(3).zip(&t.color).enumerate() {
+            for (i, (w, c)) in want.as_raw().chunks(3).zip(t.color()).enumerate() {
                 let p = if w == c.as_slice() {
                     c.map(|v| v / 4)
                 } else {

@@ -102,7 +102,7 @@ fn against_ray_cast(
             let ndc_y = 1.0 - 2.0 * (f64::from(y) + 0.5) / h;
             let d = (forward + right * (ndc_x * half * w / h) + up * (ndc_y * half)).normalize();
             let cast = ray_cast(f, cam.eye, d, forward, near);
-            let depth = f64::from(t.depth[(y * size[0] + x) as usize]);
+            let depth = f64::from(t.depth()[(y * size[0] + x) as usize]);
             match (cast, depth > 0.0) {
                 (Some(z), true) => {
                     seen += 1;
@@ -206,9 +206,9 @@ fn huge_and_tiny_scales() {
         );
         // The same picture at any scale, up to rounding at a few edges.
         let differ = t
-            .color
+            .color()
             .iter()
-            .zip(&small.color)
+            .zip(small.color())
             .filter(|(a, b)| a != b)
             .count();
         assert!(differ < 96 * 96 / 50, "{scale}: {differ} pixels differ");
@@ -226,7 +226,7 @@ fn one_pixel_and_4096_squared() {
         model,
     );
     assert_eq!(s.pixels_shaded, 1);
-    assert_ne!(t.color[0], [20, 30, 40]);
+    assert_ne!(t.color()[0], [20, 30, 40]);
     let (t, s) = case(
         "4096",
         [4096, 4096],
@@ -234,7 +234,7 @@ fn one_pixel_and_4096_squared() {
         "",
         model,
     );
-    assert_eq!(t.color.len(), 4096 * 4096);
+    assert_eq!(t.color().len(), 4096 * 4096);
     // The sphere's disc: π(r·px)², r = 1 at distance 4 in a 45° view.
     let r_px = 2048.0 / (22.5f64.to_radians().tan() * (15.0f64).sqrt());
     let disc = std::f64::consts::PI * r_px * r_px;

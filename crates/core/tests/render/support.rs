@@ -44,15 +44,15 @@ pub fn output_dir() -> PathBuf {
 /// empty or one a pixel. (Colours are bytes: always in range.)
 pub fn assert_finite(t: &Target, what: &str) {
     let n = t.width() as usize * t.height() as usize;
-    assert_eq!(t.color.len(), n, "{what}: colour buffer size");
-    assert_eq!(t.depth.len(), n, "{what}: depth buffer size");
+    assert_eq!(t.color().len(), n, "{what}: colour buffer size");
+    assert_eq!(t.depth().len(), n, "{what}: depth buffer size");
     assert!(
-        t.coverage.is_empty() || t.coverage.len() == n,
+        t.coverage().is_empty() || t.coverage().len() == n,
         "{what}: coverage buffer size {}",
-        t.coverage.len()
+        t.coverage().len()
     );
     if let Some((i, d)) = t
-        .depth
+        .depth()
         .iter()
         .enumerate()
         .find(|(_, d)| !(0.0..=1.0).contains(*d))

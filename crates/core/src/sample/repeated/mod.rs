@@ -23,7 +23,7 @@ pub(crate) mod table;
 
 use super::footprint::Footprint;
 use super::params::Order;
-use super::round::Unrounded;
+use super::round::{Unrounded, round_byte32};
 use super::tables::{Kernel, Needs, Tables};
 use super::{Wrap, floor_index};
 use table::{MAX_WIDTH, pad};
@@ -67,7 +67,7 @@ impl Kernel for Repeated {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
-        repeated(tables, wrap, fp).rounded(wrap, |v| (v as f32 + 0.5).clamp(0.0, 255.0) as u8)
+        repeated(tables, wrap, fp).rounded(wrap, |v| round_byte32(v as f32))
     }
 
     fn mean(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [f32; 3] {

@@ -36,7 +36,7 @@ pub(crate) mod table;
 use super::Wrap;
 use super::bilinear::{bilinear, bilinear_mean};
 use super::footprint::Footprint;
-use super::round::round_byte;
+use super::round::{round_byte, round_byte32};
 use super::tables::{Kernel, Needs, Tables};
 use crate::texture::Texture;
 use plan::{Plan, Split, bytes, weigh_lanes, weights};
@@ -170,15 +170,14 @@ impl SumTable {
     #[inline(always)]
     pub(crate) fn mean_of(&self, plan: &Plan) -> [u8; 3] {
         let acc = self.weigh(plan);
-        let round = |v: f32| (v / plan.area + 0.5).clamp(0.0, 255.0) as u8;
-        [round(acc[0]), round(acc[1]), round(acc[2])]
+        acc.map(|v| round_byte32(v / plan.area))
     }
 }
 
 /// Rounds a mean in texel units.
 #[inline]
 fn round(m: [f32; 3]) -> [u8; 3] {
-    m.map(|v| (v + 0.5).clamp(0.0, 255.0) as u8)
+    m.map(round_byte32)
 }
 
 /// The general path for a minified footprint's box: split at seams, f64.
