@@ -17,10 +17,22 @@
 
 use std::sync::OnceLock;
 
-use crate::scene::FilterSpace;
+use crate::named::named_enum;
 
 /// Largest working value.
 pub const WORK_MAX: f64 = 65535.0;
+
+named_enum! {
+    /// The colour space a filter averages in (thesis §5.3).
+    FilterSpace {
+        /// The texels' own (sRGB-encoded) values, channel by channel.
+        Rgb = "rgb",
+        /// Linear light: the sRGB decoding.
+        Linear = "linear",
+        /// CIE U*V*W*, from linear light (thesis eq. (1), (2)).
+        Uvw = "uvw",
+    }
+}
 
 /// The sRGB decoding of an encoded value in [0, 1].
 #[must_use]

@@ -9,9 +9,10 @@ use super::Wrap;
 use super::mip::pyramid::MipPyramid;
 use super::params::{Level, MAX_SUPERSAMPLES, Order, Samples};
 use super::repeated::table::RepeatedTable;
-use super::tables::{FilterSpace, Working};
+use super::tables::Working;
 use super::tables::{Needs, Sampler, Tables};
 use super::{Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sat, SatAdaptive, Super, Trilinear};
+use crate::color_space::FilterSpace;
 use crate::texture::Texture;
 
 /// The texture filter (thesis §5), as named in scenes and `--filter`.

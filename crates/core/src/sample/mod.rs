@@ -56,6 +56,7 @@ mod tables;
 mod testing;
 mod wrap;
 
+pub use crate::color_space::FilterSpace;
 pub use adaptive::SatAdaptive;
 pub use auto::Auto;
 pub use bilinear::Bilinear;
@@ -72,6 +73,6 @@ pub use repeated::table::{MAX_WIDTH, RepeatedTable, pad};
 pub use sat::Sat;
 pub use sat::table::SumTable;
 pub use supersample::{Jitter, Super};
-pub use tables::{FilterSpace, Sampler, Tables};
+pub use tables::{Sampler, Tables};
 pub(crate) use wrap::{INDEX_LIMIT, floor_clamped, floor_index};
 pub use wrap::{Wrap, wrap_index, wrap_pair};

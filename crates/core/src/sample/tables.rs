@@ -9,21 +9,8 @@ use super::mip::pyramid::{MipPyramid, halve};
 use super::params::Order;
 use super::repeated::table::RepeatedTable;
 use super::sat::table::SumTable;
-use crate::color_space::{decode, encode};
-use crate::named::named_enum;
+use crate::color_space::{FilterSpace, decode, encode};
 use crate::texture::{Texture, pack, unpack};
-
-named_enum! {
-    /// The colour space a filter averages in (thesis §5.3).
-    FilterSpace {
-        /// The texels' own (sRGB-encoded) values, channel by channel.
-        Rgb = "rgb",
-        /// Linear light: the sRGB decoding.
-        Linear = "linear",
-        /// CIE U*V*W*, from linear light (thesis eq. (1), (2)).
-        Uvw = "uvw",
-    }
-}
 
 /// A texture and the prefiltered tables its filters need; `prepare`
 /// builds only the tables the scene's filter reads.
