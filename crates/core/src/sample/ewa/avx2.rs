@@ -1,6 +1,6 @@
 //! The EWA walk with AVX2, taken when the CPU has it (detected at run
 //! time): eight columns of a row a step, lane by lane the operations of
-//! `walk_lanes` in `ewa.rs`, so the sums are the same bit for bit. Weights
+//! `walk_lanes` in `walk.rs`, so the sums are the same bit for bit. Weights
 //! are made from the table's two factors, held in registers; a step
 //! inside the texture loads its eight texels at once, others gather them
 //! by wrapped column.

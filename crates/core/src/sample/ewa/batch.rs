@@ -1,8 +1,8 @@
 //! The EWA filter eight footprints at a time with AVX2, taken when the CPU
 //! has it (detected at run time): the set-up (axes, eccentricity cap,
 //! level, ellipse, box) in eight lanes with the operations of `setup` in
-//! `ewa.rs`, in the same order, so every lane's ellipse is the scalar
-//! one bit for bit; then each lane's walk (`ewa8.rs`), and the eight
+//! `walk.rs`, in the same order, so every lane's ellipse is the scalar
+//! one bit for bit; then each lane's walk (`avx2.rs`), and the eight
 //! means divided and rounded together as the scalar path does it.
 
 #[allow(clippy::wildcard_imports)]
@@ -105,7 +105,7 @@ fn floor_index(x: __m256) -> __m256i {
 }
 
 /// Eight footprints' levels and ellipses; lane j is set up when bit j of
-/// `mask` is set (minified), and then equals `setup` of `ewa.rs`.
+/// `mask` is set (minified), and then equals `setup` of `walk.rs`.
 struct Setups {
     mask: i32,
     level: [u32; 8],
@@ -186,7 +186,7 @@ fn setup8(levels: &Levels, fps: &[Footprint; 8]) -> Setups {
     let half = _mm256_set1_ps(0.5);
     let s = _mm256_sub_ps(_mm256_mul_ps(s, sx), half);
     let t = _mm256_sub_ps(_mm256_mul_ps(t, sy), half);
-    // The ellipse, as `ellipse` of `ewa.rs`.
+    // The ellipse, as `ellipse` of `walk.rs`.
     let one = _mm256_set1_ps(1.0);
     let a = _mm256_add_ps(sq(dx1, dy1), one);
     let b = _mm256_mul_ps(

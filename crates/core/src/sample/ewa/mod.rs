@@ -10,9 +10,9 @@
 //! `e^(−α r²) − e^(−α)` (α = 2) from a lookup table of [`WEIGHTS`]
 //! entries indexed by r² (made of two factor tables, see [`Factors`]).
 //! The walk takes eight columns of a row at a step, each lane summing on
-//! its own, the lanes added pairwise at the end (`ewa8.rs` does the same
+//! its own, the lanes added pairwise at the end (`avx2.rs` does the same
 //! with AVX2 where the CPU has it, to the same bits). Batches are set up
-//! eight footprints at a time in `ewa_batch8.rs`, again to the same bits.
+//! eight footprints at a time in `batch.rs`, again to the same bits.
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;

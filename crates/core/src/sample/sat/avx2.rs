@@ -1,7 +1,7 @@
 //! The `sat` filter eight footprints at a time with AVX2, taken when the
 //! CPU has it (detected at run time). Plans are made lane by lane with the
 //! operations of [`SumTable::plan`] and weighed one at a time by
-//! `weigh_at8` of `sat_fast.rs`, so every colour equals the scalar path's
+//! `weigh_at8` below, so every colour equals the scalar path's
 //! bit for bit.
 //! The next eight are planned (and their table lines asked for) before
 //! these are weighed. Eight magnified lanes go to the bilinear batch, and
@@ -20,7 +20,7 @@ use super::plan::ENTRY;
 use super::table::SumTable;
 use crate::texture::Texture;
 
-/// `floor_rough` of `sat_fast.rs` per lane: the truncation's indefinite
+/// `floor_rough` of `plan.rs` per lane: the truncation's indefinite
 /// value stands for out-of-range and NaN lanes as there.
 #[target_feature(enable = "avx2")]
 #[inline]
@@ -46,7 +46,7 @@ fn half(a: __m256, b: __m256) -> __m256 {
 
 /// Eight plans side by side; lane j is planned when bit j of `mask` is
 /// set, and then holds `Plan::at` in bytes (32 × the entry offsets) in
-/// `at[·][j]`, the weights of `sat_fast::weights` in `w[·][j]` and the
+/// `at[·][j]`, the weights of `plan::weights` in `w[·][j]` and the
 /// area in `area[j]`; when its bit in `seams` is set, `Plan::seams` in
 /// bits j (columns) and 8 + j (rows) of `seams` and `Plan::extra` in
 /// bytes in `extra[·][j]`.
@@ -218,7 +218,7 @@ fn prefetch(table: &SumTable, p: &Plans8) {
 }
 
 /// The rounded colour of planned lane j of `p`: `weigh_at8` and `mean_of`
-/// of `sat_fast.rs`, `SEAMS` when the lane reads across seams.
+/// of `plan.rs`, `SEAMS` when the lane reads across seams.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn colour<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {

@@ -21,11 +21,11 @@
 //! integer box sums and the texels at its corners, divided once. When the
 //! rectangle lies inside the texture (for repeat: starts in it and ends at
 //! most a period past the padding) and its sums stay under 2³¹ (the common
-//! case) the one-pass path of `sat_fast.rs` serves it with the same eight
+//! case) the one-pass path of `plan.rs` serves it with the same eight
 //! loads at any size, a few more where it ends past the padding; other
 //! rectangles across edges or seams as up to four such pieces. Otherwise
 //! the general path splits it at wrap seams and works in f64. Batches go
-//! eight at a time through `sat8.rs` where the CPU has AVX2.
+//! eight at a time through `avx2.rs` where the CPU has AVX2.
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
