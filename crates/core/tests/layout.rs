@@ -364,13 +364,19 @@ fn no_module_of_sample_imports_the_scene_layer() {
 fn the_checker_finds_what_it_looks_for() {
     let mut c = Crate::load();
     let sat = vec!["sample".to_owned(), "sat".to_owned(), "plan".to_owned()];
-    let avx2 = vec!["sample".to_owned(), "sat".to_owned(), "avx2".to_owned()];
-    // plan.rs calling avx2.rs, which imports plan.rs: a cycle of siblings.
+    let weigh: Module = ["sample", "sat", "avx2", "weigh"]
+        .map(str::to_owned)
+        .to_vec();
+    // plan.rs calling the AVX2 weighing (re-exported by avx2/), which
+    // imports plan.rs: a cycle of cousins.
     let extra = "\nfn planted() { super::avx2::weigh_at8(); crate::scene::Scene::default(); }\n";
     c.code.get_mut(&sat).unwrap().push_str(extra);
     let graph = c.imports();
-    assert!(graph[&sat].contains(&avx2), "{:?}", graph[&sat]);
-    assert!(cycle(&graph).is_some(), "plan → avx2 → plan not found");
+    assert!(graph[&sat].contains(&weigh), "{:?}", graph[&sat]);
+    assert!(
+        cycle(&graph).is_some(),
+        "plan → avx2/weigh → plan not found"
+    );
     assert!(
         graph[&sat]
             .iter()

@@ -25,7 +25,7 @@ pub use bezier::BezierSurface;
 pub use bspline::{BSplineSurface, bspline_basis, bspline_knots};
 pub use control::ControlGrid;
 pub use model::{Geometry, Model};
-pub use superquadric::{Shape, Superquadric, signed_pow};
+pub use superquadric::{EXPONENT_RANGE, Shape, Superquadric, V_MAX_LIMIT, signed_pow};
 pub use transform::{Transform, world_from_object};
 pub use triangles::TriangleMesh;
 

@@ -29,8 +29,8 @@
 //! In a filter's folder, `mod.rs` is the sampler type and its `Kernel`
 //! impl, which picks the vector path or the definition; the definition
 //! sits beside it (`scalar.rs`, `table.rs`, `plan.rs`, `walk.rs`). An
-//! `avx2.rs` imports the definition, never the reverse, and only the
-//! folder's `mod.rs` calls it, after `simd::avx2()`. Every vector path has
+//! `avx2.rs` (or `avx2/`, for `sat`) imports the definition, never the
+//! reverse, and only the folder's `mod.rs` calls it, after `simd::avx2()`. Every vector path has
 //! a unit test (named `…avx2…`) that it equals its definition bit for bit;
 //! on a CPU without AVX2 that test fails with a message saying so (skip it
 //! with `--skip avx2`) rather than passing without comparing. The crate's

@@ -162,8 +162,9 @@ pub trait Kernel: Sync {
     }
 }
 
-/// A texture filter: one of this module's sampler types ([`Point`],
-/// [`Bilinear`], [`Sat`], …), handed to [`Tables::sample`] or
+/// A texture filter: one of the sampler types of [`crate::sample`]
+/// ([`Point`](super::Point), [`Bilinear`](super::Bilinear),
+/// [`Sat`](super::Sat), …), handed to [`Tables::sample`] or
 /// [`Tables::sample_batch`], which filter in the tables' colour space.
 /// Sealed: its methods are the crate's own.
 pub trait Sampler: Kernel {}
