@@ -120,4 +120,22 @@ impl View {
         let inside = c.w > 0.0 && c.x.abs() <= c.w && c.y.abs() <= c.w && c.z >= 0.0 && c.z <= c.w;
         inside.then(|| (self.to_pixel(c), (c.z / c.w) as f32))
     }
+
+    /// The world point at pixel position `pixel` and depth `depth` (z/w, as
+    /// [`View::project`] gives it): the inverse of `project`. `None` for a
+    /// depth outside (0, 1] (0 is infinitely far in perspective) or a
+    /// position that is not finite.
+    #[must_use]
+    pub fn unproject(&self, pixel: Vec2, depth: f32) -> Option<DVec3> {
+        let [w, h] = self.size.map(f64::from);
+        let (px, py, z) = (f64::from(pixel.x), f64::from(pixel.y), f64::from(depth));
+        let inside = z > 0.0 && z <= 1.0;
+        if !(inside && px.is_finite() && py.is_finite()) {
+            return None;
+        }
+        let ndc = DVec4::new(2.0 * px / w - 1.0, 1.0 - 2.0 * py / h, z, 1.0);
+        let world = self.clip_from_world.inverse() * ndc;
+        let p = world.truncate() / world.w;
+        p.is_finite().then_some(p)
+    }
 }

@@ -37,6 +37,51 @@ fn a_vertex_projected_by_hand_lands_on_its_pixel() {
     assert!((px - Vec2::new(125.0, 37.5)).length() < 1e-4, "{px:?}");
 }
 
+/// `unproject` undoes `project`: random points in front of perspective and
+/// axonometric cameras come back from their pixel and depth to within 10⁻⁶
+/// of their distance (measured: at most 1.1·10⁻⁷, the f32 rounding of
+/// pixel and depth); depths outside (0, 1] give nothing.
+#[test]
+fn unproject_is_the_inverse_of_project() {
+    let cameras = [
+        "eye = [3, -4, 2.5]\ntarget = [0, 0, 0]\nfov_y_deg = 40",
+        "eye = [0.5, 0.2, 9]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov_y_deg = 100",
+        "projection = \"axonometric\"\nheight = 3\neye = [3, -4, 2.5]\ntarget = [0, 0, 0]",
+    ];
+    let mut x = 0x2545_f491_4f6c_dd1d_u64;
+    let mut unit = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for camera in cameras {
+        let s = one_model([320, 200], camera, "", "kind = \"superellipsoid\"");
+        let v = View::new(&s.camera, [320, 200], Some((DVec3::ZERO, 1.5)));
+        let mut checked = 0;
+        for _ in 0..2000 {
+            let p = DVec3::new(unit(), unit(), unit()) * 3.0 - 1.5;
+            let Some((px, depth)) = v.project(p) else {
+                continue;
+            };
+            let back = v.unproject(px, depth).expect("a point in the view");
+            let err = (back - p).length() / (p - s.camera.eye).length();
+            assert!(
+                err < 1e-6,
+                "{camera}: {p} → {px:?}, {depth} → {back} ({err:e})"
+            );
+            checked += 1;
+        }
+        assert!(checked > 500, "{camera}: only {checked} points in view");
+        for bad in [0.0, -0.5, 1.5, f32::NAN] {
+            assert!(
+                v.unproject(Vec2::new(10.0, 10.0), bad).is_none(),
+                "depth {bad}"
+            );
+        }
+    }
+}
+
 /// The unit square [0, 1]² at z = 0 with (u, v) = (x, y), seen from above
 /// so that pixel (x, y) of an n×n image covers texel (x, y), unshaded.
 fn square(n: u32, texture: &str, filter: &str) -> txtmp_core::Scene {
