@@ -212,7 +212,8 @@ impl<'a, T> Cut<'a, T> {
     }
 }
 
-/// Slices cut alike into numbered chunks: one [`Cut`] or a tuple of them.
+/// Slices cut alike into numbered chunks: one [`Cut`], or three (the
+/// band phase's colour, depth and coverage).
 pub(crate) trait Chunks: Sync {
     /// Chunk i of each slice.
     type Chunk;
@@ -234,15 +235,6 @@ impl<'a, T: Send> Chunks for Cut<'a, T> {
         // chunks of distinct indices are disjoint, and the caller takes
         // each index once.
         unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), end - start) }
-    }
-}
-
-impl<A: Chunks, B: Chunks> Chunks for (A, B) {
-    type Chunk = (A::Chunk, B::Chunk);
-
-    unsafe fn chunk(&self, i: usize) -> Self::Chunk {
-        // SAFETY: the caller's promise, passed on.
-        unsafe { (self.0.chunk(i), self.1.chunk(i)) }
     }
 }
 

@@ -74,10 +74,7 @@ impl Kernel for SatAdaptive {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn needs(&self) -> Needs {
-        Needs {
-            sat: true,
-            ..Needs::default()
-        }
+        Needs::SAT
     }
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {

@@ -9,8 +9,7 @@ use super::Wrap;
 use super::mip::pyramid::MipPyramid;
 use super::params::{Level, MAX_SUPERSAMPLES, Order, Samples};
 use super::repeated::table::RepeatedTable;
-use super::tables::Working;
-use super::tables::{Needs, Sampler, Tables};
+use super::tables::{Needs, Sampler, Tables, Working};
 use super::{Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sat, SatAdaptive, Super, Trilinear};
 use crate::color_space::FilterSpace;
 use crate::texture::Texture;
@@ -142,7 +141,7 @@ impl fmt::Display for Filter {
 
 /// What to do with a filter's sampler, whatever its type: the argument of
 /// [`Filter::with_sampler`] (a generic closure, which Rust lacks).
-pub trait WithSampler {
+pub(crate) trait WithSampler {
     /// What it gives.
     type Output;
     /// Does it with `sampler`.

@@ -120,18 +120,33 @@ impl Tables {
 /// The tables a sampler reads besides the texels; `prepare` builds only
 /// these.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Needs {
+pub(crate) struct Needs {
     /// Williams's pyramid.
-    pub mips: bool,
+    pub(crate) mips: bool,
     /// Crow's summed-area table.
-    pub sat: bool,
+    pub(crate) sat: bool,
     /// Heckbert's repeated-integration tables of this order (2–4), one per
     /// wrap mode.
-    pub repeated: Option<Order>,
+    pub(crate) repeated: Option<Order>,
+}
+
+impl Needs {
+    /// The mip pyramid alone.
+    pub(crate) const MIPS: Self = Self {
+        mips: true,
+        sat: false,
+        repeated: None,
+    };
+    /// The summed-area table alone.
+    pub(crate) const SAT: Self = Self {
+        mips: false,
+        sat: true,
+        repeated: None,
+    };
 }
 
 /// A texture filter's kernel: what every sampler type implements.
-pub trait Kernel: Sync {
+pub(crate) trait Kernel: Sync {
     /// Whether the filter reads the derivatives; if not, the rasterizer
     /// does not compute them.
     const NEEDS_DERIVATIVES: bool;
@@ -166,7 +181,28 @@ pub trait Kernel: Sync {
 /// ([`Point`](super::Point), [`Bilinear`](super::Bilinear),
 /// [`Sat`](super::Sat), …), handed to [`Tables::sample`] or
 /// [`Tables::sample_batch`], which filter in the tables' colour space.
-/// Sealed: its methods are the crate's own.
+/// Sealed: its methods belong to a crate-private trait (the bound below is
+/// private on purpose), so the only way to sample is through [`Tables`],
+/// which knows the colour space its values are in.
+///
+/// ```
+/// use txtmp_core::sample::{Filter, Footprint, Sampler, Sat, Tables, Wrap};
+/// use txtmp_core::texture::Texture;
+/// fn through_tables<S: Sampler>(s: &S, t: &Tables, fp: &Footprint) -> [u8; 3] {
+///     t.sample(s, Wrap::Repeat, fp)
+/// }
+/// let t = Tables::for_filter(Texture::checker(8, 2), Filter::SAT);
+/// let fp = Footprint { s: 4.0, t: 4.0, d_dx: [8.0, 0.0], d_dy: [0.0, 8.0] };
+/// assert!(through_tables(&Sat, &t, &fp).iter().all(|&v| v == 127 || v == 128));
+/// ```
+///
+/// ```compile_fail
+/// use txtmp_core::sample::{Footprint, Sampler, Tables, Wrap};
+/// fn around_tables<S: Sampler>(s: &S, t: &Tables, fp: &Footprint) -> [u8; 3] {
+///     s.sample(t, Wrap::Repeat, fp) // error: method `sample` is private
+/// }
+/// ```
+#[allow(private_bounds)]
 pub trait Sampler: Kernel {}
 
 impl<T: Kernel> Sampler for T {}
@@ -271,7 +307,7 @@ impl Working {
 
     /// `sampler`'s colour over `fp`, filtered in the working space.
     #[inline]
-    pub fn sample<S: Kernel>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
+    pub(crate) fn sample<S: Kernel>(&self, sampler: &S, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
         let hi = sampler.mean(&self.high, wrap, fp);
         let lo = sampler.mean(&self.low, wrap, fp);
         let c = decode(self.space, [0, 1, 2].map(|k| 256.0 * hi[k] + lo[k]));

@@ -139,19 +139,8 @@ fn box_sums_are_exact_up_to_8192_squared() {
 
 /// The texel at integer cell (i, k) of the wrapped, infinite texture.
 fn wrapped(t: &Texture, wrap: Wrap, i: i64, k: i64) -> [u8; 3] {
-    let map = |x: i64, n: u32| {
-        let n = i64::from(n);
-        match wrap {
-            Wrap::Repeat => x.rem_euclid(n),
-            Wrap::Clamp => x.clamp(0, n - 1),
-            Wrap::Mirror => {
-                let m = x.rem_euclid(2 * n);
-                if m < n { m } else { 2 * n - 1 - m }
-            }
-            other => panic!("no reference for wrap {other:?}"),
-        }
-    };
-    t.texel(map(i, t.width()) as u32, map(k, t.height()) as u32)
+    let map = |x: i64, n: u32| crate::support::wrapped(x, n, wrap);
+    t.texel(map(i, t.width()), map(k, t.height()))
 }
 
 /// The mean over a real rectangle by summing every cell's overlap.

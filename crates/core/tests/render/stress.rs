@@ -3,7 +3,7 @@
 
 use txtmp_core::glam::DVec3;
 use txtmp_core::scene::Projection;
-use txtmp_core::{Control, Renderer};
+use txtmp_core::{Control, RenderStats, Renderer};
 
 use crate::support::{assert_finite, one_model, render};
 
@@ -62,7 +62,7 @@ fn ray_cast(
 /// buffer (near / depth) is the cast one within `tolerance` (relative;
 /// the mesh's facets stand in for the curve); the two disagree about
 /// whether there is a surface on at most `edges` of the pixels (the
-/// silhouettes). Returns the pixels the cast sees.
+/// silhouettes). Returns the pixels the cast sees, and the frame's stats.
 fn against_ray_cast(
     what: &str,
     size: [u32; 2],
@@ -71,7 +71,7 @@ fn against_ray_cast(
     f: &dyn Fn(DVec3) -> f64,
     tolerance: f64,
     edges: f64,
-) -> usize {
+) -> (usize, RenderStats) {
     let scene = one_model(
         size,
         camera,
@@ -81,7 +81,7 @@ fn against_ray_cast(
     let renderer = Renderer::new(2);
     let prepared = renderer.prepare(&scene).unwrap();
     let mut t = prepared.new_target().unwrap();
-    renderer
+    let stats = renderer
         .render(&prepared, &mut t, &Control::default())
         .unwrap();
     assert_finite(&t, what);
@@ -122,24 +122,16 @@ fn against_ray_cast(
         worst <= tolerance,
         "{what}: distance off the ray cast by {worst:.4} (relative), over {tolerance}"
     );
-    seen
+    (seen, stats)
 }
 
 #[test]
 fn the_eye_inside_or_on_a_surface() {
     // Inside the tube of a supertoroid, looking along it: walled in on
-    // every side, so every pixel sees the tube.
-    let (_, s) = case(
-        "inside torus",
-        [128, 96],
-        "eye = [2.5, 0, 0]\ntarget = [2.5, 1, 0]",
-        "culling = false",
-        "kind = \"supertoroid\"\nk = 2.5\nsegments = [64, 32]",
-    );
-    assert!(s.outside > 0 && s.pixels_shaded == 128 * 96, "{s:?}");
-    // The torus (√(x² + y²) − k)² + z² = 1, k = 2.5.
+    // every side, so every pixel sees the tube. The torus
+    // (√(x² + y²) − k)² + z² = 1, k = 2.5.
     let torus = |k: f64| move |p: DVec3| (p.truncate().length() - k).powi(2) + p.z * p.z - 1.0;
-    let seen = against_ray_cast(
+    let (seen, s) = against_ray_cast(
         "inside torus",
         [128, 96],
         "eye = [2.5, 0, 0]\ntarget = [2.5, 1, 0]",
@@ -148,10 +140,11 @@ fn the_eye_inside_or_on_a_surface() {
         0.02,
         0.0,
     );
+    assert!(s.outside > 0 && s.pixels_shaded == 128 * 96, "{s:?}");
     assert_eq!(seen, 128 * 96);
     // Exactly on the unit sphere, looking at its centre: every ray meets
     // the far side, at 2·cos θ from the eye.
-    let seen = against_ray_cast(
+    let (seen, _) = against_ray_cast(
         "on sphere",
         [128, 96],
         "eye = [1, 0, 0]\ntarget = [0, 0, 0]",
@@ -170,7 +163,7 @@ fn the_eye_inside_or_on_a_surface() {
         "kind = \"supertoroid\"\nk = 3\nsegments = [64, 32]",
     );
     assert!(s.outside > 0, "{s:?}");
-    let seen = against_ray_cast(
+    let (seen, _) = against_ray_cast(
         "behind",
         [128, 96],
         "eye = [0, 0, 0]\ntarget = [1, 0, 0]",

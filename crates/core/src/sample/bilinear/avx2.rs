@@ -310,3 +310,48 @@ fn blend8(pairs: &[__m128i; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8]
     flat[..12].copy_from_slice(&staged[..12]);
     flat[12..].copy_from_slice(&staged[16..28]);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::scalar::bilinear;
+    use super::bilinear_batch;
+    use crate::sample::testing::{random_texture, unit_f32};
+    use crate::sample::{Footprint, Wrap};
+
+    /// The AVX2 batch gives the definition's colours bit for bit: inside,
+    /// across seams and edges of every wrap, at NaN, infinite and huge
+    /// positions, on the short path and on whole passes.
+    #[test]
+    fn avx2_batch_equals_the_definition() {
+        crate::sample::simd::require_avx2();
+        let mut x = 0x5851_f42d_4c95_7f2d_u64;
+        let tex = random_texture(61, 37, &mut x);
+        let odd = [f32::NAN, f32::INFINITY, -1e30, 60.5, 61.0, 4.2e6, -1.0e7];
+        for wrap in [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror] {
+            for len in [1, 7, 8, 23, 24, 64, 200, 1001] {
+                let fps: Vec<Footprint> = (0..len)
+                    .map(|k| {
+                        let mut at = |scale: f32| unit_f32(&mut x) * 3.0 * scale - scale;
+                        let (s, t) = (at(61.0), at(37.0));
+                        let s = if k % 17 == 3 { odd[k % odd.len()] } else { s };
+                        Footprint {
+                            s,
+                            t,
+                            ..Footprint::default()
+                        }
+                    })
+                    .collect();
+                let mut out = vec![[0u8; 3]; len];
+                // SAFETY: require_avx2 passed.
+                unsafe { bilinear_batch(&tex, wrap, &fps, &mut out) };
+                for (o, fp) in out.iter().zip(&fps) {
+                    assert_eq!(
+                        *o,
+                        bilinear(&tex, wrap, fp.s, fp.t),
+                        "{wrap:?} {len} {fp:?}"
+                    );
+                }
+            }
+        }
+    }
+}

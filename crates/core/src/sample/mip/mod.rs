@@ -57,10 +57,7 @@ impl Kernel for Trilinear {
     const NEEDS_DERIVATIVES: bool = true;
 
     fn needs(&self) -> Needs {
-        Needs {
-            mips: true,
-            ..Needs::default()
-        }
+        Needs::MIPS
     }
 
     fn sample(&self, tables: &Tables, wrap: Wrap, fp: &Footprint) -> [u8; 3] {
