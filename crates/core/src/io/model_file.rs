@@ -247,11 +247,11 @@ fn transform(v: Value<'_>) -> Result<Transform> {
 }
 
 /// Writes a number so that it parses back to the same f64.
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn vec3(p: DVec3) -> String {
+pub(crate) fn vec3(p: DVec3) -> String {
     format!("[{}, {}, {}]", num(p.x), num(p.y), num(p.z))
 }
 

@@ -1,10 +1,11 @@
 //! Scene files (TOML): output, camera, light, render options and models
-//! with texture layers. The schema is documented in `docs/scene.md`;
-//! unknown keys are errors.
+//! with texture layers, read (`read.rs`) and written (`write.rs`). The
+//! schema is documented in `docs/scene.md`; unknown keys are errors.
 
 mod options;
 mod read;
 mod texture;
+mod write;
 
 /// The filter's own choices, named in scenes; they live with the filters.
 pub use crate::sample::{Filter, FilterSpace, Level, MAX_SUPERSAMPLES, Order, Samples, Wrap};
@@ -198,6 +199,28 @@ impl Scene {
     /// As [`Scene::from_file`].
     pub fn from_toml(text: &str, name: &Path, base_dir: &Path) -> Result<Self> {
         read::scene(text, name, base_dir)
+    }
+
+    /// The scene as scene-file text that [`Scene::from_toml`] with the same
+    /// `base_dir` reads back to an equal scene. Image paths under
+    /// `base_dir` are written relative to it.
+    ///
+    /// # Errors
+    /// No models, an invalid model, or an image path that is not UTF-8;
+    /// the error names the field.
+    pub fn to_toml(&self, base_dir: &Path) -> Result<String> {
+        write::scene(self, base_dir)
+    }
+
+    /// Saves the scene atomically at `path` (image paths relative to its
+    /// folder where they lie under it).
+    ///
+    /// # Errors
+    /// As [`Scene::to_toml`] (nothing is written), or I/O failure.
+    pub fn write_file(&self, path: &Path) -> Result<()> {
+        let base = path.parent().unwrap_or(Path::new("."));
+        let text = self.to_toml(base).map_err(|e| e.in_file(path))?;
+        crate::io::write_atomic(path, text.as_bytes())
     }
 
     /// The embedded default scene ([`DEFAULT_SCENE`]).

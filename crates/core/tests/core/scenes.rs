@@ -289,3 +289,90 @@ fn mesh_paths_resolve_against_the_scene_folder() {
         Transform::Translate(DVec3::new(1.8, 0.0, 0.0))
     );
 }
+
+#[test]
+fn written_scenes_read_back_equal() {
+    // Every example, the default scene, and one scene holding a model of
+    // every kind with awkward numbers, a name to escape and every option
+    // away from its default.
+    let mut scenes: Vec<(Scene, PathBuf)> = examples()
+        .iter()
+        .map(|p| {
+            let base = p.parent().unwrap().to_path_buf();
+            (Scene::from_file(p).unwrap(), base)
+        })
+        .collect();
+    scenes.push((Scene::default_scene(), PathBuf::from(".")));
+    let text = r#"
+[output]
+size = [320, 200]
+background = [1, 2, 3]
+[camera]
+projection = "axonometric"
+height = 5.5
+eye = [0.1, 0.2, 0.30000000000000004]
+target = [0, 0, 1e-300]
+up = [0, 1, 0]
+[light]
+direction = [0, 0, 1]
+intensity = 0.5
+ambient = 0.25
+[render]
+filter = "auto:0.75"
+filter_space = "uvw"
+shading = "none"
+culling = false
+hidden = "depth-sort"
+mode = "wireframe"
+interpolation = "affine"
+colormap = "adaptive"
+dither = "fs"
+[[model]]
+name = "a \"quoted\" \\ name\twith a tab"
+kind = "supertoroid"
+k = 3
+[[model.layer]]
+texture = "pictures/brick.png"
+mapping = "normal-sphere"
+transparency = 0.5
+repeat = [2, 3]
+wrap = "mirror"
+flip_v = true
+[[model.layer]]
+texture = "/elsewhere/wood.jpg"
+[[model.layer]]
+texture = "zoneplate:64"
+"#;
+    let base = PathBuf::from("/base");
+    let mut rich = Scene::from_toml(text, Path::new("rich.toml"), &base).unwrap();
+    for model in crate::files::every_kind() {
+        rich.models.push(txtmp_core::scene::SceneModel {
+            name: None,
+            model,
+            layers: Vec::new(),
+        });
+    }
+    scenes.push((rich, base.clone()));
+    for (scene, base) in &scenes {
+        let text = scene.to_toml(base).unwrap();
+        let back = Scene::from_toml(&text, Path::new("written.toml"), base)
+            .unwrap_or_else(|e| panic!("{e}\n{text}"));
+        assert_eq!(&back, scene, "{text}");
+    }
+    // The image under the base is written relative to it; the other stays
+    // absolute.
+    let text = scenes.last().unwrap().0.to_toml(&base).unwrap();
+    assert!(text.contains("texture = \"pictures/brick.png\""), "{text}");
+    assert!(text.contains("texture = \"/elsewhere/wood.jpg\""), "{text}");
+    // Through a file: atomic, and a scene that cannot be written leaves the
+    // old file as it was.
+    let dir = crate::files::tempdir("scene_write");
+    let path = dir.join("s.toml");
+    scenes[0].0.write_file(&path).unwrap();
+    assert_eq!(Scene::from_file(&path).unwrap(), scenes[0].0);
+    let mut empty = scenes[0].0.clone();
+    empty.models.clear();
+    let err = empty.write_file(&path).unwrap_err().to_string();
+    assert!(err.contains("model"), "{err}");
+    assert_eq!(Scene::from_file(&path).unwrap(), scenes[0].0);
+}

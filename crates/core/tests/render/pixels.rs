@@ -393,3 +393,53 @@ fn an_image_texture_appears_upright() {
         "{err}"
     );
 }
+
+#[test]
+fn txi_and_exr_textures_load_and_render_like_the_png() {
+    use txtmp_core::colormap::{Indexed8, write_indexed};
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("texture_formats");
+    std::fs::create_dir_all(&dir).unwrap();
+    // Top row first: red, green; then blue, a mid grey.
+    let top_first = [[255, 0, 0], [0, 255, 0], [0, 0, 255], [90, 140, 200]];
+    let png = dir.join("quad.png");
+    image::RgbImage::from_raw(2, 2, top_first.iter().flatten().copied().collect())
+        .unwrap()
+        .save(&png)
+        .unwrap();
+    // The .txi: a CLUT whose entries 7..11 are the four colours.
+    let mut clut = [[0u8; 3]; 256];
+    clut[7..11].copy_from_slice(&top_first);
+    let txi = dir.join("quad.txi");
+    write_indexed(&txi, &Indexed8::new(2, 2, clut, vec![7, 8, 9, 10]).unwrap()).unwrap();
+    // The .exr: linear light, the sRGB decoding of each byte.
+    let exr = dir.join("quad.exr");
+    let decode = |c: u8| txtmp_core::color_space::srgb_decode(f64::from(c) / 255.0) as f32;
+    exr::prelude::write_rgb_file(&exr, 2, 2, |x, y| {
+        let c = top_first[y * 2 + x];
+        (decode(c[0]), decode(c[1]), decode(c[2]))
+    })
+    .unwrap();
+    let load = |p: &std::path::Path| txtmp_core::texture::Texture::load(p).unwrap();
+    let reference = load(&png);
+    assert_eq!(reference.texel(0, 1), [255, 0, 0]);
+    assert_eq!(load(&txi), reference, "txi");
+    assert_eq!(load(&exr), reference, "exr");
+    // And through prepare: the same frame from each file.
+    let (want, _) = render(&square(8, png.to_str().unwrap(), "point"), 1);
+    for p in [&txi, &exr] {
+        let (got, _) = render(&square(8, p.to_str().unwrap(), "point"), 1);
+        assert_eq!(got.color(), want.color(), "{}", p.display());
+    }
+    // A corrupt file of either kind: an error naming it, not a panic.
+    for (name, bytes) in [
+        ("bad.txi", &b"TXMP8\x1a\n\0short"[..]),
+        ("bad.exr", b"v/1\x01junk"),
+    ] {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let err = txtmp_core::texture::Texture::load(&p)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(name), "{err}");
+    }
+}

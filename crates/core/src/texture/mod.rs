@@ -2,7 +2,10 @@
 //! texel (i, k) with k counted from the bottom covers
 //! s ∈ [i/W, (i+1)/W), t ∈ [k/H, (k+1)/H) (DESIGN.md's convention: row 0 of
 //! an image file is the top, t = 1). Each texel is one `u32` word,
-//! `0x00BBGGRR`, so that a filter loads a texel with one read.
+//! `0x00BBGGRR`, so that a filter loads a texel with one read. The file
+//! readers are in `load.rs`.
+
+mod load;
 
 use std::path::Path;
 
@@ -110,21 +113,15 @@ impl Texture {
         }
     }
 
-    /// Reads an image file (PNG or JPEG) as RGB8.
+    /// Reads an image file as RGB8: PNG or JPEG, OpenEXR (linear light,
+    /// encoded to sRGB) or the thesis's indexed format (`.txi`), by
+    /// extension.
     ///
     /// # Errors
-    /// I/O failure, an undecodable file, or a size beyond the limit.
+    /// I/O failure, an undecodable file, or a size beyond the limit; the
+    /// error names the file.
     pub fn load(path: &Path) -> Result<Self> {
-        let img = image::open(path).map_err(|e| match e {
-            image::ImageError::IoError(io) => Error::io(path, "read", io),
-            other => Error::input(
-                Location::file(path),
-                format!("cannot decode image: {other}"),
-            ),
-        })?;
-        let rgb = img.to_rgb8();
-        let texels: Vec<[u8; 3]> = rgb.pixels().map(|p| p.0).collect();
-        Self::from_top_rows(rgb.width(), rgb.height(), &texels).map_err(|e| e.in_file(path))
+        load::load(path)
     }
 
     /// The texture a layer names.
