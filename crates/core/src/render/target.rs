@@ -7,7 +7,7 @@ use crate::error::{Error, Location, Result};
 use crate::limits::MAX_IMAGE_SIDE;
 
 /// Per-frame working memory, kept between frames.
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(crate) struct Scratch {
     /// Clip-space vertices of every model, concatenated.
     pub verts: Vec<super::clip::ClipVert>,
@@ -29,6 +29,7 @@ pub(crate) struct Scratch {
 /// # Guarantees
 /// `width` and `height` are 1 to [`MAX_IMAGE_SIDE`]; `color` and `depth`
 /// hold `width × height` values, row 0 at the top.
+#[derive(Clone)]
 pub struct Target {
     width: u32,
     height: u32,

@@ -149,6 +149,22 @@ pub struct Layer {
     pub flip_v: bool,
 }
 
+impl Layer {
+    /// An opaque `uv` layer of `texture`, repeated once, with wrap
+    /// `repeat`: the defaults of a scene's `[[model.layer]]`.
+    #[must_use]
+    pub fn new(texture: TextureSource) -> Self {
+        Self {
+            texture,
+            mapping: Mapping::Uv,
+            transparency: 0.0,
+            repeat: DVec2::ONE,
+            wrap: Wrap::Repeat,
+            flip_v: false,
+        }
+    }
+}
+
 /// A model placed in the scene with its layers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneModel {

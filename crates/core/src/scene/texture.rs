@@ -67,3 +67,15 @@ impl TextureSource {
         Ok(Self::Image(base_dir.join(text)))
     }
 }
+
+/// The text [`TextureSource::parse`] reads: `checker:SIZE:CHECKS`,
+/// `zoneplate:SIZE`, or the image path as it is held.
+impl std::fmt::Display for TextureSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Checker { size, checks } => write!(f, "checker:{size}:{checks}"),
+            Self::Zoneplate { size } => write!(f, "zoneplate:{size}"),
+            Self::Image(path) => write!(f, "{}", path.display()),
+        }
+    }
+}

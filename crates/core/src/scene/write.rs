@@ -29,20 +29,15 @@ fn string(s: &str) -> String {
 }
 
 fn texture(source: &TextureSource, base_dir: &Path, field: &str) -> Result<String> {
-    Ok(match source {
-        TextureSource::Checker { size, checks } => format!("checker:{size}:{checks}"),
-        TextureSource::Zoneplate { size } => format!("zoneplate:{size}"),
-        TextureSource::Image(path) => {
-            let rel = path.strip_prefix(base_dir).unwrap_or(path);
-            rel.to_str()
-                .ok_or_else(|| {
-                    Error::unsupported(
-                        Location::field(field),
-                        format!("the path {} is not UTF-8", path.display()),
-                    )
-                })?
-                .to_owned()
-        }
+    let TextureSource::Image(path) = source else {
+        return Ok(source.to_string());
+    };
+    let rel = path.strip_prefix(base_dir).unwrap_or(path);
+    rel.to_str().map(str::to_owned).ok_or_else(|| {
+        Error::unsupported(
+            Location::field(field),
+            format!("the path {} is not UTF-8", path.display()),
+        )
     })
 }
 

@@ -1,0 +1,362 @@
+//! The app: the document, the views' state, the render job, and
+//! [`App::run`], where every [`Command`] is carried out. `App::ui` lays
+//! out the panel, the canvas and the dialogs each frame.
+
+use std::path::{Path, PathBuf};
+
+use eframe::egui;
+use txtmp_core::Scene;
+use txtmp_core::scene::{Projection, Shading};
+
+use crate::canvas::Canvas;
+use crate::commands::Command;
+use crate::dialogs::{Dialogs, Discard, FileDialog, FilePurpose};
+use crate::doc::Document;
+use crate::render_job::{RenderJob, Rendered};
+
+/// Grid sizes of thesis A.1, in pixels.
+pub const GRID_SIZES: [u32; 5] = [2, 4, 8, 16, 32];
+
+/// The panel's own settings (not part of the document).
+#[derive(Debug)]
+pub struct PanelState {
+    /// MODEL FILE NAME.
+    pub model_file: String,
+    /// TEXTURE FILE NAME as typed.
+    pub texture_file: String,
+    /// Why the typed texture was refused.
+    pub texture_error: Option<String>,
+    /// GRID ON/OFF.
+    pub grid: bool,
+    /// GRID SIZE, pixels.
+    pub grid_size: u32,
+    /// T-MAP renders at the canvas size (else at the scene's output size).
+    pub fit_canvas: bool,
+}
+
+/// A finished T-MAP and the document revision it shows.
+pub struct Shown {
+    /// The render.
+    pub rendered: Rendered,
+    /// The scene it rendered (its output size the canvas's).
+    pub scene: Scene,
+    /// `Document::revision` when it started.
+    pub revision: u64,
+}
+
+/// The whole app's state.
+pub struct App {
+    /// The scene being edited.
+    pub doc: Document,
+    /// Panel fields.
+    pub panel: PanelState,
+    /// The canvas: wireframe, overlays, pointer state.
+    pub canvas: Canvas,
+    /// Open windows.
+    pub dialogs: Dialogs,
+    /// The T-MAP under way, with the revision and scene it renders.
+    pub job: Option<(RenderJob, u64, Scene)>,
+    /// The last finished T-MAP.
+    pub shown: Option<Shown>,
+    /// The status line.
+    pub status: String,
+    /// Set once quitting is confirmed.
+    pub quitting: bool,
+}
+
+impl App {
+    /// The app on `scene`; `path` names its file, if any.
+    #[must_use]
+    pub fn new(scene: Scene, path: Option<PathBuf>) -> Self {
+        let mut doc = Document::new(scene);
+        doc.path.clone_from(&path);
+        let texture_file = doc.state().texture.to_string();
+        Self {
+            panel: PanelState {
+                model_file: path.map_or_else(|| "model.toml".into(), |p| p.display().to_string()),
+                texture_file,
+                texture_error: None,
+                grid: false,
+                grid_size: 16,
+                fit_canvas: true,
+            },
+            doc,
+            canvas: Canvas::default(),
+            dialogs: Dialogs::default(),
+            job: None,
+            shown: None,
+            status: "Ready. Right-click the canvas to place points or pick a superquadric; \
+                     T-MAP renders the textured image."
+                .into(),
+            quitting: false,
+        }
+    }
+
+    /// The app on the file named on the command line, or the default
+    /// scene (saying why, if the file did not load).
+    #[must_use]
+    pub fn open(path: Option<PathBuf>) -> Self {
+        match path {
+            None => Self::new(Scene::default_scene(), None),
+            Some(p) => match Scene::from_file(&p) {
+                Ok(s) => Self::new(s, Some(p)),
+                Err(e) => {
+                    let mut app = Self::new(Scene::default_scene(), None);
+                    app.status = format!("Opened the default scene: {e}");
+                    app
+                }
+            },
+        }
+    }
+
+    /// Whether the canvas shows the last T-MAP (no edit since).
+    #[must_use]
+    pub fn shows_render(&self) -> bool {
+        self.shown
+            .as_ref()
+            .is_some_and(|s| s.revision == self.doc.revision())
+    }
+
+    /// Carries out `cmd`.
+    pub fn run(&mut self, cmd: Command) {
+        match cmd {
+            Command::Redisplay => {
+                self.canvas.invalidate();
+                if self.shown.is_some() {
+                    self.t_map_again();
+                }
+            }
+            Command::Save => {
+                let path = PathBuf::from(self.panel.model_file.trim());
+                self.save(&path);
+            }
+            Command::SaveAs => {
+                self.dialogs.file =
+                    Some(FileDialog::new(FilePurpose::Save, &self.panel.model_file));
+            }
+            Command::Load => {
+                let path = PathBuf::from(self.panel.model_file.trim());
+                self.discard_then(Discard::Load(path));
+            }
+            Command::Open => {
+                self.dialogs.file =
+                    Some(FileDialog::new(FilePurpose::Load, &self.panel.model_file));
+            }
+            Command::Clear => self.discard_then(Discard::Clear),
+            Command::TMap => self.t_map(),
+            Command::CancelRender => {
+                if let Some((job, _, _)) = &self.job {
+                    job.cancel();
+                    self.status = "Cancelling the render…".into();
+                }
+            }
+            Command::SaveScreen => {
+                self.dialogs.file = Some(FileDialog::new(FilePurpose::SaveScreen, "screen.png"));
+            }
+            Command::SetSPars => self.dialogs.open_spars(&self.doc),
+            Command::ViewRefPnt => self.dialogs.open_view_ref(&self.doc),
+            Command::GridToggle => self.panel.grid = !self.panel.grid,
+            Command::GridSize => {
+                let k = GRID_SIZES.iter().position(|&s| s == self.panel.grid_size);
+                self.panel.grid_size = GRID_SIZES[k.map_or(0, |k| (k + 1) % GRID_SIZES.len())];
+            }
+            Command::Transformations => self.dialogs.open_transform(),
+            Command::Paint => self.dialogs.paint = true,
+            Command::Undo => {
+                let label = self.doc.undo_label().map(str::to_owned);
+                self.status = match label {
+                    Some(l) if self.doc.undo() => format!("Undid: {l}"),
+                    _ => "Nothing to undo".into(),
+                };
+            }
+            Command::Redo => {
+                let label = self.doc.redo_label().map(str::to_owned);
+                self.status = match label {
+                    Some(l) if self.doc.redo() => format!("Redid: {l}"),
+                    _ => "Nothing to redo".into(),
+                };
+            }
+            Command::Projection => self.doc.edit("Projection", |s| {
+                let cam = &mut s.scene.camera;
+                let distance = (cam.target - cam.eye).length();
+                cam.projection = match cam.projection {
+                    Projection::Perspective { fov_y_deg } => Projection::Axonometric {
+                        height: 2.0 * distance * (fov_y_deg.to_radians() / 2.0).tan(),
+                    },
+                    Projection::Axonometric { .. } => Projection::Perspective { fov_y_deg: 35.0 },
+                    other => other,
+                };
+            }),
+            Command::Shading => self.doc.edit("Shading", |s| {
+                s.scene.render.shading = match s.scene.render.shading {
+                    Shading::Gouraud => Shading::None,
+                    _ => Shading::Gouraud,
+                };
+            }),
+            Command::Quit => self.discard_then(Discard::Quit),
+        }
+    }
+
+    /// Does `action` now, or asks first when it would lose unsaved work.
+    pub fn discard_then(&mut self, action: Discard) {
+        if self.doc.is_dirty() {
+            self.dialogs.confirm = Some(action);
+        } else {
+            self.discard(action);
+        }
+    }
+
+    /// Does `action`, whatever is unsaved.
+    pub fn discard(&mut self, action: Discard) {
+        match action {
+            Discard::Clear => {
+                self.doc.clear();
+                self.status = "Cleared. Triangle mesh: three left clicks make the first \
+                               triangle; Bézier and B-spline: right clicks place control points."
+                    .into();
+            }
+            Discard::Load(path) => self.load(&path),
+            Discard::Quit => self.quitting = true,
+        }
+    }
+
+    /// LOAD of `path`; a failure leaves the document as it was.
+    pub fn load(&mut self, path: &Path) {
+        match self.doc.load(path) {
+            Ok(()) => {
+                self.panel.model_file = path.display().to_string();
+                self.panel.texture_file = self.doc.state().texture.to_string();
+                self.status = format!("Loaded {}", path.display());
+            }
+            Err(e) => self.status = format!("Not loaded: {e}"),
+        }
+    }
+
+    /// SAVE to `path`.
+    pub fn save(&mut self, path: &Path) {
+        self.status = match self.doc.save(path) {
+            Ok(()) => {
+                self.panel.model_file = path.display().to_string();
+                format!("Saved {}", path.display())
+            }
+            Err(e) => format!("Not saved: {e}"),
+        };
+    }
+
+    /// SAVE-SCREEN to `path`: the canvas as shown.
+    pub fn save_screen(&mut self, path: &Path) {
+        self.status = match crate::screen::save(self, path) {
+            Ok(()) => format!("Saved the screen as {}", path.display()),
+            Err(e) => format!("Screen not saved: {e}"),
+        };
+    }
+
+    /// T-MAP: a transparent layer first if TRANSPARENCY asks for one, then
+    /// a background render of the scene at the canvas size.
+    pub fn t_map(&mut self) {
+        if self.doc.add_transparent_layer() {
+            self.status = "Added a transparent layer".into();
+        }
+        self.t_map_again();
+    }
+
+    fn t_map_again(&mut self) {
+        if let Some((job, _, _)) = self.job.take() {
+            job.cancel();
+        }
+        let mut scene = self.doc.render_scene();
+        if self.panel.fit_canvas && self.canvas.size[0] > 0 && self.canvas.size[1] > 0 {
+            scene.output.size = self.canvas.size;
+        }
+        let job = RenderJob::start(scene.clone());
+        self.job = Some((job, self.doc.revision(), scene));
+        self.status = "Rendering…".into();
+    }
+
+    /// Takes in a finished render, if there is one.
+    pub fn poll_job(&mut self) {
+        let Some((job, revision, _)) = &mut self.job else {
+            return;
+        };
+        let revision = *revision;
+        let Some(result) = job.poll() else { return };
+        let Some((_, _, scene)) = self.job.take() else {
+            return;
+        };
+        match result {
+            Ok(rendered) => {
+                let s = &rendered.stats;
+                self.status = if s.cancelled {
+                    "Render cancelled".into()
+                } else {
+                    format!(
+                        "T-MAP {}×{} with {} in {:.0} ms: {} triangles drawn of {}, {} culled, {} pixels, {} samples",
+                        rendered.target.width(),
+                        rendered.target.height(),
+                        scene.render.filter,
+                        rendered.time.as_secs_f64() * 1e3,
+                        s.drawn,
+                        s.triangles_in,
+                        s.culled,
+                        s.pixels_shaded,
+                        s.samples
+                    )
+                };
+                if !s.cancelled {
+                    self.shown = Some(Shown {
+                        rendered,
+                        scene,
+                        revision,
+                    });
+                }
+            }
+            Err(e) => self.status = format!("Render failed: {e}"),
+        }
+    }
+
+    /// Runs the commands whose shortcuts were pressed.
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        for cmd in Command::ALL {
+            if let Some(s) = cmd.shortcut()
+                && ctx.input_mut(|i| i.consume_shortcut(&s))
+            {
+                self.run(cmd);
+            }
+        }
+    }
+
+    /// One frame of the whole UI.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.poll_job();
+        self.shortcuts(&ctx);
+        if ctx.input(|i| i.viewport().close_requested()) && !self.quitting {
+            if self.doc.is_dirty() {
+                ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+                self.dialogs.confirm = Some(Discard::Quit);
+            } else {
+                self.quitting = true;
+            }
+        }
+        egui::Panel::bottom("status").show(ui, |ui| crate::panel::status_line(self, ui));
+        egui::Panel::left("panel")
+            .resizable(true)
+            .default_size(300.0)
+            .min_size(240.0)
+            .show(ui, |ui| crate::panel::panel(self, ui));
+        egui::CentralPanel::default().show(ui, |ui| crate::canvas::show(self, ui));
+        crate::dialogs::show(self, &ctx);
+        if self.job.is_some() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(50));
+        }
+        if self.quitting {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+}
+
+impl eframe::App for App {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        App::ui(self, ui);
+    }
+}
