@@ -316,7 +316,10 @@ impl App {
 
     /// Runs the commands whose shortcuts were pressed.
     fn shortcuts(&mut self, ctx: &egui::Context) {
-        for cmd in Command::ALL {
+        // egui matches Ctrl+Z on Ctrl+Shift+Z too: the longer first.
+        let mut all = Command::ALL;
+        all.sort_by_key(|c| !c.shortcut().is_some_and(|s| s.modifiers.shift));
+        for cmd in all {
             if let Some(s) = cmd.shortcut()
                 && ctx.input_mut(|i| i.consume_shortcut(&s))
             {

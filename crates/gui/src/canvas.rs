@@ -147,16 +147,14 @@ pub fn show(app: &mut App, ui: &mut egui::Ui) {
     if app.canvas.update_wireframe(&app.doc)
         && let Some(t) = app.canvas.wire.target()
     {
-        {
-            let tsize = [t.width(), t.height()];
-            upload(
-                ui.ctx(),
-                &mut app.canvas.wire_texture,
-                "wireframe",
-                tsize,
-                t.color(),
-            );
-        }
+        let tsize = [t.width(), t.height()];
+        upload(
+            ui.ctx(),
+            &mut app.canvas.wire_texture,
+            "wireframe",
+            tsize,
+            t.color(),
+        );
     }
     if app.shows_render() {
         let shown = app.shown.as_ref().map(|s| {

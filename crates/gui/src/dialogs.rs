@@ -403,13 +403,22 @@ fn labelled(ui: &mut Ui, label: &str, text: &mut String, error: Option<&str>) {
     });
 }
 
+/// Where windows open: over the canvas, clear of the panel.
+fn home(app: &App) -> egui::Pos2 {
+    app.canvas.rect.map_or(egui::pos2(320.0, 24.0), |r| {
+        r.left_top() + egui::vec2(16.0, 16.0)
+    })
+}
+
 /// Shows every open window.
 pub fn show(app: &mut App, ctx: &egui::Context) {
     spars(app, ctx);
     view_ref(app, ctx);
     transform(app, ctx);
     if app.dialogs.paint {
+        let at = home(app);
         egui::Window::new("Paint brush")
+            .default_pos(at)
             .open(&mut app.dialogs.paint)
             .show(ctx, |ui| {
                 ui.label("The paint brush (thesis A.3) arrives with the next issue.");
@@ -420,12 +429,14 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
 }
 
 fn spars(app: &mut App, ctx: &egui::Context) {
+    let at = home(app);
     let Some(form) = &mut app.dialogs.spars else {
         return;
     };
     let mut open = true;
     let mut close = false;
     egui::Window::new("SET S-PARS")
+        .default_pos(at)
         .open(&mut open)
         .show(ctx, |ui| {
             let error = form.error.clone();
@@ -451,12 +462,14 @@ fn spars(app: &mut App, ctx: &egui::Context) {
 }
 
 fn view_ref(app: &mut App, ctx: &egui::Context) {
+    let at = home(app);
     let Some((xy, error)) = &mut app.dialogs.view_ref else {
         return;
     };
     let mut open = true;
     let z = app.doc.scene().camera.eye.z;
     egui::Window::new("VIEW-REF. PNT")
+        .default_pos(at)
         .open(&mut open)
         .show(ctx, |ui| {
             labelled(ui, "view x", &mut xy[0], None);
@@ -475,11 +488,13 @@ fn view_ref(app: &mut App, ctx: &egui::Context) {
 }
 
 fn transform(app: &mut App, ctx: &egui::Context) {
+    let at = home(app);
     let Some(form) = &mut app.dialogs.transform else {
         return;
     };
     let mut open = true;
     egui::Window::new("TRANSFORMATIONS")
+        .default_pos(at)
         .open(&mut open)
         .show(ctx, |ui| {
             ui.horizontal(|ui| {

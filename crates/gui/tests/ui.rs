@@ -1,0 +1,426 @@
+//! The app driven as a user would, through egui_kittest and the
+//! accessibility tree (no window, no GPU): panel buttons by their labels,
+//! fields by theirs, and the canvas by simulated pointer events.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use eframe::egui::{self, Event, Modifiers, PointerButton, Pos2, accesskit::Role};
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT, Queryable};
+use txtmp_core::Scene;
+use txtmp_core::glam::{DVec3, Vec2};
+use txtmp_core::mesh::Geometry;
+use txtmp_gui::App;
+use txtmp_gui::doc::Kind;
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn harness(app: App) -> Harness<'static, App> {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, app: &mut App| app.ui(ui), app);
+    h.run_steps(3);
+    h
+}
+
+fn default_app() -> Harness<'static, App> {
+    harness(App::new(Scene::default_scene(), None))
+}
+
+fn press(h: &mut Harness<'_, App>, label: &str) {
+    h.get_by_label(label).click();
+    h.run_steps(3);
+}
+
+/// The screen position of canvas pixel `p`.
+fn screen(h: &Harness<'_, App>, p: Vec2) -> Pos2 {
+    let rect = h.state().canvas.rect.expect("the canvas is laid out");
+    let ppp = h.ctx.pixels_per_point();
+    rect.min + egui::vec2(p.x, p.y) / ppp
+}
+
+fn button_event(h: &Harness<'_, App>, pos: Pos2, button: PointerButton, pressed: bool) {
+    h.event(Event::PointerButton {
+        pos,
+        button,
+        pressed,
+        modifiers: Modifiers::NONE,
+    });
+}
+
+fn click_canvas(h: &mut Harness<'_, App>, p: Vec2, button: PointerButton) {
+    let pos = screen(h, p);
+    h.event(Event::PointerMoved(pos));
+    h.step();
+    button_event(h, pos, button, true);
+    h.step();
+    button_event(h, pos, button, false);
+    h.run_steps(2);
+}
+
+fn drag_canvas(h: &mut Harness<'_, App>, from: Vec2, to: Vec2) {
+    let (a, b) = (screen(h, from), screen(h, to));
+    h.event(Event::PointerMoved(a));
+    h.step();
+    button_event(h, a, PointerButton::Primary, true);
+    h.step();
+    for k in 1..=10 {
+        h.event(Event::PointerMoved(a + (b - a) * (k as f32 / 10.0)));
+        h.step();
+    }
+    button_event(h, b, PointerButton::Primary, false);
+    h.run_steps(2);
+}
+
+/// Steps until the T-MAP under way is done.
+fn finish_render(h: &mut Harness<'_, App>) {
+    for _ in 0..2000 {
+        h.step();
+        if h.state().job.is_none() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    panic!("the render did not finish");
+}
+
+#[test]
+fn every_command_but_four_is_a_panel_button() {
+    let h = default_app();
+    use txtmp_gui::commands::Command;
+    for cmd in Command::ALL {
+        let on_panel = !matches!(
+            cmd,
+            Command::Quit | Command::CancelRender | Command::Projection | Command::Shading
+        );
+        if on_panel {
+            let node = h.get_by_label(cmd.label());
+            assert_eq!(node.accesskit_node().role(), Role::Button, "{cmd:?}");
+        }
+    }
+}
+
+#[test]
+fn the_geometric_model_buttons_switch_the_kind() {
+    let mut h = default_app();
+    assert_eq!(h.state().doc.state().kind, Kind::Superquadric);
+    for (label, kind) in [
+        ("Bézier", Kind::Bezier),
+        ("B-spline", Kind::BSpline),
+        ("Triangle mesh", Kind::Mesh),
+        ("Superquadric", Kind::Superquadric),
+    ] {
+        press(&mut h, label);
+        assert_eq!(h.state().doc.state().kind, kind, "{label}");
+    }
+    // Undo walks back through them.
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().doc.state().kind, Kind::Mesh);
+}
+
+#[test]
+fn set_s_pars_applies_values_and_refuses_a_bad_one_with_a_message() {
+    let mut h = default_app();
+    press(&mut h, "SET S-PARS");
+    h.get_by_role_and_label(Role::TextInput, "m (north–south exponent)")
+        .set_text_value_accesskit("0.25");
+    h.get_by_role_and_label(Role::TextInput, "generated points along u")
+        .set_text_value_accesskit("40");
+    h.run_steps(2);
+    press(&mut h, "Apply");
+    let Geometry::Superquadric(q) = &h.state().doc.selected().unwrap().model.geometry else {
+        panic!("not a superquadric");
+    };
+    assert_eq!((q.m, q.segments[0]), (0.25, 40));
+    // A bad exponent: refused, the reason beside the field, nothing changed.
+    let before = h.state().doc.state().clone();
+    h.get_by_role_and_label(Role::TextInput, "n (west–east exponent)")
+        .set_text_value_accesskit("25");
+    h.run_steps(2);
+    press(&mut h, "Apply");
+    assert_eq!(h.state().doc.state(), &before);
+    h.get_by_label_contains("exponent must be between");
+    // Not a number at all: said so.
+    h.get_by_role_and_label(Role::TextInput, "n (west–east exponent)")
+        .set_text_value_accesskit("two");
+    h.run_steps(2);
+    press(&mut h, "Apply");
+    h.get_by_label_contains("is not a number");
+    assert_eq!(h.state().doc.state(), &before);
+}
+
+#[test]
+fn t_map_renders_the_canvas_size_exactly_as_the_core_renders_the_scene() {
+    let mut h = default_app();
+    press(&mut h, "T-MAP");
+    finish_render(&mut h);
+    h.run_steps(2);
+    let app = h.state();
+    assert!(app.shows_render(), "{}", app.status);
+    let shown = app.shown.as_ref().unwrap();
+    let t = &shown.rendered.target;
+    assert_eq!([t.width(), t.height()], app.canvas.size);
+    // `txtmp render` of the same scene: written, read back, rendered.
+    let text = shown.scene.to_toml(Path::new(".")).unwrap();
+    let scene = Scene::from_toml(&text, Path::new("tmap.toml"), Path::new(".")).unwrap();
+    assert_eq!(scene.output.size, app.canvas.size);
+    let renderer = txtmp_core::Renderer::new(2);
+    let prepared = renderer.prepare(&scene).unwrap();
+    let mut want = prepared.new_target().unwrap();
+    renderer
+        .render(&prepared, &mut want, &txtmp_core::Control::default())
+        .unwrap();
+    assert!(want.color() == shown.rendered.shown.as_slice());
+    assert!(shown.rendered.stats.pixels_shaded > 10_000);
+    // An edit returns the canvas to the wireframe.
+    press(&mut h, "Bézier");
+    assert!(!h.state().shows_render());
+}
+
+#[test]
+fn save_then_load_restores_the_document_exactly() {
+    let dir = tempdir("ui_save_load");
+    let path = dir.join("scene.toml");
+    let mut h = default_app();
+    press(&mut h, "TRANSFORMATIONS");
+    h.get_by_role_and_label(Role::TextInput, "x")
+        .set_text_value_accesskit("0.5");
+    h.run_steps(2);
+    press(&mut h, "Apply");
+    assert_eq!(h.state().doc.selected().unwrap().model.transform.len(), 1);
+    h.get_by_role_and_label(Role::TextInput, "MODEL FILE NAME")
+        .set_text_value_accesskit(path.to_str().unwrap());
+    h.run_steps(2);
+    press(&mut h, "SAVE");
+    assert!(path.exists(), "{}", h.state().status);
+    assert!(!h.state().doc.is_dirty());
+    let saved = h.state().doc.scene().clone();
+    // Change it, then LOAD: asked first, then restored exactly.
+    press(&mut h, "SHADING");
+    assert!(h.state().doc.is_dirty());
+    press(&mut h, "LOAD");
+    h.get_by_label("Discard unsaved changes?");
+    assert_ne!(h.state().doc.scene(), &saved);
+    press(&mut h, "Discard");
+    assert_eq!(h.state().doc.scene(), &saved);
+    assert!(!h.state().doc.is_dirty());
+}
+
+#[test]
+fn clear_with_unsaved_changes_asks_first() {
+    let mut h = default_app();
+    // Not dirty: CLEAR clears at once.
+    press(&mut h, "CLEAR");
+    assert!(h.state().doc.scene().models.is_empty());
+    assert!(h.query_by_label("Discard unsaved changes?").is_none());
+    press(&mut h, "UNDO");
+    assert_eq!(h.state().doc.scene().models.len(), 1);
+    assert!(!h.state().doc.is_dirty());
+    // Now dirty: asked; keeping leaves everything as it was.
+    press(&mut h, "SHADING");
+    assert!(h.state().doc.is_dirty());
+    press(&mut h, "CLEAR");
+    h.get_by_label("Discard unsaved changes?");
+    press(&mut h, "Keep editing");
+    assert_eq!(h.state().doc.scene().models.len(), 1);
+    press(&mut h, "CLEAR");
+    press(&mut h, "Discard");
+    assert!(h.state().doc.scene().models.is_empty());
+}
+
+#[test]
+fn undo_after_a_transformation_restores_the_vertices_bit_for_bit() {
+    let mut h = default_app();
+    let before = h
+        .state()
+        .doc
+        .selected()
+        .unwrap()
+        .model
+        .world_mesh()
+        .unwrap();
+    press(&mut h, "TRANSFORMATIONS");
+    press(&mut h, "rotate");
+    for (field, v) in [
+        ("x", "1"),
+        ("y", "2"),
+        ("z", "0.5"),
+        ("angle (degrees, rotate only)", "47"),
+    ] {
+        h.get_by_role_and_label(Role::TextInput, field)
+            .set_text_value_accesskit(v);
+    }
+    h.run_steps(2);
+    press(&mut h, "Apply");
+    let turned = h
+        .state()
+        .doc
+        .selected()
+        .unwrap()
+        .model
+        .world_mesh()
+        .unwrap();
+    assert!(turned != before);
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    let back = h
+        .state()
+        .doc
+        .selected()
+        .unwrap()
+        .model
+        .world_mesh()
+        .unwrap();
+    let bits = |m: &txtmp_core::Mesh| -> Vec<u32> {
+        m.vertices
+            .iter()
+            .flat_map(|v| [v.position.to_array(), v.normal.to_array()].concat())
+            .map(f32::to_bits)
+            .collect()
+    };
+    assert_eq!(bits(&back), bits(&before));
+    // Redo with Ctrl+Shift+Z.
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::Z);
+    h.run_steps(2);
+    assert!(
+        h.state()
+            .doc
+            .selected()
+            .unwrap()
+            .model
+            .world_mesh()
+            .unwrap()
+            == turned
+    );
+}
+
+#[test]
+fn right_clicks_place_control_points_at_the_z_depth_and_a_drag_moves_one() {
+    let mut scene = Scene::default_scene();
+    scene.models.clear();
+    let mut h = harness(App::new(scene, None));
+    press(&mut h, "Bézier");
+    // The Z slider to 1.5: the viewer and the working plane move.
+    h.get_by_role_and_label(Role::Slider, "Z")
+        .set_value_accesskit(1.5);
+    h.run_steps(3);
+    assert_eq!(h.state().doc.state().depth, 1.5);
+    let [w, hgt] = h.state().canvas.size.map(|s| s as f32);
+    let mut clicked = Vec::new();
+    for j in 0..4 {
+        for i in 0..4 {
+            let p = Vec2::new(
+                (w * (0.3 + 0.13 * i as f32)).round(),
+                (hgt * (0.25 + 0.15 * j as f32 + 0.02 * i as f32)).round(),
+            );
+            click_canvas(&mut h, p, PointerButton::Secondary);
+            clicked.push(p);
+        }
+    }
+    let app = h.state();
+    let model = app.doc.selected().expect("a surface was made");
+    let Geometry::Bezier(b) = model.model.geometry.clone() else {
+        panic!("not a Bézier surface: {}", app.status);
+    };
+    // Each point is the core's unprojection of a clicked pixel at the
+    // depth of the working plane (through the moved target).
+    let view = app.canvas.view.unwrap();
+    let cam = &app.doc.scene().camera;
+    let (_, depth) = view.project(cam.target).unwrap();
+    let points: Vec<DVec3> = b.control.rows().flatten().copied().collect();
+    assert_eq!(points.len(), 16);
+    for p in &clicked {
+        let want = view.unproject(*p, depth).unwrap();
+        let nearest = points
+            .iter()
+            .map(|q| q.distance(want))
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-4, "{p}: nearest control point {nearest} away");
+    }
+    // Drag the first clicked point elsewhere: it follows, the others stay.
+    let k = points
+        .iter()
+        .position(|q| q.distance(view.unproject(clicked[0], depth).unwrap()) < 1e-4)
+        .unwrap();
+    let to = clicked[0] + Vec2::new(-40.0, -30.0);
+    drag_canvas(&mut h, clicked[0], to);
+    let app = h.state();
+    let Geometry::Bezier(moved) = &app.doc.selected().unwrap().model.geometry else {
+        panic!()
+    };
+    let after: Vec<DVec3> = moved.control.rows().flatten().copied().collect();
+    let view = app.canvas.view.unwrap();
+    let (q, _) = view.project(after[k]).unwrap();
+    assert!(q.distance(to) < 0.05, "moved to {q}, dragged to {to}");
+    for (i, (a, b)) in points.iter().zip(&after).enumerate() {
+        if i != k {
+            assert_eq!(a, b, "point {i} moved");
+        }
+    }
+    // The whole drag is one undo step.
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    let Geometry::Bezier(back) = &h.state().doc.selected().unwrap().model.geometry else {
+        panic!()
+    };
+    assert_eq!(back.control, b.control);
+}
+
+#[test]
+fn a_left_drag_adds_a_triangle_on_the_nearest_edge_and_a_middle_click_removes_it() {
+    let mut scene = Scene::default_scene();
+    scene.models.clear();
+    let mut h = harness(App::new(scene, None));
+    press(&mut h, "Triangle mesh");
+    let [w, hgt] = h.state().canvas.size.map(|s| s as f32);
+    for (x, y) in [(0.4, 0.4), (0.6, 0.4), (0.5, 0.6)] {
+        click_canvas(&mut h, Vec2::new(w * x, hgt * y), PointerButton::Primary);
+    }
+    let mesh = h
+        .state()
+        .doc
+        .attachable_mesh()
+        .expect("the first triangle")
+        .clone();
+    assert_eq!(mesh.triangles.len(), 1);
+    // Drag from the right edge out to the right.
+    let to = Vec2::new(w * 0.7, hgt * 0.55);
+    drag_canvas(&mut h, Vec2::new(w * 0.56, hgt * 0.5), to);
+    let app = h.state();
+    let after = app.doc.attachable_mesh().unwrap();
+    assert_eq!(after.triangles.len(), 2, "{}", app.status);
+    let new = after.triangles[1];
+    let p = after.positions[new[2] as usize];
+    let edge = mesh.nearest_edge(p).unwrap();
+    assert!(new.contains(&edge[0]) && new.contains(&edge[1]));
+    let (q, _) = app.canvas.view.unwrap().project(p).unwrap();
+    assert!(q.distance(to) < 0.05, "{q} vs {to}");
+    click_canvas(&mut h, Vec2::new(w * 0.1, hgt * 0.9), PointerButton::Middle);
+    assert_eq!(
+        h.state().doc.attachable_mesh().unwrap().triangles,
+        mesh.triangles
+    );
+}
+
+#[test]
+fn the_right_button_offers_the_superquadrics() {
+    let mut scene = Scene::default_scene();
+    scene.models.clear();
+    let mut h = harness(App::new(scene, None));
+    let [w, hgt] = h.state().canvas.size.map(|s| s as f32);
+    click_canvas(
+        &mut h,
+        Vec2::new(w * 0.5, hgt * 0.5),
+        PointerButton::Secondary,
+    );
+    press(&mut h, "Supertoroid");
+    let m = h.state().doc.selected().expect("a supertoroid");
+    assert_eq!(m.model.geometry.kind(), "supertoroid");
+}
