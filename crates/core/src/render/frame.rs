@@ -448,13 +448,39 @@ fn wire_edges(
             b.y as f32 / sub,
         );
         let steps = (bx - ax).abs().max((by - ay).abs()).ceil().max(1.0) as u32;
-        for s in 0..=steps {
-            let f = s as f32 / steps as f32;
-            let (x, y) = (ax + (bx - ax) * f, ay + (by - ay) * f);
-            let (px, py) = (x.floor(), y.floor());
-            if px < 0.0 || py < y0 as f32 || px >= w as f32 || py >= y1 as f32 {
+        // Only the steps whose y can fall in this band (one step of slack
+        // each way; the test below still decides), so an edge across many
+        // bands is walked once in all, not once per band.
+        let (first, last) = if by == ay {
+            if ay.floor() < y0 as f32 || ay.floor() >= y1 as f32 {
                 continue;
             }
+            (0, steps)
+        } else {
+            let at = |y: f32| (y - ay) / (by - ay) * steps as f32;
+            let (lo, hi) = (at(y0 as f32), at(y1 as f32));
+            let (lo, hi) = (lo.min(hi), lo.max(hi));
+            if hi < -1.0 || lo > steps as f32 + 1.0 {
+                continue;
+            }
+            (
+                (lo.floor() - 1.0).max(0.0) as u32,
+                ((hi.ceil() + 1.0).max(0.0) as u32).min(steps),
+            )
+        };
+        for s in first..=last {
+            let f = s as f32 / steps as f32;
+            let (x, y) = (ax + (bx - ax) * f, ay + (by - ay) * f);
+            // Negative positions are off the frame; for the rest, `as`
+            // truncation is the floor.
+            if x < 0.0 || y < y0 as f32 {
+                continue;
+            }
+            let (px, py) = (x as u32, y as u32);
+            if px >= w || py < y0 || py >= y1 {
+                continue;
+            }
+            let (px, py) = (px as f32, py as f32);
             let i = (py as u32 - y0) as usize * w as usize + px as usize;
             let z = setup.depth_at(px + 0.5, py + 0.5);
             if z >= rows.depth[i] * (1.0 - 1e-3) - 1e-7 {
