@@ -15,7 +15,7 @@ use txtmp_gui::render_job::RenderJob;
 use txtmp_gui::wire::Wireframe;
 
 /// The canvas of a 1280×800 window, as the app lays it out.
-const CANVAS: [u32; 2] = [964, 759];
+const CANVAS: [u32; 2] = [964, 734];
 
 fn bezier_doc() -> Document {
     let rows: Vec<Vec<DVec3>> = (0..16)

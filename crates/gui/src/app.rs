@@ -341,6 +341,7 @@ impl App {
                 self.quitting = true;
             }
         }
+        egui::Panel::top("menu").show(ui, |ui| crate::panel::menu_bar(self, ui));
         egui::Panel::bottom("status").show(ui, |ui| crate::panel::status_line(self, ui));
         egui::Panel::left("panel")
             .resizable(true)

@@ -392,22 +392,32 @@ pub fn apply_view_ref(doc: &mut Document, xy: &[String; 2]) -> Result<(), String
     Ok(())
 }
 
+/// One row of a form grid: the label, the field tied to it, the error.
 fn labelled(ui: &mut Ui, label: &str, text: &mut String, error: Option<&str>) {
-    ui.horizontal(|ui| {
-        let l = ui.label(label);
-        ui.add(egui::TextEdit::singleline(text).desired_width(90.0))
-            .labelled_by(l.id);
-        if let Some(e) = error {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
-        }
-    });
+    let l = ui.label(label);
+    ui.add(egui::TextEdit::singleline(text).desired_width(90.0))
+        .labelled_by(l.id);
+    if let Some(e) = error {
+        ui.colored_label(egui::Color32::LIGHT_RED, e);
+    }
+    ui.end_row();
 }
 
-/// Where windows open: over the canvas, clear of the panel.
-fn home(app: &App) -> egui::Pos2 {
-    app.canvas.rect.map_or(egui::pos2(320.0, 24.0), |r| {
+/// A form's rows in a grid, so the fields line up.
+fn form(ui: &mut Ui, id: &str, rows: impl FnOnce(&mut Ui)) {
+    egui::Grid::new(id)
+        .num_columns(3)
+        .spacing([8.0, 4.0])
+        .show(ui, rows);
+}
+
+/// Where window `slot` opens: over the canvas, clear of the panel, each
+/// a step from the last so none hides another.
+fn home(app: &App, slot: f32) -> egui::Pos2 {
+    let at = app.canvas.rect.map_or(egui::pos2(320.0, 40.0), |r| {
         r.left_top() + egui::vec2(16.0, 16.0)
-    })
+    });
+    at + egui::vec2(slot * 48.0, slot * 32.0)
 }
 
 /// Shows every open window.
@@ -416,7 +426,7 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
     view_ref(app, ctx);
     transform(app, ctx);
     if app.dialogs.paint {
-        let at = home(app);
+        let at = home(app, 3.0);
         egui::Window::new("Paint brush")
             .default_pos(at)
             .open(&mut app.dialogs.paint)
@@ -429,7 +439,7 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
 }
 
 fn spars(app: &mut App, ctx: &egui::Context) {
-    let at = home(app);
+    let at = home(app, 0.0);
     let Some(form) = &mut app.dialogs.spars else {
         return;
     };
@@ -462,7 +472,7 @@ fn spars(app: &mut App, ctx: &egui::Context) {
 }
 
 fn view_ref(app: &mut App, ctx: &egui::Context) {
-    let at = home(app);
+    let at = home(app, 2.0);
     let Some((xy, error)) = &mut app.dialogs.view_ref else {
         return;
     };
@@ -472,8 +482,10 @@ fn view_ref(app: &mut App, ctx: &egui::Context) {
         .default_pos(at)
         .open(&mut open)
         .show(ctx, |ui| {
-            labelled(ui, "view x", &mut xy[0], None);
-            labelled(ui, "view y", &mut xy[1], None);
+            form(ui, "view-ref", |ui| {
+                labelled(ui, "view x", &mut xy[0], None);
+                labelled(ui, "view y", &mut xy[1], None);
+            });
             ui.label(format!("z = {z:.3} (the Z slider moves it)"));
             if let Some(e) = error {
                 ui.colored_label(egui::Color32::LIGHT_RED, e.as_str());
@@ -488,7 +500,7 @@ fn view_ref(app: &mut App, ctx: &egui::Context) {
 }
 
 fn transform(app: &mut App, ctx: &egui::Context) {
-    let at = home(app);
+    let at = home(app, 1.0);
     let Some(form) = &mut app.dialogs.transform else {
         return;
     };
@@ -503,9 +515,11 @@ fn transform(app: &mut App, ctx: &egui::Context) {
                 }
             });
             let names = ["x", "y", "z", "angle (degrees, rotate only)"];
-            for (text, name) in form.fields.iter_mut().zip(names) {
-                labelled(ui, name, text, None);
-            }
+            self::form(ui, "transform", |ui| {
+                for (text, name) in form.fields.iter_mut().zip(names) {
+                    labelled(ui, name, text, None);
+                }
+            });
             if let Some(e) = &form.error {
                 ui.colored_label(egui::Color32::LIGHT_RED, e.as_str());
             }

@@ -16,20 +16,74 @@ use crate::doc::Kind;
 
 /// A button for `cmd`, with its tooltip and shortcut; runs it on click.
 pub fn command_button(app: &mut App, ui: &mut Ui, cmd: Command) {
-    let enabled = match cmd {
-        Command::CancelRender => app.job.is_some(),
-        Command::Undo => app.doc.undo_label().is_some(),
-        Command::Redo => app.doc.redo_label().is_some(),
-        _ => true,
-    };
     let hint = cmd.hint(ui.ctx());
     if ui
-        .add_enabled(enabled, egui::Button::new(cmd.label()))
+        .add_enabled(enabled(app, cmd), egui::Button::new(cmd.label()))
         .on_hover_text(hint.clone())
         .on_disabled_hover_text(hint)
         .clicked()
     {
         app.run(cmd);
+    }
+}
+
+/// The menu bar: every command again, grouped, with its shortcut.
+pub fn menu_bar(app: &mut App, ui: &mut Ui) {
+    use Command as C;
+    let menus: [(&str, &[Command]); 4] = [
+        (
+            "File",
+            &[C::Open, C::Load, C::Save, C::SaveAs, C::SaveScreen, C::Quit],
+        ),
+        (
+            "Edit",
+            &[C::Undo, C::Redo, C::Clear, C::SetSPars, C::Transformations],
+        ),
+        (
+            "View",
+            &[
+                C::Redisplay,
+                C::TMap,
+                C::CancelRender,
+                C::ViewRefPnt,
+                C::Projection,
+                C::Shading,
+                C::GridToggle,
+                C::GridSize,
+            ],
+        ),
+        ("Texture", &[C::Paint]),
+    ];
+    egui::MenuBar::new().ui(ui, |ui| {
+        for (title, cmds) in menus {
+            ui.menu_button(title, |ui| {
+                for &cmd in cmds {
+                    let shortcut = cmd
+                        .shortcut()
+                        .map(|s| ui.ctx().format_shortcut(&s))
+                        .unwrap_or_default();
+                    let button = egui::Button::new(cmd.label()).shortcut_text(shortcut);
+                    if ui
+                        .add_enabled(enabled(app, cmd), button)
+                        .on_hover_text(cmd.tooltip())
+                        .clicked()
+                    {
+                        app.run(cmd);
+                        ui.close();
+                    }
+                }
+            });
+        }
+    });
+}
+
+/// Whether `cmd` can run now.
+fn enabled(app: &App, cmd: Command) -> bool {
+    match cmd {
+        Command::CancelRender => app.job.is_some(),
+        Command::Undo => app.doc.undo_label().is_some(),
+        Command::Redo => app.doc.redo_label().is_some(),
+        _ => true,
     }
 }
 

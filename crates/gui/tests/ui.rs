@@ -424,3 +424,33 @@ fn the_right_button_offers_the_superquadrics() {
     let m = h.state().doc.selected().expect("a supertoroid");
     assert_eq!(m.model.geometry.kind(), "supertoroid");
 }
+
+#[test]
+fn the_menus_and_the_keyboard_run_the_same_commands() {
+    let mut h = default_app();
+    let perspective = |h: &Harness<'_, App>| {
+        matches!(
+            h.state().doc.scene().camera.projection,
+            txtmp_core::scene::Projection::Perspective { .. }
+        )
+    };
+    assert!(perspective(&h));
+    press(&mut h, "View");
+    let item = h
+        .get_all_by_label_contains("PROJECTION")
+        .find(|n| n.accesskit_node().role() != Role::Label)
+        .expect("a PROJECTION menu item");
+    item.click();
+    h.run_steps(3);
+    assert!(!perspective(&h));
+    // Ctrl+Shift+P, the same command, switches back; Ctrl+T starts a T-MAP.
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, egui::Key::P);
+    h.run_steps(2);
+    assert!(perspective(&h));
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::T);
+    h.step();
+    assert!(h.state().job.is_some() || h.state().shown.is_some());
+    finish_render(&mut h);
+    h.step();
+    assert!(h.state().shows_render());
+}
