@@ -450,13 +450,15 @@ fn spars(app: &mut App, ctx: &egui::Context) {
         .open(&mut open)
         .show(ctx, |ui| {
             let error = form.error.clone();
-            for (label, text) in &mut form.fields {
-                let e = error
-                    .as_ref()
-                    .filter(|(l, _)| l == label)
-                    .map(|(_, m)| m.as_str());
-                labelled(ui, label, text, e);
-            }
+            self::form(ui, "s-pars", |ui| {
+                for (label, text) in &mut form.fields {
+                    let e = error
+                        .as_ref()
+                        .filter(|(l, _)| l == label)
+                        .map(|(_, m)| m.as_str());
+                    labelled(ui, label, text, e);
+                }
+            });
             ui.horizontal(|ui| {
                 if ui.button("Apply").clicked() && apply_spars(&mut app.doc, form) {
                     app.status = "Surface parameters set".into();
