@@ -211,4 +211,34 @@ mod tests {
         }
         assert_eq!(labels.len(), Command::ALL.len());
     }
+
+    #[test]
+    fn the_readme_lists_every_command_with_its_shortcut() {
+        let readme = include_str!("../../../README.md");
+        let app = &readme[readme.find("## The app").expect("an app section")..];
+        for c in Command::ALL {
+            let s = c.shortcut().unwrap();
+            let mut keys = String::new();
+            if s.modifiers.command {
+                keys.push_str("Ctrl+");
+            }
+            if s.modifiers.shift {
+                keys.push_str("Shift+");
+            }
+            keys.push_str(s.logical_key.name());
+            let row = app
+                .lines()
+                .find(|l| {
+                    l.split('|')
+                        .nth(1)
+                        .is_some_and(|first| first.contains(c.label().trim_end_matches('…')))
+                })
+                .unwrap_or_else(|| panic!("README: no row for {}", c.label()));
+            assert!(
+                row.contains(&keys),
+                "README: {} should show {keys}: {row}",
+                c.label()
+            );
+        }
+    }
 }
