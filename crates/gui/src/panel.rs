@@ -207,6 +207,20 @@ fn model(app: &mut App, ui: &mut Ui) {
                 .clicked()
             {
                 app.doc.set_kind(k);
+                app.status = match k {
+                    Kind::Mesh if app.doc.attachable_mesh().is_none() => {
+                        "Triangle mesh: click three corners for the first triangle".into()
+                    }
+                    Kind::Mesh => "Triangle mesh: drag from an edge to add a triangle".into(),
+                    Kind::Bezier | Kind::BSpline => format!(
+                        "{}: right-click {} control points, row by row",
+                        k.label(),
+                        app.doc.state().params.control_count()
+                    ),
+                    Kind::Superquadric => {
+                        "Superquadric: right-click the canvas to choose one".into()
+                    }
+                };
             }
         }
     });
@@ -402,22 +416,27 @@ fn layers(app: &mut App, ui: &mut Ui) {
     for (i, l) in layers.iter().enumerate() {
         ui.separator();
         ui.label(format!("Layer {i}: {}", l.texture));
-        if let Some(n) = choice(
-            ui,
-            &format!("mapping {i}"),
-            l.mapping.name(),
-            &[Mapping::Uv.name()],
-        ) && let Some(v) = Mapping::from_name(n)
-        {
+        let mut picked = None;
+        egui::ComboBox::from_label(format!("mapping {i}"))
+            .selected_text(l.mapping.name())
+            .show_ui(ui, |ui| {
+                for &n in Mapping::NAMES {
+                    let ready = n == Mapping::Uv.name();
+                    let r = ui
+                        .add_enabled(ready, egui::Button::selectable(n == l.mapping.name(), n))
+                        .on_disabled_hover_text(
+                            "not implemented yet: the normal-vector, environment and solid \
+                             mappings come with the mapping issue (thesis §4)",
+                        );
+                    if r.clicked() {
+                        picked = Mapping::from_name(n);
+                    }
+                }
+            });
+        if let Some(v) = picked.filter(|&v| v != l.mapping) {
             app.doc
                 .edit("Mapping", |s| s.scene.models[k].layers[i].mapping = v);
         }
-        ui.add_enabled(
-            false,
-            egui::Label::new(
-                "normal-vector, environment and solid mappings: coming with the mapping issue",
-            ),
-        );
         if let Some(n) = choice(ui, &format!("wrap {i}"), l.wrap.name(), Wrap::NAMES)
             && let Some(v) = Wrap::from_name(n)
         {

@@ -454,3 +454,182 @@ fn the_menus_and_the_keyboard_run_the_same_commands() {
     h.step();
     assert!(h.state().shows_render());
 }
+
+#[test]
+fn save_screen_writes_what_the_canvas_shows_as_png_exr_and_txi() {
+    let dir = tempdir("ui_save_screen");
+    let mut h = default_app();
+    // While editing: the wireframe.
+    h.state_mut().save_screen(&dir.join("wire.png"));
+    let wire = image::open(dir.join("wire.png")).unwrap().to_rgb8();
+    let t = h.state().canvas.wire.target().unwrap();
+    assert_eq!(wire.as_raw(), &t.rgb_bytes().to_vec());
+    // After a T-MAP with the 8-bit colormap on: the display's colours.
+    h.state_mut().doc.edit("Colormap", |s| {
+        s.scene.render.colormap = txtmp_core::scene::Colormap::Uniform
+    });
+    press(&mut h, "T-MAP");
+    finish_render(&mut h);
+    h.run_steps(2);
+    for name in ["shot.png", "shot.exr", "shot.txi"] {
+        h.state_mut().save_screen(&dir.join(name));
+        assert!(
+            h.state().status.starts_with("Saved the screen"),
+            "{}",
+            h.state().status
+        );
+    }
+    let app = h.state();
+    let shown = &app.shown.as_ref().unwrap().rendered;
+    let indexed = shown.indexed.as_ref().expect("the colormap is on");
+    assert!(shown.shown == indexed.to_rgb());
+    let png = image::open(dir.join("shot.png")).unwrap().to_rgb8();
+    let want: Vec<u8> = shown.shown.iter().flatten().copied().collect();
+    assert!(png.as_raw() == &want);
+    let txi = txtmp_core::colormap::read_indexed(&dir.join("shot.txi")).unwrap();
+    assert_eq!(&txi, indexed);
+    let exr = txtmp_core::texture::Texture::load(&dir.join("shot.exr")).unwrap();
+    assert_eq!([exr.width(), exr.height()], app.canvas.size);
+    // A format it does not write: said so, nothing written.
+    h.state_mut().save_screen(&dir.join("shot.bmp"));
+    assert!(h.state().status.contains("Screen not saved"));
+    assert!(!dir.join("shot.bmp").exists());
+}
+
+#[test]
+fn transparency_adds_a_layer_over_the_previous_one_at_t_map() {
+    let mut h = default_app();
+    h.get_by_role_and_label(Role::TextInput, "TEXTURE FILE NAME")
+        .set_text_value_accesskit("zoneplate:64");
+    h.run_steps(2);
+    press(&mut h, "Apply texture");
+    assert_eq!(h.state().doc.selected().unwrap().layers.len(), 1);
+    h.get_by_role_and_label(Role::Slider, "TRANSPARENCY")
+        .set_value_accesskit(0.5);
+    h.run_steps(2);
+    press(&mut h, "T-MAP");
+    finish_render(&mut h);
+    let layers = &h.state().doc.selected().unwrap().layers;
+    assert_eq!(layers.len(), 2);
+    assert_eq!(layers[1].transparency, 0.5);
+    assert_eq!(layers[1].texture.to_string(), "zoneplate:64");
+    assert!(h.state().shown.as_ref().unwrap().rendered.stats.blends > 0);
+    // A texture that does not load: refused beside the field.
+    h.get_by_role_and_label(Role::TextInput, "TEXTURE FILE NAME")
+        .set_text_value_accesskit("/no/such/texture.png");
+    h.run_steps(2);
+    press(&mut h, "Apply texture");
+    h.get_by_label_contains("texture.png");
+    assert_eq!(h.state().doc.selected().unwrap().layers.len(), 2);
+}
+
+#[test]
+fn the_grid_snaps_points_and_view_ref_moves_the_viewer() {
+    let mut scene = Scene::default_scene();
+    scene.models.clear();
+    let mut h = harness(App::new(scene, None));
+    press(&mut h, "Bézier");
+    press(&mut h, "GRID ON/OFF");
+    assert!(h.state().panel.grid);
+    press(&mut h, "GRID SIZE");
+    assert_eq!(h.state().panel.grid_size, 32);
+    click_canvas(&mut h, Vec2::new(203.0, 290.0), PointerButton::Secondary);
+    let p = h.state().doc.state().pending[0];
+    let (q, _) = h.state().canvas.view.unwrap().project(p).unwrap();
+    assert!(q.distance(Vec2::new(192.0, 288.0)) < 1e-3, "{q}");
+    // VIEW-REF. PNT: x and y of the eye; its z stays.
+    let eye = h.state().doc.scene().camera.eye;
+    press(&mut h, "VIEW-REF. PNT");
+    h.get_by_role_and_label(Role::TextInput, "view x")
+        .set_text_value_accesskit("-3");
+    h.get_by_role_and_label(Role::TextInput, "view y")
+        .set_text_value_accesskit("7.5");
+    h.run_steps(2);
+    press(&mut h, "Apply");
+    assert_eq!(
+        h.state().doc.scene().camera.eye,
+        DVec3::new(-3.0, 7.5, eye.z)
+    );
+}
+
+#[test]
+fn orbit_and_zoom_keep_the_target_and_undo_in_one_step() {
+    let mut h = default_app();
+    let cam = h.state().doc.scene().camera.clone();
+    let distance = (cam.eye - cam.target).length();
+    let [w, hgt] = h.state().canvas.size.map(|s| s as f32);
+    let (a, b) = (
+        Vec2::new(w * 0.5, hgt * 0.5),
+        Vec2::new(w * 0.6, hgt * 0.45),
+    );
+    let (pa, pb) = (screen(&h, a), screen(&h, b));
+    h.event(Event::PointerMoved(pa));
+    h.step();
+    // Ctrl held through the drag.
+    h.event(Event::ModifiersChanged(Modifiers::COMMAND));
+    h.event(Event::PointerButton {
+        pos: pa,
+        button: PointerButton::Primary,
+        pressed: true,
+        modifiers: Modifiers::COMMAND,
+    });
+    for k in 1..=10 {
+        h.event(Event::PointerMoved(pa + (pb - pa) * (k as f32 / 10.0)));
+        h.step();
+    }
+    h.event(Event::PointerButton {
+        pos: pb,
+        button: PointerButton::Primary,
+        pressed: false,
+        modifiers: Modifiers::COMMAND,
+    });
+    h.run_steps(2);
+    h.event(Event::ModifiersChanged(Modifiers::NONE));
+    let now = h.state().doc.scene().camera.clone();
+    assert_ne!(now.eye, cam.eye);
+    assert_eq!(now.target, cam.target);
+    assert!(((now.eye - now.target).length() - distance).abs() < 1e-9);
+    // The wheel zooms in.
+    h.event(Event::PointerMoved(pa));
+    h.event(Event::MouseWheel {
+        unit: egui::MouseWheelUnit::Point,
+        delta: egui::vec2(0.0, 120.0),
+        phase: egui::TouchPhase::Move,
+        modifiers: Modifiers::NONE,
+        source: egui::MouseWheelSource::Wheel,
+    });
+    h.run_steps(10);
+    let zoomed = h.state().doc.scene().camera.clone();
+    assert!((zoomed.eye - zoomed.target).length() < distance * 0.99);
+    // Two undos: the zoom, then the whole orbit.
+    press(&mut h, "UNDO");
+    press(&mut h, "UNDO");
+    assert_eq!(h.state().doc.scene().camera, cam);
+}
+
+#[test]
+fn a_cancelled_t_map_shows_nothing_new_and_quitting_dirty_asks() {
+    let mut h = default_app();
+    // A render too large to finish before the cancel arrives.
+    h.state_mut().panel.fit_canvas = false;
+    h.state_mut().doc.edit("size", |s| {
+        s.scene.output.size = [4096, 4096];
+        s.scene.render.filter = txtmp_core::scene::Filter::Ewa;
+    });
+    press(&mut h, "T-MAP");
+    assert!(h.state().job.is_some());
+    h.key_press(egui::Key::Escape);
+    finish_render(&mut h);
+    assert!(h.state().shown.is_none(), "{}", h.state().status);
+    assert!(
+        h.state().status.contains("cancelled"),
+        "{}",
+        h.state().status
+    );
+    // The document is dirty: QUIT asks, and keeping editing keeps the app.
+    h.key_press_modifiers(Modifiers::COMMAND, egui::Key::Q);
+    h.run_steps(2);
+    h.get_by_label("Discard unsaved changes?");
+    press(&mut h, "Keep editing");
+    assert!(!h.state().quitting);
+}
