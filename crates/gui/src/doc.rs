@@ -225,25 +225,27 @@ impl Document {
 
     /// Takes back the last edit; false if there was none.
     pub fn undo(&mut self) -> bool {
-        self.live = None;
-        let Some((label, state, id)) = self.undo.pop() else {
-            return false;
-        };
-        let now = std::mem::replace(&mut self.state, state);
-        self.redo.push((label, now, self.id));
-        self.id = id;
-        self.revision += 1;
-        true
+        self.step(true)
     }
 
     /// Makes the last undone edit again; false if there was none.
     pub fn redo(&mut self) -> bool {
+        self.step(false)
+    }
+
+    /// Moves one state back (undo) or forward (redo) in the history.
+    fn step(&mut self, back: bool) -> bool {
         self.live = None;
-        let Some((label, state, id)) = self.redo.pop() else {
+        let (from, to) = if back {
+            (&mut self.undo, &mut self.redo)
+        } else {
+            (&mut self.redo, &mut self.undo)
+        };
+        let Some((label, state, id)) = from.pop() else {
             return false;
         };
         let now = std::mem::replace(&mut self.state, state);
-        self.undo.push((label, now, self.id));
+        to.push((label, now, self.id));
         self.id = id;
         self.revision += 1;
         true
