@@ -66,6 +66,11 @@ impl Indexed8 {
         &self.index
     }
 
+    /// The CLUT indices to edit in place (the size stays).
+    pub fn index_mut(&mut self) -> &mut [u8] {
+        &mut self.index
+    }
+
     /// The image as the display shows it: each pixel its entry's colour.
     #[must_use]
     pub fn to_rgb(&self) -> Vec<[u8; 3]> {

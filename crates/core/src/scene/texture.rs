@@ -1,6 +1,7 @@
 //! Where a layer's texture comes from: an image file or a procedural name.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use crate::limits::MAX_TEXTURE_SIDE;
 
@@ -28,6 +29,15 @@ pub enum TextureSource {
     Zoneplate {
         /// Side in texels, 2 to [`MAX_TEXTURE_SIDE`].
         size: u32,
+    },
+    /// A texture held in memory (the app's paint brush canvas): mapped
+    /// as it is, without a file. Scene files cannot name one; writing a
+    /// scene that holds one is an error.
+    Memory {
+        /// What the app calls it (shown as `memory:NAME`).
+        name: String,
+        /// The texels.
+        texture: Arc<crate::texture::Texture>,
     },
 }
 
@@ -76,6 +86,7 @@ impl std::fmt::Display for TextureSource {
             Self::Checker { size, checks } => write!(f, "checker:{size}:{checks}"),
             Self::Zoneplate { size } => write!(f, "zoneplate:{size}"),
             Self::Image(path) => write!(f, "{}", path.display()),
+            Self::Memory { name, .. } => write!(f, "memory:{name}"),
         }
     }
 }

@@ -29,8 +29,15 @@ fn string(s: &str) -> String {
 }
 
 fn texture(source: &TextureSource, base_dir: &Path, field: &str) -> Result<String> {
-    let TextureSource::Image(path) = source else {
-        return Ok(source.to_string());
+    let path = match source {
+        TextureSource::Image(path) => path,
+        TextureSource::Memory { name, .. } => {
+            return Err(Error::unsupported(
+                Location::field(field),
+                format!("the texture \"{name}\" is only in memory: save it to a file first"),
+            ));
+        }
+        _ => return Ok(source.to_string()),
     };
     let rel = path.strip_prefix(base_dir).unwrap_or(path);
     rel.to_str().map(str::to_owned).ok_or_else(|| {

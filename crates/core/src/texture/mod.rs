@@ -133,6 +133,7 @@ impl Texture {
             TextureSource::Checker { size, checks } => Ok(Self::checker(*size, *checks)),
             TextureSource::Zoneplate { size } => Ok(Self::zoneplate(*size)),
             TextureSource::Image(path) => Self::load(path),
+            TextureSource::Memory { texture, .. } => Ok((**texture).clone()),
         }
     }
 

@@ -443,3 +443,36 @@ fn txi_and_exr_textures_load_and_render_like_the_png() {
         assert!(err.contains(name), "{err}");
     }
 }
+
+#[test]
+fn an_in_memory_texture_renders_as_its_file_does() {
+    use std::sync::Arc;
+    use txtmp_core::scene::TextureSource;
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("memory_texture");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A 5×3 texture of distinct colours, saved as PNG and held in memory.
+    let top_first: Vec<[u8; 3]> = (0..15u8).map(|k| [k * 17, 255 - k * 9, k * 5]).collect();
+    let png = dir.join("five_by_three.png");
+    image::RgbImage::from_raw(5, 3, top_first.iter().flatten().copied().collect())
+        .unwrap()
+        .save(&png)
+        .unwrap();
+    let texture = txtmp_core::texture::Texture::from_top_rows(5, 3, &top_first).unwrap();
+    let mut memory = square(16, png.to_str().unwrap(), "bilinear");
+    let (want, _) = render(&memory, 1);
+    memory.models[0].layers[0].texture = TextureSource::Memory {
+        name: "canvas".into(),
+        texture: Arc::new(texture),
+    };
+    let (got, _) = render(&memory, 2);
+    assert_eq!(got.color(), want.color());
+    // A scene holding it cannot be written: it has no file to name.
+    let err = memory
+        .to_toml(std::path::Path::new("."))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("canvas") && err.contains("only in memory"),
+        "{err}"
+    );
+}
