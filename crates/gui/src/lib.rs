@@ -9,6 +9,7 @@ pub mod canvas;
 pub mod commands;
 pub mod dialogs;
 pub mod doc;
+pub mod paint;
 pub mod panel;
 pub mod params;
 pub mod pick;

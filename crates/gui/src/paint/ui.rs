@@ -1,0 +1,1 @@
+//! The paint brush window (thesis fig. A.5).
