@@ -387,10 +387,10 @@ fn undo_after_random_actions_restores_the_canvas_bit_for_bit() {
         }
         assert!(!p.canvas.undo());
         // And redo forward again to the last.
-        for k in 1..=steps {
+        for (k, state) in states.iter().enumerate().skip(1) {
             assert!(p.canvas.redo());
             assert!(
-                (indices(&p.canvas), *p.canvas.clut()) == states[k],
+                (indices(&p.canvas), *p.canvas.clut()) == *state,
                 "seed {seed}: redo {k}"
             );
         }
