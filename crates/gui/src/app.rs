@@ -44,6 +44,17 @@ pub struct Shown {
     pub revision: u64,
 }
 
+/// The live preview while the paint brush is open: the model textured
+/// with the canvas, re-rendered after each stroke ends.
+#[derive(Default)]
+pub struct Preview {
+    /// The render under way: the canvas revision it shows, and whether it
+    /// uses the scene's filter (else a fast one).
+    job: Option<(RenderJob, u64, bool)>,
+    /// The last finished preview: the canvas revision and filter kind.
+    pub shown: Option<(Rendered, u64, bool)>,
+}
+
 /// The whole app's state.
 pub struct App {
     /// The scene being edited.
@@ -62,6 +73,12 @@ pub struct App {
     pub status: String,
     /// Set once quitting is confirmed.
     pub quitting: bool,
+    /// The paint brush's canvas and tools (kept while the app runs).
+    pub paint: crate::paint::Paint,
+    /// The paint canvas on screen.
+    pub paint_view: crate::paint::ui::PaintView,
+    /// The model with the paint canvas on it, while the paint brush is open.
+    pub preview: Preview,
 }
 
 impl App {
@@ -89,6 +106,9 @@ impl App {
                      T-MAP renders the textured image."
                 .into(),
             quitting: false,
+            paint: crate::paint::Paint::new(256, 256),
+            paint_view: crate::paint::ui::PaintView::default(),
+            preview: Preview::default(),
         }
     }
 
@@ -197,9 +217,11 @@ impl App {
         }
     }
 
-    /// Does `action` now, or asks first when it would lose unsaved work.
+    /// Does `action` now, or asks first when it would lose unsaved work
+    /// (quitting loses the paint canvas too).
     pub fn discard_then(&mut self, action: Discard) {
-        if self.doc.is_dirty() {
+        let paint = action == Discard::Quit && self.paint.is_dirty();
+        if self.doc.is_dirty() || paint {
             self.dialogs.confirm = Some(action);
         } else {
             self.discard(action);
@@ -314,6 +336,102 @@ impl App {
         }
     }
 
+    /// What the canvas shows instead of the wireframe, with a key that
+    /// changes when it does: the paint preview while the paint brush is
+    /// open, else the last T-MAP if no edit came since.
+    #[must_use]
+    pub fn displayed(&self) -> Option<(u64, &Rendered)> {
+        if self.dialogs.paint
+            && let Some((r, rev, fine)) = &self.preview.shown
+        {
+            return Some((u64::MAX / 2 + 2 * rev + u64::from(*fine), r));
+        }
+        self.shown
+            .as_ref()
+            .filter(|s| s.revision == self.doc.revision())
+            .map(|s| (s.revision, &s.rendered))
+    }
+
+    /// The scene with the paint canvas as the selected model's top layer.
+    fn painted_scene(&self, source: txtmp_core::scene::TextureSource) -> Option<Scene> {
+        let k = self.doc.state().selected?;
+        let mut scene = self.doc.scene().clone();
+        let model = scene.models.get_mut(k)?;
+        match model.layers.last_mut() {
+            Some(top) => top.texture = source,
+            None => model.layers.push(txtmp_core::scene::Layer::new(source)),
+        }
+        scene
+            .models
+            .retain(|m| !crate::doc::is_empty_mesh(&m.model.geometry));
+        if self.canvas.size[0] > 0 && self.canvas.size[1] > 0 {
+            scene.output.size = self.canvas.size;
+        }
+        Some(scene)
+    }
+
+    /// Keeps the paint preview in step: after a stroke ends, a fast render
+    /// of the model with the canvas; when that is done and nothing has
+    /// changed, one with the scene's filter.
+    fn poll_preview(&mut self) {
+        if let Some((job, rev, fine)) = &mut self.preview.job
+            && let Some(result) = job.poll()
+        {
+            let (rev, fine) = (*rev, *fine);
+            self.preview.job = None;
+            if let Ok(r) = result
+                && !r.stats.cancelled
+            {
+                self.preview.shown = Some((r, rev, fine));
+            }
+        }
+        if !self.dialogs.paint || self.preview.job.is_some() || self.paint.canvas.recording() {
+            return;
+        }
+        let rev = self.paint.canvas.revision();
+        let (stale, fine) = match &self.preview.shown {
+            Some((_, r, fine)) if *r == rev => (false, *fine),
+            _ => (true, false),
+        };
+        if !stale && fine {
+            return;
+        }
+        let Some(mut scene) = self.painted_scene(self.paint.source(false)) else {
+            return;
+        };
+        if stale {
+            scene.render.filter = txtmp_core::scene::Filter::Bilinear;
+            scene.render.colormap = txtmp_core::scene::Colormap::None;
+        }
+        self.preview.job = Some((RenderJob::start(scene), rev, !stale));
+    }
+
+    /// PREINTEGRATE: builds the summed-area table of the paint canvas (or
+    /// its selection) and puts the canvas on the selected model's top
+    /// layer, held in memory, so T-MAP maps it at once.
+    pub fn preintegrate(&mut self, selection: bool) {
+        let texture = self.paint.texture(selection);
+        let (w, h) = (texture.width(), texture.height());
+        let start = std::time::Instant::now();
+        let tables =
+            txtmp_core::sample::Tables::for_filter(texture.clone(), txtmp_core::scene::Filter::SAT);
+        let built = start.elapsed();
+        drop(tables);
+        let source = txtmp_core::scene::TextureSource::Memory {
+            name: "paint brush".into(),
+            texture: std::sync::Arc::new(texture),
+        };
+        match self.doc.set_texture_source(source) {
+            Ok(()) => {
+                self.status = format!(
+                    "Preintegrated the {w}×{h} canvas: summed-area table in {:.1} ms; T-MAP maps it",
+                    built.as_secs_f64() * 1e3
+                );
+            }
+            Err(e) => self.status = format!("Not mapped: {e}"),
+        }
+    }
+
     /// Runs the commands whose shortcuts were pressed.
     fn shortcuts(&mut self, ctx: &egui::Context) {
         // egui matches Ctrl+Z on Ctrl+Shift+Z too: the longer first.
@@ -332,9 +450,19 @@ impl App {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.poll_job();
+        self.poll_preview();
+        // Under the pointer, the paint brush takes its own keys first.
+        let over_paint = self.dialogs.paint
+            && ctx
+                .pointer_hover_pos()
+                .zip(self.paint_view.window)
+                .is_some_and(|(p, r)| r.contains(p));
+        if over_paint {
+            crate::paint::ui::shortcuts(&mut self.paint, &ctx);
+        }
         self.shortcuts(&ctx);
         if ctx.input(|i| i.viewport().close_requested()) && !self.quitting {
-            if self.doc.is_dirty() {
+            if self.doc.is_dirty() || self.paint.is_dirty() {
                 ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
                 self.dialogs.confirm = Some(Discard::Quit);
             } else {
@@ -350,7 +478,7 @@ impl App {
             .show(ui, |ui| crate::panel::panel(self, ui));
         egui::CentralPanel::default().show(ui, |ui| crate::canvas::show(self, ui));
         crate::dialogs::show(self, &ctx);
-        if self.job.is_some() {
+        if self.job.is_some() || self.preview.job.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(50));
         }
         if self.quitting {

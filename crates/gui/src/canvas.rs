@@ -156,30 +156,36 @@ pub fn show(app: &mut App, ui: &mut egui::Ui) {
             t.color(),
         );
     }
-    if app.shows_render() {
-        let shown = app.shown.as_ref().map(|s| {
-            let t = &s.rendered.target;
-            (s.revision, [t.width(), t.height()])
-        });
-        if shown != app.canvas.shown_key
-            && let Some(s) = &app.shown
-        {
-            let t = &s.rendered.target;
+    // The texture slot is taken out while `app` is borrowed for the image.
+    let mut slot = app.canvas.shown_texture.take();
+    let mut key = app.canvas.shown_key;
+    let showing = if let Some((k, rendered)) = app.displayed() {
+        let t = &rendered.target;
+        let now = Some((k, [t.width(), t.height()]));
+        if now != key {
             upload(
                 ui.ctx(),
-                &mut app.canvas.shown_texture,
+                &mut slot,
                 "t-map",
                 [t.width(), t.height()],
-                &s.rendered.shown,
+                &rendered.shown,
             );
-            app.canvas.shown_key = shown;
+            key = now;
         }
-        if let Some(t) = &app.canvas.shown_texture {
-            painter.image(t.id(), rect, uv, Color32::WHITE);
-        }
-    } else if let Some(t) = &app.canvas.wire_texture {
+        true
+    } else {
+        false
+    };
+    app.canvas.shown_key = key;
+    let texture = if showing {
+        slot.as_ref()
+    } else {
+        app.canvas.wire_texture.as_ref()
+    };
+    if let Some(t) = texture {
         painter.image(t.id(), rect, uv, Color32::WHITE);
     }
+    app.canvas.shown_texture = slot;
     if let Some(e) = &app.canvas.error {
         painter.text(
             rect.left_top() + Vec2::splat(8.0),

@@ -427,12 +427,23 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
     transform(app, ctx);
     if app.dialogs.paint {
         let at = home(app, 3.0);
-        egui::Window::new("Paint brush")
+        let mut open = true;
+        let shown = egui::Window::new("Paint brush")
             .default_pos(at)
-            .open(&mut app.dialogs.paint)
+            .default_size([900.0, 640.0])
+            .open(&mut open)
             .show(ctx, |ui| {
-                ui.label("The paint brush (thesis A.3) arrives with the next issue.");
+                crate::paint::ui::show(&mut app.paint, &mut app.paint_view, ui)
             });
+        app.paint_view.window = shown.as_ref().map(|r| r.response.rect);
+        if let Some(crate::paint::ui::Request::Preintegrate { selection }) =
+            shown.and_then(|r| r.inner).flatten()
+        {
+            app.preintegrate(selection);
+        }
+        // Closing the window keeps the canvas: nothing is lost until quit,
+        // which asks.
+        app.dialogs.paint = open;
     }
     file(app, ctx);
     confirm(app, ctx);

@@ -538,6 +538,24 @@ impl Document {
         Ok(())
     }
 
+    /// A texture already at hand (the paint brush's canvas) on the
+    /// selected model's top layer and for what is made next.
+    ///
+    /// # Errors
+    /// No model is selected; nothing changes.
+    pub fn set_texture_source(&mut self, source: TextureSource) -> Result<(), String> {
+        let k = self.state.selected.ok_or("no model is selected")?;
+        self.edit("Texture from the paint brush", |s| {
+            let layers = &mut s.scene.models[k].layers;
+            match layers.last_mut() {
+                Some(top) => top.texture = source.clone(),
+                None => layers.push(Layer::new(source.clone())),
+            }
+            s.texture = source;
+        });
+        Ok(())
+    }
+
     /// T-MAP with a transparency above 0: a further layer of the current
     /// texture over the selected model's layers (thesis fig. 5.8). Returns
     /// whether one was added.
