@@ -426,11 +426,12 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
     view_ref(app, ctx);
     transform(app, ctx);
     if app.dialogs.paint {
-        let at = home(app, 3.0);
+        // Over the panel, leaving the main canvas (and its live preview of
+        // the model) in view.
         let mut open = true;
         let shown = egui::Window::new("Paint brush")
-            .default_pos(at)
-            .default_size([900.0, 640.0])
+            .default_pos(egui::pos2(8.0, 60.0))
+            .default_width(640.0)
             .open(&mut open)
             .show(ctx, |ui| {
                 crate::paint::ui::show(&mut app.paint, &mut app.paint_view, ui)

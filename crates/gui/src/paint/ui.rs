@@ -72,6 +72,7 @@ impl PaintView {
             }
         }
         self.uploaded = rgba.len();
+        ctx.request_repaint();
         let image = ColorImage::from_rgba_unmultiplied([rw, rh], &rgba);
         match &mut self.texture {
             Some(t) if !full => t.set_partial(
@@ -162,9 +163,10 @@ fn draw_tool(tool: Tool, p: &egui::Painter, r: Rect) {
 }
 
 fn draw_pattern(pattern: Pattern, p: &egui::Painter, r: Rect) {
-    let cell = r.width() / 18.0;
-    for y in 0..18 {
-        for x in 0..18 {
+    // Nine pattern pixels across, each two or more screen pixels.
+    let cell = r.width() / 9.0;
+    for y in 0..9 {
+        for x in 0..9 {
             if pattern.covers(x, y) {
                 let min = r.min + Vec2::new(x as f32, y as f32) * cell;
                 p.rect_filled(
@@ -421,6 +423,7 @@ fn generator(paint: &mut Paint, ui: &mut Ui) {
 
 fn tool_panel(paint: &mut Paint, ui: &mut Ui) {
     ui.vertical(|ui| {
+        ui.set_max_width(32.0);
         for tool in Tool::ALL {
             let tip = format!("{} ({})", tool.tooltip(), tool.key().name());
             if icon(ui, tool.name(), &tip, paint.tool == tool, |p, r| {
@@ -448,126 +451,132 @@ fn tool_panel(paint: &mut Paint, ui: &mut Ui) {
 fn canvas(paint: &mut Paint, view: &mut PaintView, ui: &mut Ui) {
     let (w, h) = (paint.canvas.width() as f32, paint.canvas.height() as f32);
     let zoom = paint.zoom;
-    egui::ScrollArea::both().auto_shrink(false).show(ui, |ui| {
-        // In wrap-around mode the neighbouring copies show around it.
-        let margin = if paint.brush.wrap {
-            Vec2::new(w, h) * zoom * 0.25
-        } else {
-            Vec2::ZERO
-        };
-        let (outer, response) = ui.allocate_exact_size(
-            Vec2::new(w, h) * zoom + 2.0 * margin,
-            Sense::click_and_drag(),
-        );
-        response.widget_info(|| egui::WidgetInfo::labeled(Role::Canvas, true, "paint canvas"));
-        let rect = Rect::from_min_size(outer.min + margin, Vec2::new(w, h) * zoom);
-        view.rect = Some(rect);
-        let painter = ui.painter_at(outer);
-        if let Some(t) = &view.texture {
-            let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
-            let copies: &[(f32, f32)] = if paint.brush.wrap {
-                &[
-                    (-1.0, -1.0),
-                    (0.0, -1.0),
-                    (1.0, -1.0),
-                    (-1.0, 0.0),
-                    (0.0, 0.0),
-                    (1.0, 0.0),
-                    (-1.0, 1.0),
-                    (0.0, 1.0),
-                    (1.0, 1.0),
-                ]
+    egui::ScrollArea::both()
+        .auto_shrink(false)
+        .max_width(560.0)
+        .max_height(400.0)
+        .show(ui, |ui| {
+            // In wrap-around mode the neighbouring copies show around it.
+            let margin = if paint.brush.wrap {
+                Vec2::new(w, h) * zoom * 0.25
             } else {
-                &[(0.0, 0.0)]
+                Vec2::ZERO
             };
-            for &(dx, dy) in copies {
-                let tint = if (dx, dy) == (0.0, 0.0) {
-                    Color32::WHITE
+            let (outer, response) = ui.allocate_exact_size(
+                Vec2::new(w, h) * zoom + 2.0 * margin,
+                Sense::click_and_drag(),
+            );
+            response.widget_info(|| egui::WidgetInfo::labeled(Role::Canvas, true, "paint canvas"));
+            let rect = Rect::from_min_size(outer.min + margin, Vec2::new(w, h) * zoom);
+            view.rect = Some(rect);
+            let painter = ui.painter_at(outer);
+            if let Some(t) = &view.texture {
+                let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
+                let copies: &[(f32, f32)] = if paint.brush.wrap {
+                    &[
+                        (-1.0, -1.0),
+                        (0.0, -1.0),
+                        (1.0, -1.0),
+                        (-1.0, 0.0),
+                        (0.0, 0.0),
+                        (1.0, 0.0),
+                        (-1.0, 1.0),
+                        (0.0, 1.0),
+                        (1.0, 1.0),
+                    ]
                 } else {
-                    Color32::from_gray(150)
+                    &[(0.0, 0.0)]
                 };
-                painter.image(
-                    t.id(),
-                    rect.translate(Vec2::new(dx * rect.width(), dy * rect.height())),
-                    uv,
-                    tint,
-                );
-            }
-        }
-        if zoom >= 8.0 {
-            let stroke = Stroke::new(1.0, Color32::from_black_alpha(60));
-            for x in 0..=paint.canvas.width() {
-                painter.vline(rect.left() + x as f32 * zoom, rect.y_range(), stroke);
-            }
-            for y in 0..=paint.canvas.height() {
-                painter.hline(rect.x_range(), rect.top() + y as f32 * zoom, stroke);
-            }
-        }
-        if let Some(s) = paint.selection {
-            let d = paint.moving.unwrap_or([0, 0]);
-            let sel = Rect::from_min_max(
-                rect.min + Vec2::new(s.x0 as f32 + d[0] as f32, s.y0 as f32 + d[1] as f32) * zoom,
-                rect.min + Vec2::new(s.x1 as f32 + d[0] as f32, s.y1 as f32 + d[1] as f32) * zoom,
-            );
-            // Marching ants: a dashed outline whose phase moves with time.
-            let t = ui.input(|i| i.time) as f32;
-            let corners = [
-                sel.left_top(),
-                sel.right_top(),
-                sel.right_bottom(),
-                sel.left_bottom(),
-                sel.left_top(),
-            ];
-            let ants = egui::Shape::dashed_line_with_offset(
-                &corners,
-                Stroke::new(1.5, Color32::WHITE),
-                &[4.0],
-                &[4.0],
-                (t * 8.0) % 8.0,
-            );
-            painter.extend(ants);
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(100));
-        }
-        let to_canvas = |p: Pos2| {
-            let q = (p - rect.min) / zoom;
-            [q.x, q.y]
-        };
-        let alt = ui.input(|i| i.modifiers.alt);
-        if response.drag_started() {
-            let origin = ui
-                .input(|i| i.pointer.press_origin())
-                .or(response.interact_pointer_pos());
-            if let Some(o) = origin {
-                paint.press(to_canvas(o), alt);
-            }
-        }
-        if response.dragged()
-            && let Some(p) = response.interact_pointer_pos()
-        {
-            paint.drag(to_canvas(p));
-        }
-        if response.drag_stopped()
-            && let Some(p) = response.interact_pointer_pos()
-        {
-            paint.release(to_canvas(p));
-        }
-        if response.clicked()
-            && let Some(p) = response.interact_pointer_pos()
-        {
-            paint.press(to_canvas(p), alt);
-            paint.release(to_canvas(p));
-        }
-        if response.hovered() {
-            ui.input(|i| {
-                for tool in Tool::ALL {
-                    if i.key_pressed(tool.key()) && i.modifiers.is_none() {
-                        paint.tool = tool;
-                    }
+                for &(dx, dy) in copies {
+                    let tint = if (dx, dy) == (0.0, 0.0) {
+                        Color32::WHITE
+                    } else {
+                        Color32::from_gray(150)
+                    };
+                    painter.image(
+                        t.id(),
+                        rect.translate(Vec2::new(dx * rect.width(), dy * rect.height())),
+                        uv,
+                        tint,
+                    );
                 }
-            });
-        }
-    });
+            }
+            if zoom >= 8.0 {
+                let stroke = Stroke::new(1.0, Color32::from_black_alpha(60));
+                for x in 0..=paint.canvas.width() {
+                    painter.vline(rect.left() + x as f32 * zoom, rect.y_range(), stroke);
+                }
+                for y in 0..=paint.canvas.height() {
+                    painter.hline(rect.x_range(), rect.top() + y as f32 * zoom, stroke);
+                }
+            }
+            if let Some(s) = paint.selection {
+                let d = paint.moving.unwrap_or([0, 0]);
+                let sel = Rect::from_min_max(
+                    rect.min
+                        + Vec2::new(s.x0 as f32 + d[0] as f32, s.y0 as f32 + d[1] as f32) * zoom,
+                    rect.min
+                        + Vec2::new(s.x1 as f32 + d[0] as f32, s.y1 as f32 + d[1] as f32) * zoom,
+                );
+                // Marching ants: a dashed outline whose phase moves with time.
+                let t = ui.input(|i| i.time) as f32;
+                let corners = [
+                    sel.left_top(),
+                    sel.right_top(),
+                    sel.right_bottom(),
+                    sel.left_bottom(),
+                    sel.left_top(),
+                ];
+                let ants = egui::Shape::dashed_line_with_offset(
+                    &corners,
+                    Stroke::new(1.5, Color32::WHITE),
+                    &[4.0],
+                    &[4.0],
+                    (t * 8.0) % 8.0,
+                );
+                painter.extend(ants);
+                ui.ctx()
+                    .request_repaint_after(std::time::Duration::from_millis(100));
+            }
+            let to_canvas = |p: Pos2| {
+                let q = (p - rect.min) / zoom;
+                [q.x, q.y]
+            };
+            let alt = ui.input(|i| i.modifiers.alt);
+            if response.drag_started() {
+                let origin = ui
+                    .input(|i| i.pointer.press_origin())
+                    .or(response.interact_pointer_pos());
+                if let Some(o) = origin {
+                    paint.press(to_canvas(o), alt);
+                }
+            }
+            if response.dragged()
+                && let Some(p) = response.interact_pointer_pos()
+            {
+                paint.drag(to_canvas(p));
+            }
+            if response.drag_stopped()
+                && let Some(p) = response.interact_pointer_pos()
+            {
+                paint.release(to_canvas(p));
+            }
+            if response.clicked()
+                && let Some(p) = response.interact_pointer_pos()
+            {
+                paint.press(to_canvas(p), alt);
+                paint.release(to_canvas(p));
+            }
+            if response.hovered() {
+                ui.input(|i| {
+                    for tool in Tool::ALL {
+                        if i.key_pressed(tool.key()) && i.modifiers.is_none() {
+                            paint.tool = tool;
+                        }
+                    }
+                });
+            }
+        });
 }
 
 /// The paint keys: undo, redo, cut, copy, paste and Escape, taken from
