@@ -13,6 +13,9 @@ pub fn flood(canvas: &mut Canvas, x: u32, y: u32, brush: &Brush) -> u64 {
     if x as usize >= w || y as usize >= h {
         return 0;
     }
+    if !brush.wrap {
+        return flood_clipped(canvas, x as usize, y as usize, brush);
+    }
     let target = canvas.at(x, y);
     let mut visited = vec![0u64; (w * h).div_ceil(64)];
     let seen = |v: &[u64], k: usize| v[k / 64] >> (k % 64) & 1 == 1;
@@ -92,6 +95,102 @@ pub fn flood(canvas: &mut Canvas, x: u32, y: u32, brush: &Brush) -> u64 {
             }
         }
         span(canvas, brush.wrap, sy as i64, x0, x0 + n as i64, &mut paint);
+    }
+    filled
+}
+
+/// Sets bits `a..b` of `bits`.
+fn set_bits(bits: &mut [u64], a: usize, b: usize) {
+    let mut k = a;
+    while k < b {
+        if k.is_multiple_of(64) && k + 64 <= b {
+            bits[k / 64] = u64::MAX;
+            k += 64;
+        } else {
+            bits[k / 64] |= 1 << (k % 64);
+            k += 1;
+        }
+    }
+}
+
+/// The region of `target` 4-connected to (sx, sy) in the `w`-wide index
+/// plane, as row spans (y, x0, x1), by scanlines over the slice itself.
+fn region(index: &[u8], w: usize, h: usize, sx: usize, sy: usize) -> Vec<(usize, usize, usize)> {
+    let target = index[sy * w + sx];
+    let mut visited = vec![0u64; (w * h).div_ceil(64)];
+    let seen = |v: &[u64], k: usize| v[k / 64] >> (k % 64) & 1 == 1;
+    let mut spans = Vec::new();
+    // Seeds carry the row they came from (dy) and the parent's span: the
+    // row back towards the parent needs scanning only beyond the parent's
+    // ends (Heckbert's seed fill), since the parent covered the rest.
+    let mut stack = vec![(sx, sy, 0i8, 0usize, 0usize)];
+    let scan =
+        |visited: &[u64], stack: &mut Vec<_>, ny: usize, a: usize, b: usize, dy: i8, l, r| {
+            let nbase = ny * w;
+            let nrow = &index[nbase..nbase + w];
+            let mut inside = false;
+            for (nx, &v) in nrow.iter().enumerate().take(b).skip(a) {
+                let open = v == target && !seen(visited, nbase + nx);
+                if open && !inside {
+                    stack.push((nx, ny, dy, l, r));
+                }
+                inside = open;
+            }
+        };
+    while let Some((x, y, dy, pl, pr)) = stack.pop() {
+        let base = y * w;
+        let row = &index[base..base + w];
+        if row[x] != target || seen(&visited, base + x) {
+            continue;
+        }
+        let mut l = x;
+        while l > 0 && row[l - 1] == target && !seen(&visited, base + l - 1) {
+            l -= 1;
+        }
+        let mut r = x + 1;
+        while r < w && row[r] == target && !seen(&visited, base + r) {
+            r += 1;
+        }
+        set_bits(&mut visited, base + l, base + r);
+        spans.push((y, l, r));
+        for d in [-1i8, 1] {
+            let ny = y.wrapping_add_signed(isize::from(d));
+            if ny >= h {
+                continue;
+            }
+            if dy != 0 && d == -dy {
+                // Back towards the parent: only the leaks past its ends.
+                scan(&visited, &mut stack, ny, l, pl.clamp(l, r), d, l, r);
+                scan(&visited, &mut stack, ny, pr.clamp(l, r), r, d, l, r);
+            } else {
+                scan(&visited, &mut stack, ny, l, r, d, l, r);
+            }
+        }
+    }
+    spans
+}
+
+/// The fill without wrap-around: the region found on the index plane,
+/// then painted span by span.
+fn flood_clipped(canvas: &mut Canvas, x: usize, y: usize, brush: &Brush) -> u64 {
+    let (w, h) = (canvas.width() as usize, canvas.height() as usize);
+    let spans = region(canvas.image().index(), w, h, x, y);
+    let solid = brush.pattern == super::pattern::Pattern::Solid;
+    let mut filled = 0;
+    for (y, x0, x1) in spans {
+        filled += (x1 - x0) as u64;
+        let y = y as u32;
+        if solid && brush.op == super::pattern::RasterOp::Copy {
+            canvas.write_span(y, x0 as u32, x1 as u32, |_, _| brush.index);
+        } else {
+            canvas.write_span(y, x0 as u32, x1 as u32, |px, old| {
+                if brush.pattern.covers(px, y) {
+                    brush.op.apply(brush.index, old)
+                } else {
+                    old
+                }
+            });
+        }
     }
     filled
 }

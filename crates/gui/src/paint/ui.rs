@@ -63,17 +63,9 @@ impl PaintView {
             return;
         };
         let (rw, rh) = ((r.x1 - r.x0) as usize, (r.y1 - r.y0) as usize);
-        let mut rgba = Vec::with_capacity(rw * rh * 4);
-        for y in r.y0..r.y1 {
-            let row = &img.index()[(y * w + r.x0) as usize..(y * w + r.x1) as usize];
-            for &i in row {
-                let [cr, cg, cb] = img.clut[usize::from(i)];
-                rgba.extend_from_slice(&[cr, cg, cb, 255]);
-            }
-        }
-        self.uploaded = rgba.len();
+        let image = ColorImage::new([rw, rh], display_pixels(img, r));
+        self.uploaded = rw * rh * 4;
         ctx.request_repaint();
-        let image = ColorImage::from_rgba_unmultiplied([rw, rh], &rgba);
         match &mut self.texture {
             Some(t) if !full => t.set_partial(
                 [r.x0 as usize, r.y0 as usize],
@@ -87,6 +79,26 @@ impl PaintView {
             }
         }
     }
+}
+
+/// What the display shows of rectangle `r`: each index through the CLUT
+/// (one table lookup a pixel; a CLUT change costs just this).
+#[must_use]
+pub fn display_pixels(
+    img: &txtmp_core::colormap::Indexed8,
+    r: super::canvas::Rect,
+) -> Vec<Color32> {
+    let lut: [Color32; 256] = std::array::from_fn(|k| {
+        let [cr, cg, cb] = img.clut[k];
+        Color32::from_rgb(cr, cg, cb)
+    });
+    let w = img.width() as usize;
+    let mut out = Vec::with_capacity(r.area() as usize);
+    for y in r.y0 as usize..r.y1 as usize {
+        let row = &img.index()[y * w + r.x0 as usize..y * w + r.x1 as usize];
+        out.extend(row.iter().map(|&i| lut[usize::from(i)]));
+    }
+    out
 }
 
 /// A square icon button painted by `draw`, with an accessible name.
