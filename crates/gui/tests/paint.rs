@@ -206,10 +206,26 @@ fn flood_fill_equals_a_breadth_first_search() {
         );
         let region = bfs(&c, x, y);
         let before = indices(&c);
-        let n = fill::flood(&mut c, x, y, &brush(200, 1));
+        // Odd rounds: XOR through the checks pattern (the general path);
+        // even: a plain COPY (the one-pass path).
+        let b = if round % 2 == 1 {
+            Brush {
+                pattern: Pattern::Checks,
+                op: RasterOp::Xor,
+                ..brush(0b1010_0101, 1)
+            }
+        } else {
+            brush(200, 1)
+        };
+        let n = fill::flood(&mut c, x, y, &b);
         assert_eq!(n, region.iter().filter(|&&r| r).count() as u64);
         for (k, &r) in region.iter().enumerate() {
-            let want = if r { 200 } else { before[k] };
+            let (px, py) = (k as u32 % w, k as u32 / w);
+            let want = if r && b.pattern.covers(px, py) {
+                b.op.apply(b.index, before[k])
+            } else {
+                before[k]
+            };
             assert_eq!(c.image().index()[k], want, "round {round}, pixel {k}");
         }
     }

@@ -174,8 +174,19 @@ fn region(index: &[u8], w: usize, h: usize, sx: usize, sy: usize) -> Vec<(usize,
 /// then painted span by span.
 fn flood_clipped(canvas: &mut Canvas, x: usize, y: usize, brush: &Brush) -> u64 {
     let (w, h) = (canvas.width() as usize, canvas.height() as usize);
-    let spans = region(canvas.image().index(), w, h, x, y);
     let solid = brush.pattern == super::pattern::Pattern::Solid;
+    if solid && brush.op == super::pattern::RasterOp::Copy {
+        let target = canvas.at(x as u32, y as u32);
+        if target == brush.index {
+            // The region already holds the index: nothing to change.
+            return region(canvas.image().index(), w, h, x, y)
+                .iter()
+                .map(|&(_, a, b)| (b - a) as u64)
+                .sum();
+        }
+        return flood_replacing(canvas, x, y, brush.index);
+    }
+    let spans = region(canvas.image().index(), w, h, x, y);
     let mut filled = 0;
     for (y, x0, x1) in spans {
         filled += (x1 - x0) as u64;
@@ -190,6 +201,58 @@ fn flood_clipped(canvas: &mut Canvas, x: usize, y: usize, brush: &Brush) -> u64 
                     old
                 }
             });
+        }
+    }
+    filled
+}
+
+/// The common fill — COPY, solid, an index other than the region's — in
+/// one pass: a painted pixel no longer holds the region's index, so the
+/// canvas itself records what is done and no visited bitmap is needed.
+fn flood_replacing(canvas: &mut Canvas, sx: usize, sy: usize, index: u8) -> u64 {
+    let (w, h) = (canvas.width() as usize, canvas.height() as usize);
+    let target = canvas.at(sx as u32, sy as u32);
+    let mut stack = vec![(sx, sy, 0i8, 0usize, 0usize)];
+    let mut filled = 0;
+    while let Some((x, y, dy, pl, pr)) = stack.pop() {
+        let (l, r) = {
+            let row = &canvas.image().index()[y * w..(y + 1) * w];
+            if row[x] != target {
+                continue;
+            }
+            let mut l = x;
+            while l > 0 && row[l - 1] == target {
+                l -= 1;
+            }
+            let mut r = x + 1;
+            while r < w && row[r] == target {
+                r += 1;
+            }
+            (l, r)
+        };
+        canvas.write_span(y as u32, l as u32, r as u32, |_, _| index);
+        filled += (r - l) as u64;
+        for d in [-1i8, 1] {
+            let ny = y.wrapping_add_signed(isize::from(d));
+            if ny >= h {
+                continue;
+            }
+            let nrow = &canvas.image().index()[ny * w..(ny + 1) * w];
+            let ranges = if dy != 0 && d == -dy {
+                [(l, pl.clamp(l, r)), (pr.clamp(l, r), r)]
+            } else {
+                [(l, r), (r, r)]
+            };
+            for (a, b) in ranges {
+                let mut inside = false;
+                for (nx, &v) in nrow.iter().enumerate().take(b).skip(a) {
+                    let open = v == target;
+                    if open && !inside {
+                        stack.push((nx, ny, d, l, r));
+                    }
+                    inside = open;
+                }
+            }
         }
     }
     filled
