@@ -239,6 +239,12 @@ impl App {
             }
             Discard::Load(path) => self.load(&path),
             Discard::Quit => self.quitting = true,
+            Discard::ClosePaint => {
+                self.dialogs.paint = false;
+                self.paint = crate::paint::Paint::new(256, 256);
+                self.paint_view = crate::paint::ui::PaintView::default();
+                self.preview = Preview::default();
+            }
         }
     }
 

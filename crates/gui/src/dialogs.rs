@@ -22,6 +22,8 @@ pub enum Discard {
     Load(PathBuf),
     /// Leaving the app.
     Quit,
+    /// Closing the paint brush, which forgets its canvas.
+    ClosePaint,
 }
 
 /// What a file chosen in the file dialog is for.
@@ -442,9 +444,14 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
         {
             app.preintegrate(selection);
         }
-        // Closing the window keeps the canvas: nothing is lost until quit,
-        // which asks.
-        app.dialogs.paint = open;
+        // Closing it with an unsaved canvas asks first.
+        if !open {
+            if app.paint.is_dirty() {
+                app.dialogs.confirm = Some(Discard::ClosePaint);
+            } else {
+                app.dialogs.paint = false;
+            }
+        }
     }
     file(app, ctx);
     confirm(app, ctx);
@@ -582,6 +589,9 @@ fn confirm(app: &mut App, ctx: &egui::Context) {
         Discard::Clear => "CLEAR discards every model.".to_owned(),
         Discard::Load(p) => format!("LOAD of {} replaces the scene.", p.display()),
         Discard::Quit => "Quitting leaves them unsaved.".to_owned(),
+        Discard::ClosePaint => {
+            "Closing the paint brush discards the canvas (save it first to keep it).".to_owned()
+        }
     };
     let mut answer = None;
     egui::Modal::new(egui::Id::unique("confirm discard")).show(ctx, |ui| {

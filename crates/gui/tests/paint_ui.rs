@@ -217,6 +217,7 @@ fn a_painted_canvas_maps_onto_the_model_as_its_saved_file_does() {
     h.state_mut().paint.generate();
     pick(&mut h, "pen");
     stroke(&mut h, &[[30.5, 40.5], [220.5, 200.5]]);
+    h.run_steps(5);
     h.get_by_label("preintegrate").click();
     h.run_steps(2);
     assert!(
@@ -253,4 +254,31 @@ fn a_painted_canvas_maps_onto_the_model_as_its_saved_file_does() {
     let colours: std::collections::HashSet<[u8; 3]> =
         shown.rendered.target.color().iter().copied().collect();
     assert!(colours.len() > 100, "{} colours", colours.len());
+}
+
+#[test]
+fn closing_the_paint_brush_with_an_unsaved_canvas_asks_first() {
+    let mut h = open_paint();
+    // Unchanged: closes at once.
+    h.get_by_label("Close window").click();
+    h.run_steps(3);
+    assert!(!h.state().dialogs.paint);
+    h.get_by_label("PAINT").click();
+    h.run_steps(10);
+    pick(&mut h, "pen");
+    stroke(&mut h, &[[20.5, 20.5], [40.5, 20.5]]);
+    assert!(h.state().paint.is_dirty());
+    h.get_by_label("Close window").click();
+    h.run_steps(3);
+    h.get_by_label("Discard unsaved changes?");
+    h.get_by_label("Keep editing").click();
+    h.run_steps(3);
+    assert!(h.state().dialogs.paint);
+    assert_eq!(h.state().paint.canvas.at(30, 20), 1);
+    h.get_by_label("Close window").click();
+    h.run_steps(3);
+    h.get_by_label("Discard").click();
+    h.run_steps(3);
+    assert!(!h.state().dialogs.paint);
+    assert_eq!(h.state().paint.canvas.at(30, 20), 0);
 }

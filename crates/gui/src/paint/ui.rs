@@ -434,6 +434,8 @@ fn generator(paint: &mut Paint, ui: &mut Ui) {
 }
 
 fn tool_panel(paint: &mut Paint, ui: &mut Ui) {
+    // Tools in one column, patterns in the next: short enough for the
+    // window to fit a 1280×800 screen.
     ui.vertical(|ui| {
         ui.set_max_width(32.0);
         for tool in Tool::ALL {
@@ -444,7 +446,9 @@ fn tool_panel(paint: &mut Paint, ui: &mut Ui) {
                 paint.tool = tool;
             }
         }
-        ui.separator();
+    });
+    ui.vertical(|ui| {
+        ui.set_max_width(32.0);
         for pattern in Pattern::ALL {
             let tip = format!("Pattern: {}", pattern.name());
             if icon(
@@ -452,7 +456,9 @@ fn tool_panel(paint: &mut Paint, ui: &mut Ui) {
                 pattern.name(),
                 &tip,
                 paint.brush.pattern == pattern,
-                |p, r| draw_pattern(pattern, p, r),
+                |p, r| {
+                    draw_pattern(pattern, p, r);
+                },
             ) {
                 paint.brush.pattern = pattern;
             }
@@ -466,7 +472,7 @@ fn canvas(paint: &mut Paint, view: &mut PaintView, ui: &mut Ui) {
     egui::ScrollArea::both()
         .auto_shrink(false)
         .max_width(560.0)
-        .max_height(400.0)
+        .max_height(360.0)
         .show(ui, |ui| {
             // In wrap-around mode the neighbouring copies show around it.
             let margin = if paint.brush.wrap {
@@ -539,6 +545,11 @@ fn canvas(paint: &mut Paint, view: &mut PaintView, ui: &mut Ui) {
                     sel.left_bottom(),
                     sel.left_top(),
                 ];
+                // Black under white dashes: visible on any canvas.
+                painter.add(egui::Shape::line(
+                    corners.to_vec(),
+                    Stroke::new(1.5, Color32::BLACK),
+                ));
                 let ants = egui::Shape::dashed_line_with_offset(
                     &corners,
                     Stroke::new(1.5, Color32::WHITE),
@@ -625,7 +636,9 @@ pub fn show(paint: &mut Paint, view: &mut PaintView, ui: &mut Ui) -> Option<Requ
     ui.separator();
     ui.horizontal_top(|ui| {
         tool_panel(paint, ui);
-        ui.separator();
+        // A gap, not a separator: a vertical separator takes all the
+        // height it is offered and would grow the window to the screen.
+        ui.add_space(8.0);
         canvas(paint, view, ui);
     });
     view.update(ui.ctx(), paint);
