@@ -477,3 +477,39 @@ fn files_round_trip_losslessly_and_true_colour_quantizes_deterministically() {
     assert!(a.save(&dir.join("t.bmp")).unwrap_err().contains(".bmp"));
     assert_eq!(a.canvas.image(), &before);
 }
+
+#[test]
+fn wrap_around_selections_cross_the_edges() {
+    let mut p = Paint::new(32, 32);
+    p.canvas.begin("fill");
+    for y in 0..32 {
+        p.canvas.write_span(y, 0, 32, |x, _| (x + 100) as u8);
+    }
+    p.canvas.end();
+    p.brush.wrap = true;
+    p.tool = Tool::Scissors;
+    // From near the right edge to past it: the selection runs round.
+    p.press([28.5, 5.5], false);
+    p.release([35.5, 8.5]);
+    let r = p.selection.expect("a selection");
+    assert_eq!((r.x0, r.x1, r.y0, r.y1), (28, 36, 5, 9));
+    assert!(p.copy());
+    let clip = p.clipboard.clone().unwrap();
+    assert_eq!(&clip.data[..8], &[128, 129, 130, 131, 100, 101, 102, 103]);
+    p.canvas.background = 7;
+    // Dragging inside it moves it by 2, still round the edge: column 31
+    // lands on 1, 28 on 30; the uncovered 28 and 29 take the background.
+    p.press([1.5, 6.5], false);
+    p.release([3.5, 6.5]);
+    let c = &p.canvas;
+    assert_eq!(
+        (c.at(30, 6), c.at(1, 6), c.at(28, 6), c.at(6, 6)),
+        (128, 131, 7, 106)
+    );
+    let r = p.selection.unwrap();
+    assert_eq!((r.x0, r.x1), (30, 38));
+    // Cutting it leaves the background all round the edge.
+    assert!(p.cut());
+    let c = &p.canvas;
+    assert_eq!((c.at(31, 6), c.at(5, 6), c.at(6, 6)), (7, 7, 106));
+}

@@ -132,10 +132,17 @@ pub struct Paint {
     saved: u64,
     /// The pointer's last canvas position during a stroke.
     last: Option<[f32; 2]>,
-    /// Where a scissors drag started, and whether it moves the selection.
-    anchor: Option<([u32; 2], bool)>,
+    /// Where a scissors drag started (a canvas pixel, possibly outside the
+    /// canvas), and whether it moves the selection.
+    anchor: Option<([i64; 2], bool)>,
     /// The offset a selection is being moved by.
     pub moving: Option<[i64; 2]>,
+}
+
+/// The pixel of a canvas position, wherever it is (the view shows the
+/// neighbouring copies in wrap-around mode).
+fn free(p: [f32; 2]) -> [i64; 2] {
+    [p[0].floor() as i64, p[1].floor() as i64]
 }
 
 /// Canvas pixel of a canvas position (clamped into the canvas).
@@ -207,8 +214,8 @@ impl Paint {
             Tool::Scissors => {
                 let inside = self
                     .selection
-                    .is_some_and(|r| (r.x0..r.x1).contains(&x) && (r.y0..r.y1).contains(&y));
-                self.anchor = Some(([x, y], inside));
+                    .is_some_and(|r| select::contains(&self.canvas, r, x, y));
+                self.anchor = Some((free(p), inside));
                 if inside {
                     self.moving = Some([0, 0]);
                 }
@@ -243,15 +250,18 @@ impl Paint {
                 }
             }
             Tool::Scissors => {
-                let [x, y] = pixel(&self.canvas, p);
+                let b = free(p);
                 match self.anchor {
-                    Some((a, false)) => self.selection = select::rect(&self.canvas, a, [x, y]),
-                    Some((a, true)) => {
-                        self.moving = Some([
-                            i64::from(x) - i64::from(a[0]),
-                            i64::from(y) - i64::from(a[1]),
-                        ]);
+                    Some((a, false)) if self.brush.wrap => {
+                        self.selection = Some(select::rect_wrapped(&self.canvas, a, b));
                     }
+                    Some((a, false)) => {
+                        let clamp = |v: [i64; 2]| {
+                            pixel(&self.canvas, [v[0] as f32 + 0.5, v[1] as f32 + 0.5])
+                        };
+                        self.selection = select::rect(&self.canvas, clamp(a), clamp(b));
+                    }
+                    Some((a, true)) => self.moving = Some([b[0] - a[0], b[1] - a[1]]),
                     None => {}
                 }
             }
@@ -303,11 +313,23 @@ impl Paint {
         let (x, y) = (i64::from(r.x0) + d[0], i64::from(r.y0) + d[1]);
         select::move_to(&mut self.canvas, r, x, y, self.brush.wrap);
         self.canvas.end();
-        // The selection follows, clipped to the canvas.
         let (w, h) = (
             i64::from(self.canvas.width()),
             i64::from(self.canvas.height()),
         );
+        if self.brush.wrap {
+            // The selection follows, round the edges.
+            let (nw, nh) = (i64::from(r.x1 - r.x0), i64::from(r.y1 - r.y0));
+            let (x0, y0) = (x.rem_euclid(w), y.rem_euclid(h));
+            self.selection = Some(Rect {
+                x0: x0 as u32,
+                y0: y0 as u32,
+                x1: (x0 + nw) as u32,
+                y1: (y0 + nh) as u32,
+            });
+            return;
+        }
+        // The selection follows, clipped to the canvas.
         let clamp = |v: i64, hi: i64| v.clamp(0, hi) as u32;
         self.selection = Some(Rect {
             x0: clamp(x, w),

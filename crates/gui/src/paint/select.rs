@@ -31,12 +31,44 @@ pub fn rect(canvas: &Canvas, a: [u32; 2], b: [u32; 2]) -> Option<Rect> {
     (r.x0 < r.x1 && r.y0 < r.y1).then_some(r)
 }
 
-/// The indices inside `r`.
+/// In wrap-around mode: the rectangle spanned by two corners anywhere
+/// (canvas pixels, possibly outside it), as a rectangle whose top-left
+/// corner lies in the canvas and which may run past the right and bottom
+/// edges (at most one canvas wide and high), its pixels taken modulo the
+/// canvas size.
+#[must_use]
+pub fn rect_wrapped(canvas: &Canvas, a: [i64; 2], b: [i64; 2]) -> Rect {
+    let (w, h) = (i64::from(canvas.width()), i64::from(canvas.height()));
+    let (x0, y0) = (a[0].min(b[0]), a[1].min(b[1]));
+    let (nw, nh) = (
+        ((a[0] - b[0]).abs() + 1).min(w),
+        ((a[1] - b[1]).abs() + 1).min(h),
+    );
+    let (x0, y0) = (x0.rem_euclid(w), y0.rem_euclid(h));
+    Rect {
+        x0: x0 as u32,
+        y0: y0 as u32,
+        x1: (x0 + nw) as u32,
+        y1: (y0 + nh) as u32,
+    }
+}
+
+/// Whether canvas pixel (x, y) lies in `r` (taken modulo the canvas when
+/// `r` runs past its edges).
+#[must_use]
+pub fn contains(canvas: &Canvas, r: Rect, x: u32, y: u32) -> bool {
+    let (w, h) = (canvas.width(), canvas.height());
+    let inside = |v: u32, a: u32, b: u32, n: u32| (a..b).contains(&v) || (a..b).contains(&(v + n));
+    inside(x, r.x0, r.x1, w) && inside(y, r.y0, r.y1, h)
+}
+
+/// The indices inside `r` (modulo the canvas where `r` runs past it).
 #[must_use]
 pub fn copy(canvas: &Canvas, r: Rect) -> Clip {
+    let (w, h) = (canvas.width(), canvas.height());
     let mut data = Vec::with_capacity(r.area() as usize);
     for y in r.y0..r.y1 {
-        data.extend((r.x0..r.x1).map(|x| canvas.at(x, y)));
+        data.extend((r.x0..r.x1).map(|x| canvas.at(x % w, y % h)));
     }
     Clip {
         width: r.x1 - r.x0,
@@ -49,8 +81,17 @@ pub fn copy(canvas: &Canvas, r: Rect) -> Clip {
 pub fn cut(canvas: &mut Canvas, r: Rect) -> Clip {
     let clip = copy(canvas, r);
     let bg = canvas.background;
+    let wraps = r.x1 > canvas.width() || r.y1 > canvas.height();
     for y in r.y0..r.y1 {
-        canvas.write_span(y, r.x0, r.x1, |_, _| bg);
+        let mut f = |_: u32, _: u32, _: u8| bg;
+        span(
+            canvas,
+            wraps,
+            i64::from(y),
+            i64::from(r.x0),
+            i64::from(r.x1),
+            &mut f,
+        );
     }
     clip
 }
