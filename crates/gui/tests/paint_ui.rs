@@ -96,11 +96,23 @@ fn tools_picked_by_name_paint_the_canvas() {
     let c = &h.state().paint.canvas;
     assert_eq!((c.at(20, 30), c.at(80, 30), c.at(100, 31)), (1, 1, 1));
     assert_eq!((c.at(80, 27), c.at(80, 34), c.at(10, 30)), (0, 0, 0));
-    // The duster erases part of it.
+    // The duster erases part of it to the background: 0, then slot 9.
     pick(&mut h, "duster");
     stroke(&mut h, &[[50.5, 30.5], [60.5, 30.5]]);
     let c = &h.state().paint.canvas;
     assert_eq!((c.at(55, 30), c.at(80, 30)), (0, 1));
+    h.state_mut().paint.brush.index = 9;
+    h.run_steps(2);
+    h.get_by_label("background").click();
+    h.run_steps(2);
+    assert_eq!(h.state().paint.canvas.background, 9);
+    // Away from the button, so its tooltip goes.
+    h.event(Event::PointerMoved(at(&h, [200.0, 200.0])));
+    h.run_steps(5);
+    stroke(&mut h, &[[90.5, 30.5], [98.5, 30.5]]);
+    assert_eq!(h.state().paint.canvas.at(94, 30), 9);
+    h.state_mut().paint.canvas.background = 0;
+    h.state_mut().paint.brush.index = 1;
     // Flood fill of the white around it with index 7.
     h.state_mut().paint.brush.index = 7;
     pick(&mut h, "flood fill");

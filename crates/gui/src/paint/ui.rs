@@ -219,6 +219,16 @@ fn top_panel(paint: &mut Paint, ui: &mut Ui) -> Option<Request> {
         }
         slider(ui, &mut paint.brush.index, "CLUT slot")
             .on_hover_text("The index the pen and fill paint; the R, G, B sliders edit its colour");
+        if ui
+            .button("background")
+            .on_hover_text(format!(
+                "Make this slot the background the duster and cuts leave (now {})",
+                paint.canvas.background
+            ))
+            .clicked()
+        {
+            paint.canvas.background = paint.brush.index;
+        }
         let swatch = egui::Color32::from_rgb(rgb[0], rgb[1], rgb[2]);
         let (r, _) = ui.allocate_exact_size(Vec2::splat(18.0), Sense::hover());
         ui.painter().rect_filled(r, 2.0, swatch);
