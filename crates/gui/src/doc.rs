@@ -525,16 +525,7 @@ impl Document {
         let source =
             TextureSource::parse(text.trim(), Path::new(".")).map_err(|e| e.to_string())?;
         txtmp_core::texture::Texture::from_source(&source).map_err(|e| e.to_string())?;
-        self.edit("Texture", |s| {
-            if let Some(k) = s.selected {
-                let layers = &mut s.scene.models[k].layers;
-                match layers.last_mut() {
-                    Some(top) => top.texture = source.clone(),
-                    None => layers.push(Layer::new(source.clone())),
-                }
-            }
-            s.texture = source;
-        });
+        self.edit("Texture", |s| put_texture(s, source));
         Ok(())
     }
 
@@ -544,15 +535,8 @@ impl Document {
     /// # Errors
     /// No model is selected; nothing changes.
     pub fn set_texture_source(&mut self, source: TextureSource) -> Result<(), String> {
-        let k = self.state.selected.ok_or("no model is selected")?;
-        self.edit("Texture from the paint brush", |s| {
-            let layers = &mut s.scene.models[k].layers;
-            match layers.last_mut() {
-                Some(top) => top.texture = source.clone(),
-                None => layers.push(Layer::new(source.clone())),
-            }
-            s.texture = source;
-        });
+        self.state.selected.ok_or("no model is selected")?;
+        self.edit("Texture from the paint brush", |s| put_texture(s, source));
         Ok(())
     }
 
@@ -642,6 +626,19 @@ impl Document {
         }
         Ok(())
     }
+}
+
+/// `source` on the selected model's top layer (a layer if it has none)
+/// and for the models made next.
+fn put_texture(s: &mut State, source: TextureSource) {
+    if let Some(k) = s.selected {
+        let layers = &mut s.scene.models[k].layers;
+        match layers.last_mut() {
+            Some(top) => top.texture = source.clone(),
+            None => layers.push(Layer::new(source.clone())),
+        }
+    }
+    s.texture = source;
 }
 
 /// Whether the control grid `points` (`cols` a row) turns its back to
