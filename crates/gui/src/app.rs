@@ -239,6 +239,7 @@ impl App {
             }
             Discard::Load(path) => self.load(&path),
             Discard::Quit => self.quitting = true,
+            Discard::NewCanvas => self.paint.new_canvas(),
             Discard::ClosePaint => {
                 self.dialogs.paint = false;
                 self.paint = crate::paint::Paint::new(256, 256);

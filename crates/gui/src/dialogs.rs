@@ -24,6 +24,8 @@ pub enum Discard {
     Quit,
     /// Closing the paint brush, which forgets its canvas.
     ClosePaint,
+    /// A new paint canvas in place of the unsaved one.
+    NewCanvas,
 }
 
 /// What a file chosen in the file dialog is for.
@@ -444,6 +446,13 @@ pub fn show(app: &mut App, ctx: &egui::Context) {
         {
             app.preintegrate(selection);
         }
+        if std::mem::take(&mut app.paint.wants_new) {
+            if app.paint.is_dirty() {
+                app.dialogs.confirm = Some(Discard::NewCanvas);
+            } else {
+                app.paint.new_canvas();
+            }
+        }
         // Closing it with an unsaved canvas asks first.
         if !open {
             if app.paint.is_dirty() {
@@ -592,6 +601,7 @@ fn confirm(app: &mut App, ctx: &egui::Context) {
         Discard::ClosePaint => {
             "Closing the paint brush discards the canvas (save it first to keep it).".to_owned()
         }
+        Discard::NewCanvas => "A new canvas replaces the unsaved one.".to_owned(),
     };
     let mut answer = None;
     egui::Modal::new(egui::Id::unique("confirm discard")).show(ctx, |ui| {

@@ -294,3 +294,23 @@ fn closing_the_paint_brush_with_an_unsaved_canvas_asks_first() {
     assert!(!h.state().dialogs.paint);
     assert_eq!(h.state().paint.canvas.at(30, 20), 0);
 }
+
+#[test]
+fn a_new_canvas_of_another_size_asks_before_replacing_unsaved_work() {
+    let mut h = open_paint();
+    h.state_mut().paint.new_size = [64, 32];
+    h.get_by_label("new").click();
+    h.run_steps(3);
+    assert_eq!(h.state().paint.canvas.width(), 64);
+    pick(&mut h, "pen");
+    stroke(&mut h, &[[5.5, 5.5], [30.5, 20.5]]);
+    h.state_mut().paint.new_size = [128, 128];
+    h.get_by_label("new").click();
+    h.run_steps(3);
+    h.get_by_label("Discard unsaved changes?");
+    h.get_by_label("Discard").click();
+    h.run_steps(3);
+    let c = &h.state().paint.canvas;
+    assert_eq!((c.width(), c.height()), (128, 128));
+    assert!(!h.state().paint.is_dirty());
+}

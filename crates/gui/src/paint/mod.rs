@@ -128,6 +128,11 @@ pub struct Paint {
     pub status: String,
     /// Magnification, 1 to 16.
     pub zoom: f32,
+    /// The size a new canvas gets.
+    pub new_size: [u32; 2],
+    /// Set when the user asked for a new canvas (the app asks first if
+    /// the canvas is unsaved).
+    pub wants_new: bool,
     /// The canvas revision at the last save or load.
     saved: u64,
     /// The pointer's last canvas position during a stroke.
@@ -177,11 +182,26 @@ impl Paint {
             generator: Generator::Checker { checks: 8 },
             status: String::new(),
             zoom: 1.0,
+            new_size: [width, height],
+            wants_new: false,
             saved,
             last: None,
             anchor: None,
             moving: None,
         }
+    }
+
+    /// A blank canvas of `new_size` in place of this one (its undo history
+    /// goes with it); the tools and clipboard stay.
+    pub fn new_canvas(&mut self) {
+        let [w, h] = self
+            .new_size
+            .map(|s| s.clamp(1, txtmp_core::limits::MAX_TEXTURE_SIDE));
+        self.canvas = Canvas::blank(w, h);
+        self.saved = self.canvas.revision();
+        self.selection = None;
+        self.psnr = None;
+        self.status = format!("New {w}×{h} canvas");
     }
 
     /// Whether there are changes since the last save or load.

@@ -320,6 +320,17 @@ fn top_panel(paint: &mut Paint, ui: &mut Ui) -> Option<Request> {
                 Err(e) => format!("Not loaded: {e}"),
             };
         }
+        ui.add(egui::DragValue::new(&mut paint.new_size[0]).range(1..=8192))
+            .on_hover_text("width of a new canvas");
+        ui.add(egui::DragValue::new(&mut paint.new_size[1]).range(1..=8192))
+            .on_hover_text("height of a new canvas");
+        if ui
+            .button("new")
+            .on_hover_text("A blank canvas of this size (asks first if this one is unsaved)")
+            .clicked()
+        {
+            paint.wants_new = true;
+        }
         egui::ComboBox::from_label("dither")
             .selected_text(paint.dither.name())
             .show_ui(ui, |ui| {
