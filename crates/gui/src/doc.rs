@@ -524,7 +524,7 @@ impl Document {
     pub fn set_texture(&mut self, text: &str) -> Result<(), String> {
         let source =
             TextureSource::parse(text.trim(), Path::new(".")).map_err(|e| e.to_string())?;
-        txtmp_core::texture::Texture::from_source(&source).map_err(|e| e.to_string())?;
+        source.texture().map_err(|e| e.to_string())?;
         self.edit("Texture", |s| put_texture(s, source));
         Ok(())
     }

@@ -34,7 +34,6 @@ use crate::error::{Error, Location, Result};
 use crate::mesh::Mesh;
 use crate::sample::Tables;
 use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, TextureSource, Wrap};
-use crate::texture::Texture;
 use crate::view::View;
 use pool::Pool;
 
@@ -246,14 +245,13 @@ impl Renderer {
                     }
                     None => {
                         let field = format!("model[{k}].layer[{l}].texture");
-                        let texture =
-                            Texture::from_source(&layer.texture).map_err(|e| match e {
-                                Error::Io { path, source, .. } => Error::input(
-                                    Location::field(field),
-                                    format!("cannot read {}: {source}", path.display()),
-                                ),
-                                other => other,
-                            })?;
+                        let texture = layer.texture.texture().map_err(|e| match e {
+                            Error::Io { path, source, .. } => Error::input(
+                                Location::field(field),
+                                format!("cannot read {}: {source}", path.display()),
+                            ),
+                            other => other,
+                        })?;
                         textures.push(Tables::for_layers(
                             texture,
                             opts.filter,

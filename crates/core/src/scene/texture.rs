@@ -78,6 +78,23 @@ impl TextureSource {
     }
 }
 
+impl TextureSource {
+    /// The texture this source names: generated, read from its file, or
+    /// the one held in memory.
+    ///
+    /// # Errors
+    /// As [`crate::texture::Texture::load`] for image files.
+    pub fn texture(&self) -> crate::error::Result<crate::texture::Texture> {
+        use crate::texture::Texture;
+        match self {
+            Self::Checker { size, checks } => Ok(Texture::checker(*size, *checks)),
+            Self::Zoneplate { size } => Ok(Texture::zoneplate(*size)),
+            Self::Image(path) => Texture::load(path),
+            Self::Memory { texture, .. } => Ok((**texture).clone()),
+        }
+    }
+}
+
 /// The text [`TextureSource::parse`] reads: `checker:SIZE:CHECKS`,
 /// `zoneplate:SIZE`, or the image path as it is held.
 impl std::fmt::Display for TextureSource {

@@ -11,7 +11,6 @@ use std::path::Path;
 
 use crate::error::{Error, Location, Result};
 use crate::limits::MAX_TEXTURE_SIDE;
-use crate::scene::TextureSource;
 
 /// An RGB8 texture.
 ///
@@ -69,7 +68,7 @@ impl Texture {
         }
     }
 
-    /// `checker:SIZE:CHECKS` (see [`TextureSource::Checker`]).
+    /// `checker:SIZE:CHECKS` (see [`crate::scene::TextureSource::Checker`]).
     #[must_use]
     pub fn checker(size: u32, checks: u32) -> Self {
         let size = size.clamp(1, MAX_TEXTURE_SIDE);
@@ -91,7 +90,7 @@ impl Texture {
         }
     }
 
-    /// `zoneplate:SIZE` (see [`TextureSource::Zoneplate`]).
+    /// `zoneplate:SIZE` (see [`crate::scene::TextureSource::Zoneplate`]).
     #[must_use]
     pub fn zoneplate(size: u32) -> Self {
         let size = size.clamp(2, MAX_TEXTURE_SIDE);
@@ -122,19 +121,6 @@ impl Texture {
     /// error names the file.
     pub fn load(path: &Path) -> Result<Self> {
         load::load(path)
-    }
-
-    /// The texture a layer names.
-    ///
-    /// # Errors
-    /// As [`Texture::load`] for image files.
-    pub fn from_source(source: &TextureSource) -> Result<Self> {
-        match source {
-            TextureSource::Checker { size, checks } => Ok(Self::checker(*size, *checks)),
-            TextureSource::Zoneplate { size } => Ok(Self::zoneplate(*size)),
-            TextureSource::Image(path) => Self::load(path),
-            TextureSource::Memory { texture, .. } => Ok((**texture).clone()),
-        }
     }
 
     /// Width in texels.
