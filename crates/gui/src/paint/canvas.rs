@@ -256,13 +256,13 @@ impl Canvas {
     /// Saves, for undo, the tiles of row `y` from `x0` to `x1` not yet
     /// saved by the open action.
     fn record_span(&mut self, y: u32, x0: u32, x1: u32) {
-        let Some((_, seen)) = &self.open else { return };
         let ty = y / TILE;
-        let tiles: Vec<u32> = (x0 / TILE..=(x1 - 1) / TILE)
-            .map(|tx| ty * self.tiles_x + tx)
-            .filter(|&t| !seen[t as usize])
-            .collect();
-        for t in tiles {
+        for tx in x0 / TILE..=(x1 - 1) / TILE {
+            let t = ty * self.tiles_x + tx;
+            match &self.open {
+                Some((_, seen)) if !seen[t as usize] => {}
+                _ => continue,
+            }
             let data = self.read_tile(t);
             if let Some((action, seen)) = &mut self.open {
                 seen[t as usize] = true;

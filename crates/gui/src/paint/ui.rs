@@ -320,6 +320,7 @@ fn top_panel(paint: &mut Paint, ui: &mut Ui) -> Option<Request> {
                 Err(e) => format!("Not loaded: {e}"),
             };
         }
+        ui.label("new canvas");
         ui.add(egui::DragValue::new(&mut paint.new_size[0]).range(1..=8192))
             .on_hover_text("width of a new canvas");
         ui.add(egui::DragValue::new(&mut paint.new_size[1]).range(1..=8192))
