@@ -38,3 +38,10 @@ pub const MAX_LAYERS: usize = 16;
 
 /// Most transformation steps on one model.
 pub const MAX_TRANSFORMS: usize = 256;
+
+/// Most render threads. Each worker is an OS thread with its own stack
+/// and the pool hands out tiles of a frame: past the core count threads
+/// only add switching, and the largest machines txtmp targets have 256
+/// hardware threads or fewer. The CLI refuses more; `Renderer::new`
+/// clamps to it.
+pub const MAX_THREADS: usize = 256;

@@ -20,6 +20,8 @@ pub(crate) struct Source<'s> {
     name: PathBuf,
     text: &'s str,
     line_starts: Vec<usize>,
+    /// Each key read (and each table in an array), with its offset.
+    seen: std::cell::RefCell<Vec<(String, usize)>>,
 }
 
 impl<'s> Source<'s> {
@@ -31,7 +33,22 @@ impl<'s> Source<'s> {
             name: name.to_path_buf(),
             text,
             line_starts,
+            seen: std::cell::RefCell::default(),
         }
+    }
+
+    fn saw(&self, field: &str, offset: usize) {
+        self.seen.borrow_mut().push((field.to_owned(), offset));
+    }
+
+    /// Every field read so far (keys, and tables in arrays) with its
+    /// location: for errors found after reading.
+    pub(crate) fn fields(&self) -> Vec<Location> {
+        self.seen
+            .borrow()
+            .iter()
+            .map(|(f, offset)| self.location(*offset, Some(f)))
+            .collect()
     }
 
     /// The location of byte `offset`, naming `field`.
@@ -174,10 +191,16 @@ impl<'a> Value<'a> {
             DeValue::Array(items) => Ok(items
                 .iter()
                 .enumerate()
-                .map(|(k, item)| Value {
-                    src: self.src,
-                    value: item,
-                    field: format!("{}[{k}]", self.field),
+                .map(|(k, item)| {
+                    let field = format!("{}[{k}]", self.field);
+                    if matches!(item.get_ref(), DeValue::Table(_)) {
+                        self.src.saw(&field, item.span().start);
+                    }
+                    Value {
+                        src: self.src,
+                        value: item,
+                        field,
+                    }
                 })
                 .collect()),
             _ => Err(self.type_error("an array")),
@@ -257,12 +280,16 @@ impl<'a> Table<'a> {
     ) -> Result<Option<T>> {
         self.asked.push(key);
         match self.table.get(key) {
-            Some(value) => f(Value {
-                src: self.src,
-                value,
-                field: join(&self.path, key),
-            })
-            .map(Some),
+            Some(value) => {
+                let field = join(&self.path, key);
+                self.src.saw(&field, value.span().start);
+                f(Value {
+                    src: self.src,
+                    value,
+                    field,
+                })
+                .map(Some)
+            }
             None => Ok(None),
         }
     }

@@ -10,8 +10,12 @@
 //!
 //! Inside the view volume: −w ≤ x, y ≤ w and 0 ≤ z ≤ w. Near and far come
 //! from the scene's bounding sphere: perspective near = 10⁻⁵ × the distance
-//! to the sphere's far side; axonometric near/far bracket the whole sphere,
-//! so the eye only sets the direction.
+//! to the sphere's far side, or 10⁻² × the gap to the nearest model's bounds
+//! if that is smaller (so one model far away does not clip the rest;
+//! reverse depth keeps f32 precision relative, so a small near costs
+//! nothing);
+//! axonometric near/far bracket the whole sphere, so the eye only sets the
+//! direction.
 //!
 //! NDC to pixels: `x_pix = (x_ndc + 1)/2·W`, `y_pix = (1 − y_ndc)/2·H`;
 //! pixel (x, y) covers [x, x+1) × [y, y+1) with its centre at (x+0.5, y+0.5),
@@ -55,6 +59,19 @@ impl View {
     /// bounding sphere `(centre, radius)` of the scene, if any.
     #[must_use]
     pub fn new(camera: &Camera, size: [u32; 2], bounds: Option<(DVec3, f64)>) -> Self {
+        Self::fitted(camera, size, bounds, None)
+    }
+
+    /// As [`View::new`], with the perspective near plane at most 10⁻² ×
+    /// `nearest`, the distance from the eye at which the nearest geometry
+    /// may lie.
+    #[must_use]
+    pub fn fitted(
+        camera: &Camera,
+        size: [u32; 2],
+        bounds: Option<(DVec3, f64)>,
+        nearest: Option<f64>,
+    ) -> Self {
         let view_from_world = look_at(camera.eye, camera.target, camera.up);
         let aspect = f64::from(size[0].max(1)) / f64::from(size[1].max(1));
         let forward = (camera.target - camera.eye).normalize_or(DVec3::NEG_Z);
@@ -65,7 +82,8 @@ impl View {
             Projection::Perspective { fov_y_deg } => {
                 let f = 1.0 / (fov_y_deg.to_radians() / 2.0).tan();
                 let reach = (centre_dist + radius).max(f64::MIN_POSITIVE);
-                let near = (reach * 1e-5).max(1e-30);
+                let gap = nearest.map_or(f64::INFINITY, |d| d * 1e-2);
+                let near = (reach * 1e-5).min(gap).max(1e-30);
                 let clip_from_view = DMat4::from_cols(
                     DVec4::new(f / aspect, 0.0, 0.0, 0.0),
                     DVec4::new(0.0, f, 0.0, 0.0),

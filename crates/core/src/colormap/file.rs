@@ -49,8 +49,9 @@ pub fn to_bytes(img: &Indexed8) -> Vec<u8> {
 /// Writes `img` to `path` atomically.
 ///
 /// # Errors
-/// I/O failure.
+/// Sides the reader refuses (nothing is written), or I/O failure.
 pub fn write_indexed(path: &Path, img: &Indexed8) -> Result<()> {
+    img.check_readable().map_err(|e| e.in_file(path))?;
     write_atomic(path, &to_bytes(img))
 }
 

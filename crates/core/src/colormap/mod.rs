@@ -48,6 +48,26 @@ impl Indexed8 {
         })
     }
 
+    /// Whether txtmp's readers take an image of this size back (sides 1
+    /// to [`crate::limits::MAX_IMAGE_SIDE`]): the writers check it.
+    ///
+    /// # Errors
+    /// The size and the limit.
+    pub fn check_readable(&self) -> crate::Result<()> {
+        let max = crate::limits::MAX_IMAGE_SIDE;
+        if (1..=max).contains(&self.width) && (1..=max).contains(&self.height) {
+            Ok(())
+        } else {
+            Err(crate::Error::limit(
+                crate::Location::field("size"),
+                format!(
+                    "{}×{} pixels; images are read with sides of 1 to {max}",
+                    self.width, self.height
+                ),
+            ))
+        }
+    }
+
     /// Width in pixels.
     #[must_use]
     pub fn width(&self) -> u32 {

@@ -10,8 +10,9 @@ use crate::limits::MAX_IMAGE_SIDE;
 /// The PNG bytes of `img`: 8-bit indexed with its 256-entry palette.
 ///
 /// # Errors
-/// Only if the encoder fails (it does not for a valid image).
+/// Sides the reader refuses, or an encoder failure.
 pub fn to_png(img: &Indexed8) -> Result<Vec<u8>> {
+    img.check_readable()?;
     let mut out = Vec::new();
     let fail =
         |e: png::EncodingError| Error::input(Location::field("png"), format!("cannot encode: {e}"));

@@ -1,30 +1,102 @@
 //! Files: model files (the thesis's SAVE/LOAD), OBJ import and export, and
 //! the two helpers every reader and writer uses — bounded reading and
-//! atomic writing (a temporary file, then a rename, so a failed save never
-//! leaves a partial file or clobbers the old one).
+//! atomic writing ([`write_atomic`]: a failed or killed save never leaves a
+//! partial file or clobbers the old one).
 
+mod atomic;
 pub mod model_file;
 pub mod obj;
+pub mod raster;
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::error::{Error, Location, Result};
 use crate::limits::MAX_FILE_BYTES;
 
-/// Reads a file of at most [`MAX_FILE_BYTES`].
+/// Reads a regular file of at most [`MAX_FILE_BYTES`]: the cap holds
+/// whatever length the file reports (one that grows while it is read is
+/// cut off and refused), and folders, FIFOs and devices (`/dev/zero`) are
+/// refused before they are opened, so nothing blocks or reads forever.
 ///
 /// # Errors
-/// I/O failure or a file over the limit.
+/// I/O failure, not a regular file, or a file over the limit.
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, "read", e))?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(Error::limit(
+    use std::io::Read;
+    let meta = regular_file(path)?;
+    let over = |len: u64| {
+        Error::limit(
             Location::file(path),
-            format!("{} bytes; the most read is {MAX_FILE_BYTES}", meta.len()),
+            format!("{len} bytes; the most read is {MAX_FILE_BYTES} (1 GiB)"),
+        )
+    };
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(over(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, "read", e))?;
+    // The reported length is a hint: the take() is the cap.
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, "read", e))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(over(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// Refuses to write `path` when `read_back`, the reader's verdict on
+/// the bytes about to be written, is an error: writers never write what
+/// their readers refuse.
+///
+/// # Errors
+/// The reader's error, as a refusal to write.
+pub fn refuse_unreadable<T>(path: &Path, read_back: Result<T>) -> Result<()> {
+    read_back.map(drop).map_err(|e| {
+        Error::limit(
+            Location::file(path),
+            format!("not written: txtmp could not read it back ({e})"),
+        )
+    })
+}
+
+/// Whether `a` and `b` name the same existing file (under any name: links
+/// and relative paths are followed).
+#[must_use]
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        ma.dev() == mb.dev() && ma.ino() == mb.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (ma, mb);
+        matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+    }
+}
+
+/// The metadata of `path` if it is a regular file (links followed).
+///
+/// # Errors
+/// I/O failure, a folder, or a FIFO, socket or device.
+pub fn regular_file(path: &Path) -> Result<std::fs::Metadata> {
+    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, "read", e))?;
+    if meta.is_dir() {
+        return Err(Error::input(
+            Location::file(path),
+            "is a folder, not a file",
         ));
     }
-    std::fs::read(path).map_err(|e| Error::io(path, "read", e))
+    if !meta.is_file() {
+        return Err(Error::input(
+            Location::file(path),
+            "is not a regular file (a FIFO, socket or device); txtmp reads only files",
+        ));
+    }
+    Ok(meta)
 }
 
 /// Reads a UTF-8 text file of at most [`MAX_FILE_BYTES`].
@@ -46,31 +118,4 @@ pub fn read_text(path: &Path) -> Result<String> {
     })
 }
 
-/// The temporary file beside `path` that [`write_atomic`] writes first.
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or_else(|| "out".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
-}
-
-/// Writes `bytes` to `path` atomically: into a temporary file in the same
-/// folder, flushed to disk, then renamed over `path`. On failure nothing is
-/// left behind and an existing `path` is untouched.
-///
-/// # Errors
-/// I/O failure (a missing folder, no permission, a full disk).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = temp_path(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(path, "write", e))?;
-        f.write_all(bytes)
-            .map_err(|e| Error::io(path, "write", e))?;
-        f.sync_all().map_err(|e| Error::io(path, "write", e))?;
-        std::fs::rename(&tmp, path).map_err(|e| Error::io(path, "write", e))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
+pub use atomic::write_atomic;

@@ -349,5 +349,8 @@ pub fn model_text(model: &Model) -> String {
 /// An invalid model (nothing is written), or I/O failure.
 pub fn write_model_file(path: &Path, model: &Model) -> Result<()> {
     model.validate().map_err(|e| e.at(Location::file(path)))?;
-    super::write_atomic(path, model_text(model).as_bytes())
+    let text = model_text(model);
+    let base = path.parent().unwrap_or(Path::new("."));
+    super::refuse_unreadable(path, parse_model_str(&text, path, base))?;
+    super::write_atomic(path, text.as_bytes())
 }

@@ -186,12 +186,23 @@ pub fn parse_obj(text: &str) -> Result<TriangleMesh> {
 
 /// Writes meshes as one OBJ text: an `o` group per mesh, each vertex as one
 /// `v`, `vt` and `vn` line, faces as `f v/vt/vn`. Numbers are written in
-/// the shortest form that reads back to the same f32.
+/// the shortest form that reads back to the same f32. A name is written on
+/// one line, its control characters and whitespace as `_`.
 #[must_use]
 pub fn obj_text(meshes: &[(&str, &Mesh)]) -> String {
     let mut out = String::from("# written by txtmp\n");
     let mut base = 1usize;
     for (name, mesh) in meshes {
+        let name: String = name
+            .chars()
+            .map(|c| {
+                if c.is_whitespace() || c.is_control() {
+                    '_'
+                } else {
+                    c
+                }
+            })
+            .collect();
         let _ = writeln!(out, "o {name}");
         for v in &mesh.vertices {
             let (p, t, n) = (v.position, v.uv, v.normal);
@@ -208,10 +219,44 @@ pub fn obj_text(meshes: &[(&str, &Mesh)]) -> String {
     out
 }
 
-/// Writes meshes to an OBJ file atomically (see [`obj_text`]).
+/// Writes meshes to an OBJ file atomically (see [`obj_text`]), if
+/// [`read_obj`] would read it back: finite numbers, indices in range, and
+/// no more vertices, triangles or bytes than its limits.
 ///
 /// # Errors
-/// I/O failure.
+/// A mesh beyond those (nothing is written), or I/O failure.
 pub fn write_obj(path: &Path, meshes: &[(&str, &Mesh)]) -> Result<()> {
-    super::write_atomic(path, obj_text(meshes).as_bytes())
+    let refuse = |message: String| Err(Error::limit(Location::file(path), message));
+    let (mut vertices, mut triangles) = (0usize, 0usize);
+    for (k, (name, mesh)) in meshes.iter().enumerate() {
+        let n = mesh.vertices.len();
+        if !mesh.is_finite() {
+            return refuse(format!(
+                "mesh {k} ({name}) has a position, normal or (u, v) that is not finite"
+            ));
+        }
+        if mesh.triangles.iter().flatten().any(|&i| i as usize >= n) {
+            return refuse(format!("mesh {k} ({name}) has a vertex index out of range"));
+        }
+        vertices += n;
+        triangles += mesh.triangles.len();
+    }
+    if meshes.is_empty() || triangles == 0 {
+        return refuse("no triangles to write: an OBJ without faces does not read back".into());
+    }
+    if vertices > MAX_MESH_VERTICES || triangles > MAX_MESH_TRIANGLES {
+        return refuse(format!(
+            "{vertices} vertices and {triangles} triangles; an OBJ is read with at most \
+             {MAX_MESH_VERTICES} and {MAX_MESH_TRIANGLES}"
+        ));
+    }
+    let text = obj_text(meshes);
+    if text.len() as u64 > crate::limits::MAX_FILE_BYTES {
+        return refuse(format!(
+            "{} bytes of OBJ; files are read up to {}",
+            text.len(),
+            crate::limits::MAX_FILE_BYTES
+        ));
+    }
+    super::write_atomic(path, text.as_bytes())
 }

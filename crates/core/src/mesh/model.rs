@@ -49,6 +49,33 @@ impl Geometry {
         }
     }
 
+    /// Upper bounds on the vertices and triangles [`Geometry::to_mesh`]
+    /// makes, from the parameters alone (nothing is tessellated).
+    #[must_use]
+    pub fn mesh_size(&self) -> (u64, u64) {
+        let grid = |[nu, nv]: [u32; 2]| {
+            let (nu, nv) = (u64::from(nu), u64::from(nv));
+            ((nu + 1) * (nv + 1), 2 * nu * nv)
+        };
+        match self {
+            Self::Superquadric(q) => grid(q.segments),
+            Self::Bezier(b) => grid(b.segments),
+            Self::BSpline(b) => grid(b.segments),
+            Self::Mesh(m) => (m.positions.len() as u64, m.triangles.len() as u64),
+        }
+    }
+
+    /// The field whose values set the surface's size, named when the
+    /// tessellated surface overflows.
+    #[must_use]
+    pub fn size_field(&self) -> &'static str {
+        match self {
+            Self::Superquadric(_) => "a",
+            Self::Bezier(_) | Self::BSpline(_) => "control_points",
+            Self::Mesh(_) => "vertices",
+        }
+    }
+
     /// Tessellates the surface in object space.
     ///
     /// # Errors
@@ -101,14 +128,62 @@ impl Model {
     ///
     /// # Errors
     /// As [`Model::validate`].
+    ///
+    /// Positions, normals and (u, v) are checked finite in the f32 they
+    /// are stored in: a surface whose size overflows names its size field
+    /// (`a`, `control_points`, `vertices`), a step that overflows is named
+    /// by its index and kind.
     pub fn world_mesh(&self) -> Result<Mesh, ParamError> {
         // The geometry checks itself as it tessellates.
         self.transform.iter().try_for_each(Transform::validate)?;
         let mesh = self.geometry.to_mesh()?;
-        Ok(if self.transform.is_empty() {
-            mesh
-        } else {
-            mesh.transformed(&self.world_from_object())
-        })
+        if !mesh.is_finite() {
+            return Err(ParamError::new(
+                self.geometry.size_field(),
+                "the tessellated surface overflows: positions beyond ±3.4e38, the range of \
+                 the f32 they are stored in",
+            ));
+        }
+        if self.transform.is_empty() {
+            return Ok(mesh);
+        }
+        let world = mesh.transformed(&self.world_from_object());
+        if world.is_finite() {
+            return Ok(world);
+        }
+        Err(ParamError::new("transform", self.overflowing_step(&mesh)))
+    }
+
+    /// Which step takes the object-space `mesh` past the f32 range: the
+    /// first whose partial product maps a corner of the bounds there (an
+    /// affine map's extremes over a box are at its corners).
+    fn overflowing_step(&self, mesh: &Mesh) -> String {
+        let (lo, hi) = mesh.bounds().unwrap_or_default();
+        let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+        let corners = (0..8).map(|c: u32| {
+            glam::DVec3::new(
+                if c & 1 == 0 { lo.x } else { hi.x },
+                if c & 2 == 0 { lo.y } else { hi.y },
+                if c & 4 == 0 { lo.z } else { hi.z },
+            )
+        });
+        let mut m = DMat4::IDENTITY;
+        let mut culprit = self.transform.len() - 1;
+        for (i, step) in self.transform.iter().enumerate() {
+            m = step.matrix() * m;
+            let out = |p: glam::DVec3| {
+                let q = m.transform_point3(p);
+                q.is_nan() || q.abs().max_element() > f64::from(f32::MAX)
+            };
+            if corners.clone().any(out) {
+                culprit = i;
+                break;
+            }
+        }
+        format!(
+            "step {culprit} ({}) takes the model's positions beyond ±3.4e38, the range of the \
+             f32 they are stored in",
+            self.transform[culprit].kind()
+        )
     }
 }

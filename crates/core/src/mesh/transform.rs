@@ -52,6 +52,16 @@ impl Transform {
         }
     }
 
+    /// The step's key in scene files: `translate`, `scale` or `rotate`.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Translate(_) => "translate",
+            Self::Scale(_) => "scale",
+            Self::Rotate { .. } => "rotate",
+        }
+    }
+
     /// This step as a matrix (a zero rotation axis gives the identity).
     #[must_use]
     pub fn matrix(&self) -> DMat4 {

@@ -167,8 +167,13 @@ impl TriangleMesh {
                     format!("{} uv pairs for {n} vertices", uvs.len()),
                 ));
             }
-            if let Some(k) = uvs.iter().position(|uv| !uv.is_finite()) {
-                return Err(ParamError::new("uvs", format!("uv {k} is not finite")));
+            // Stored as f32: finite there, not only in f64.
+            let f32_range = |uv: &DVec2| uv.abs().max_element() <= f64::from(f32::MAX);
+            if let Some(k) = uvs.iter().position(|uv| !f32_range(uv)) {
+                return Err(ParamError::new(
+                    "uvs",
+                    format!("uv {k} is not finite (or beyond ±3.4e38, the f32 range)"),
+                ));
             }
         }
         Ok(())

@@ -16,6 +16,7 @@
 //! does), `frame` (the four phases), `pool` (the threads), `target` (the
 //! frame and its scratch) and `write` (PNG and EXR files of a target).
 
+pub mod budget;
 mod clip;
 mod frame;
 mod pool;
@@ -194,14 +195,17 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// A renderer using `threads` threads (0 means all cores).
+    /// A renderer using `threads` threads (0 means all cores), at most
+    /// [`MAX_THREADS`](crate::limits::MAX_THREADS) (more are clamped; the
+    /// CLI refuses them).
     #[must_use]
     pub fn new(threads: usize) -> Self {
         let threads = if threads == 0 {
             std::thread::available_parallelism().map_or(1, usize::from)
         } else {
             threads
-        };
+        }
+        .min(crate::limits::MAX_THREADS);
         Self {
             pool: Pool::new(threads),
         }
@@ -221,6 +225,7 @@ impl Renderer {
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
+        budget::check(scene)?;
         let opts = &scene.render;
         let mut sources: Vec<&TextureSource> = Vec::new();
         let mut textures: Vec<Tables> = Vec::new();
@@ -245,13 +250,7 @@ impl Renderer {
                     }
                     None => {
                         let field = format!("model[{k}].layer[{l}].texture");
-                        let texture = layer.texture.texture().map_err(|e| match e {
-                            Error::Io { path, source, .. } => Error::input(
-                                Location::field(field),
-                                format!("cannot read {}: {source}", path.display()),
-                            ),
-                            other => other,
-                        })?;
+                        let texture = layer.texture.texture().map_err(|e| at_layer(e, &field))?;
                         textures.push(Tables::for_layers(
                             texture,
                             opts.filter,
@@ -273,7 +272,8 @@ impl Renderer {
             models.push(PreparedModel { mesh, layers });
         }
         let bounds = bounding_sphere(&models);
-        let view = View::new(&scene.camera, [w, h], bounds);
+        let nearest = nearest_gap(&models, scene.camera.eye);
+        let view = View::fitted(&scene.camera, [w, h], bounds, nearest);
         let mut vertex_start = vec![0];
         let mut triangle_start = vec![0];
         for m in &models {
@@ -332,12 +332,62 @@ impl Renderer {
     }
 }
 
+/// A texture's error at the layer that names it (`model[k].layer[l].texture`),
+/// the file it was read from kept in the message.
+fn at_layer(e: Error, field: &str) -> Error {
+    let at = Location::field(field);
+    match e {
+        Error::Io { path, source, .. } => {
+            Error::input(at, format!("cannot read {}: {source}", path.display()))
+        }
+        other => {
+            // The loader's own field `texture` is the layer's: said once.
+            let place = other.location().map(|l| {
+                let mut l = l.clone();
+                if l.field.as_deref() == Some("texture") {
+                    l.field = None;
+                }
+                l.to_string()
+            });
+            let place = place.map_or_else(String::new, |p| format!("{p}: "));
+            match other {
+                Error::Input { message, .. } => Error::input(at, format!("{place}{message}")),
+                Error::Limit { message, .. } => Error::limit(at, format!("{place}{message}")),
+                Error::Unsupported { message, .. } => {
+                    Error::unsupported(at, format!("{place}{message}"))
+                }
+                io => io,
+            }
+        }
+    }
+}
+
 fn relocate(e: Error, field: &str) -> Error {
     match e {
         Error::Input { message, .. } => Error::input(Location::field(field), message),
         Error::Limit { message, .. } => Error::limit(Location::field(field), message),
         other => other,
     }
+}
+
+/// How near the eye the nearest model may come: the distance to the nearest
+/// model's bounding box, or for a box around the eye 10⁻³ of its half
+/// diagonal (so that the near plane, 10⁻² of this, is 10⁻⁵ of the model's
+/// size, as for a scene of that model alone).
+fn nearest_gap(models: &[PreparedModel], eye: DVec3) -> Option<f64> {
+    models
+        .iter()
+        .filter_map(|m| m.mesh.bounds())
+        .map(|(lo, hi)| {
+            let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+            let outside = (lo - eye).max(eye - hi).max(DVec3::ZERO).length();
+            if outside > 0.0 {
+                outside
+            } else {
+                (hi - lo).length() * 0.5 * 1e-3
+            }
+        })
+        .reduce(f64::min)
 }
 
 /// A sphere around every vertex: the box's centre and half diagonal.

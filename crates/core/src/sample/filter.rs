@@ -9,6 +9,7 @@ use super::Wrap;
 use super::mip::pyramid::MipPyramid;
 use super::params::{Level, MAX_SUPERSAMPLES, Order, Samples};
 use super::repeated::table::RepeatedTable;
+use super::sat::table::SumTable;
 use super::tables::{Needs, Sampler, Tables, Working};
 use super::{Auto, Bilinear, Ewa, Jitter, Point, Repeated, Sat, SatAdaptive, Super, Trilinear};
 use crate::color_space::FilterSpace;
@@ -213,6 +214,43 @@ impl Tables {
             tables.add_wrap(filter, w);
         }
         tables
+    }
+
+    /// Heap bytes that [`Tables::for_layers`] takes at its peak for a
+    /// `width × height` texture with `filter` in `space` and `wraps`
+    /// distinct wrap modes, computed without building anything: what
+    /// `prepare` weighs against the memory budget.
+    #[must_use]
+    pub fn estimate_bytes(
+        width: u32,
+        height: u32,
+        filter: Filter,
+        space: FilterSpace,
+        wraps: usize,
+    ) -> u64 {
+        let needs = filter.needs();
+        let texels = 4 * u64::from(width) * u64::from(height);
+        let rgb = texels
+            + if needs.mips || needs.repeated.is_some() {
+                MipPyramid::bytes_for(width, height)
+            } else {
+                0
+            }
+            + if needs.sat {
+                SumTable::bytes_for(width, height)
+            } else {
+                0
+            }
+            + needs.repeated.map_or(0, |o| {
+                wraps as u64 * RepeatedTable::bytes_for(width, height, u32::from(o.get().max(2)))
+            });
+        if space == FilterSpace::Rgb {
+            rgb
+        } else {
+            // The texture, its high- and low-byte tables, and the 16-bit
+            // working texels of two levels while the pyramid is made.
+            texels + 2 * rgb + 3 * texels
+        }
     }
 
     /// Adds what `filter` needs for a layer wrapping by `wrap`, if missing:

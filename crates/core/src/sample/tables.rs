@@ -71,6 +71,23 @@ impl Tables {
         }
     }
 
+    /// Heap bytes held by the texels and every table.
+    #[must_use]
+    pub fn heap_bytes(&self) -> u64 {
+        self.texture.heap_bytes()
+            + self.mips.as_ref().map_or(0, MipPyramid::heap_bytes)
+            + self.sat.as_ref().map_or(0, SumTable::heap_bytes)
+            + self
+                .repeated
+                .iter()
+                .map(RepeatedTable::heap_bytes)
+                .sum::<u64>()
+            + self
+                .wide
+                .as_ref()
+                .map_or(0, |w| w.high.heap_bytes() + w.low.heap_bytes())
+    }
+
     /// The space the tables filter in.
     #[must_use]
     pub fn space(&self) -> FilterSpace {

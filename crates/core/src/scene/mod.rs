@@ -2,6 +2,7 @@
 //! with texture layers, read (`read.rs`) and written (`write.rs`). The
 //! schema is documented in `docs/scene.md`; unknown keys are errors.
 
+mod lines;
 mod options;
 mod read;
 mod texture;
@@ -9,6 +10,7 @@ mod write;
 
 /// The filter's own choices, named in scenes; they live with the filters.
 pub use crate::sample::{Filter, FilterSpace, Level, MAX_SUPERSAMPLES, Order, Samples, Wrap};
+pub use lines::FieldLines;
 pub use options::{Colormap, Dither, Hidden, Interpolation, Mapping, Mode, Shading};
 pub use texture::TextureSource;
 
@@ -112,6 +114,9 @@ pub struct RenderOptions {
     pub colormap: Colormap,
     /// Dithering with the colormap.
     pub dither: Dither,
+    /// The memory budget of `prepare` in bytes; `None` is
+    /// [`crate::memory::default_limit`] (half of physical memory).
+    pub memory_limit: Option<u64>,
 }
 
 impl Default for RenderOptions {
@@ -126,6 +131,7 @@ impl Default for RenderOptions {
             interpolation: Interpolation::Perspective,
             colormap: Colormap::None,
             dither: Dither::None,
+            memory_limit: None,
         }
     }
 }
@@ -189,6 +195,9 @@ pub struct Scene {
     pub render: RenderOptions,
     /// The models.
     pub models: Vec<SceneModel>,
+    /// Where each field was in the scene's file (empty for a scene not
+    /// read from one); not part of the scene's value.
+    pub lines: FieldLines,
 }
 
 /// The scene the app opens with: a checker-mapped superellipsoid.
@@ -231,11 +240,17 @@ impl Scene {
     /// Saves the scene atomically at `path` (image paths relative to its
     /// folder where they lie under it).
     ///
+    /// The text is read back before it is written: a scene the reader
+    /// would refuse (built through the API past a limit the reader checks)
+    /// is refused here, with the reader's message.
+    ///
     /// # Errors
-    /// As [`Scene::to_toml`] (nothing is written), or I/O failure.
+    /// As [`Scene::to_toml`] or the reader (nothing is written), or I/O
+    /// failure.
     pub fn write_file(&self, path: &Path) -> Result<()> {
         let base = path.parent().unwrap_or(Path::new("."));
         let text = self.to_toml(base).map_err(|e| e.in_file(path))?;
+        crate::io::refuse_unreadable(path, Self::from_toml(&text, path, base))?;
         crate::io::write_atomic(path, text.as_bytes())
     }
 

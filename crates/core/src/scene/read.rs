@@ -43,6 +43,7 @@ pub(super) fn scene(text: &str, name: &Path, base_dir: &Path) -> Result<Scene> {
         light,
         render,
         models,
+        lines: super::FieldLines::new(src.fields()),
     })
 }
 
@@ -58,15 +59,47 @@ fn output(t: &mut Table<'_>) -> Result<Output> {
     Ok(Output { size, background })
 }
 
-/// A finite number in (lo, hi), exclusive, or the default.
-fn number_in(t: &mut Table<'_>, key: &'static str, lo: f64, hi: f64) -> Result<Option<f64>> {
+/// Largest |coordinate| of the eye, the target and `up`: far beyond any
+/// scene's size, and small enough that the view's products stay exact in
+/// f64 and its clip coordinates finite in f32.
+const MAX_CAMERA_COORDINATE: f64 = 1e15;
+
+/// A point or direction of the camera within ±[`MAX_CAMERA_COORDINATE`].
+fn camera_vec3(v: &Value<'_>) -> Result<DVec3> {
+    let p = v.vec3()?;
+    if p.abs().max_element() <= MAX_CAMERA_COORDINATE {
+        Ok(p)
+    } else {
+        Err(v.error(format!(
+            "coordinates must be within ±{MAX_CAMERA_COORDINATE:e}, got [{}, {}, {}]",
+            shown(p.x),
+            shown(p.y),
+            shown(p.z)
+        )))
+    }
+}
+
+/// `x` as people read it: plain in [10⁻⁴, 10¹⁵), else in e-notation.
+fn shown(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// A number in [lo, hi], inclusive, or the default.
+fn number_within(t: &mut Table<'_>, key: &'static str, lo: f64, hi: f64) -> Result<Option<f64>> {
     t.with(key, |v| {
         let x = v.f64()?;
-        if x > lo && x < hi {
+        if (lo..=hi).contains(&x) {
             Ok(x)
         } else {
             Err(v.error(format!(
-                "must be between {lo} and {hi} (exclusive), got {x}"
+                "must be from {} to {}, got {}",
+                shown(lo),
+                shown(hi),
+                shown(x)
             )))
         }
     })
@@ -78,16 +111,16 @@ fn camera(t: &mut Table<'_>) -> Result<Camera> {
         .unwrap_or(0);
     let projection = if projection == 0 {
         Projection::Perspective {
-            fov_y_deg: number_in(t, "fov_y_deg", 0.0, 180.0)?.unwrap_or(45.0),
+            fov_y_deg: number_within(t, "fov_y_deg", 0.001, 179.0)?.unwrap_or(45.0),
         }
     } else {
         Projection::Axonometric {
-            height: number_in(t, "height", 0.0, f64::INFINITY)?.unwrap_or(2.0),
+            height: number_within(t, "height", 1e-12, MAX_CAMERA_COORDINATE)?.unwrap_or(2.0),
         }
     };
-    let eye = t.need("eye", |v| v.vec3())?;
-    let target = t.need("target", |v| v.vec3())?;
-    let up = t.with("up", |v| v.vec3())?.unwrap_or(DVec3::Z);
+    let eye = t.need("eye", |v| camera_vec3(&v))?;
+    let target = t.need("target", |v| camera_vec3(&v))?;
+    let up = t.with("up", |v| camera_vec3(&v))?.unwrap_or(DVec3::Z);
     let sight = target - eye;
     if sight.length_squared() == 0.0 {
         return Err(t.error("target", "must differ from `eye`"));
@@ -183,6 +216,9 @@ fn render(t: &mut Table<'_>) -> Result<RenderOptions> {
         colormap: named(t, "colormap", Colormap::NAMES, Colormap::from_index)?
             .unwrap_or(d.colormap),
         dither: named(t, "dither", Dither::NAMES, Dither::from_index)?.unwrap_or(d.dither),
+        memory_limit: t.with("memory_limit", |v| {
+            crate::memory::parse_size(v.str()?).map_err(|m| v.error(m))
+        })?,
     };
     t.finish()?;
     Ok(options)
@@ -231,11 +267,14 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
     let repeat = t
         .with("repeat", |v| {
             let r = v.vec2()?;
-            if r.x > 0.0 && r.y > 0.0 {
+            // Past 10⁶ repeats, f32 texture coordinates no longer tell
+            // the texels of a large texture apart.
+            let ok = |x: f64| x > 0.0 && x <= 1e6;
+            if ok(r.x) && ok(r.y) {
                 Ok(r)
             } else {
                 Err(v.error(format!(
-                    "both scales must be positive, got [{}, {}]",
+                    "both scales must be in (0, 1e6], got [{}, {}]",
                     r.x, r.y
                 )))
             }

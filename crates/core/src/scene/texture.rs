@@ -95,6 +95,21 @@ impl TextureSource {
     }
 }
 
+impl TextureSource {
+    /// The texture's size in texels without making it: a file's header,
+    /// a procedural texture's size.
+    ///
+    /// # Errors
+    /// As [`crate::texture::Texture::file_dimensions`].
+    pub fn dimensions(&self) -> crate::error::Result<(u32, u32)> {
+        match self {
+            Self::Checker { size, .. } | Self::Zoneplate { size } => Ok((*size, *size)),
+            Self::Image(path) => crate::texture::Texture::file_dimensions(path),
+            Self::Memory { texture, .. } => Ok((texture.width(), texture.height())),
+        }
+    }
+}
+
 /// The text [`TextureSource::parse`] reads: `checker:SIZE:CHECKS`,
 /// `zoneplate:SIZE`, or the image path as it is held.
 impl std::fmt::Display for TextureSource {

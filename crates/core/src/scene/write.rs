@@ -121,6 +121,9 @@ pub(super) fn scene(scene: &Scene, base_dir: &Path) -> Result<String> {
         r.colormap,
         r.dither
     );
+    if let Some(limit) = r.memory_limit {
+        let _ = writeln!(out, "memory_limit = \"{limit}\"");
+    }
     for (k, m) in scene.models.iter().enumerate() {
         out.push_str("\n[[model]]\n");
         if let Some(name) = &m.name {

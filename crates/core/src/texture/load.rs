@@ -19,12 +19,54 @@ pub(super) fn load(path: &Path) -> Result<Texture> {
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     let bytes = read_bytes(path)?;
-    let texture = match ext.as_deref() {
-        Some("txi") => txi(&bytes),
-        Some("exr") => exr(bytes),
+    decode(bytes, ext.as_deref().unwrap_or("")).map_err(|e| e.in_file(path))
+}
+
+/// Decodes a file's bytes by its (lower-case) extension: `txi`, `exr`,
+/// else PNG or JPEG by content.
+pub(super) fn decode(bytes: Vec<u8>, ext: &str) -> Result<Texture> {
+    match ext {
+        "txi" => txi(&bytes),
+        "exr" => exr(bytes),
         _ => raster(&bytes),
+    }
+}
+
+/// The size of the image in `path` from its header, reading no texels.
+pub(super) fn dimensions(path: &Path) -> Result<(u32, u32)> {
+    crate::io::regular_file(path)?;
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let size = match ext.as_deref() {
+        Some("txi") => {
+            let mut head = [0u8; 20];
+            let mut f = std::fs::File::open(path).map_err(|e| Error::io(path, "read", e))?;
+            std::io::Read::read_exact(&mut f, &mut head)
+                .map_err(|_| undecodable("shorter than a .txi header"))?;
+            let at =
+                |k: usize| u32::from_le_bytes([head[k], head[k + 1], head[k + 2], head[k + 3]]);
+            Ok((at(12), at(16)))
+        }
+        Some("exr") => exr::prelude::MetaData::read_from_file(path, false)
+            .map_err(undecodable)
+            .and_then(|m| {
+                let size = m
+                    .headers
+                    .first()
+                    .ok_or_else(|| undecodable("no layer"))?
+                    .layer_size;
+                Ok((size.width() as u32, size.height() as u32))
+            }),
+        _ => image::ImageReader::open(path)
+            .map_err(|e| Error::io(path, "read", e))?
+            .with_guessed_format()
+            .map_err(undecodable)?
+            .into_dimensions()
+            .map_err(undecodable),
     };
-    texture.map_err(|e| e.in_file(path))
+    size.map_err(|e| e.in_file(path))
 }
 
 fn too_big(width: usize, height: usize) -> Option<Error> {
@@ -47,18 +89,8 @@ fn undecodable(message: impl std::fmt::Display) -> Error {
 /// PNG or JPEG: the format from the bytes, the size from the header
 /// before any texel is decoded.
 fn raster(bytes: &[u8]) -> Result<Texture> {
-    let reader = || {
-        image::ImageReader::new(Cursor::new(bytes))
-            .with_guessed_format()
-            .map_err(undecodable)
-    };
-    let (w, h) = reader()?.into_dimensions().map_err(undecodable)?;
-    if let Some(e) = too_big(w as usize, h as usize) {
-        return Err(e);
-    }
-    let rgb = reader()?.decode().map_err(undecodable)?.to_rgb8();
-    let texels: Vec<[u8; 3]> = rgb.pixels().map(|p| p.0).collect();
-    Texture::from_top_rows(rgb.width(), rgb.height(), &texels)
+    let (w, h, texels) = crate::io::raster::decode_rgb8(bytes, MAX_TEXTURE_SIDE, "texture")?;
+    Texture::from_top_rows(w, h, &texels)
 }
 
 /// The thesis's indexed image: each pixel its CLUT entry's colour.

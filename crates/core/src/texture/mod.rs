@@ -55,6 +55,21 @@ impl Texture {
         })
     }
 
+    /// The size of the image file at `path`, read from its header alone
+    /// (no texel is decoded): what a memory budget weighs before loading.
+    ///
+    /// # Errors
+    /// As [`Texture::load`], for a header.
+    pub fn file_dimensions(path: &Path) -> Result<(u32, u32)> {
+        load::dimensions(path)
+    }
+
+    /// Heap bytes held: four a texel.
+    #[must_use]
+    pub fn heap_bytes(&self) -> u64 {
+        4 * self.texels.len() as u64
+    }
+
     /// A texture of [`pack`]ed words, rows from the bottom up.
     ///
     /// # Panics
@@ -121,6 +136,15 @@ impl Texture {
     /// error names the file.
     pub fn load(path: &Path) -> Result<Self> {
         load::load(path)
+    }
+
+    /// Decodes the bytes of an image file whose extension is `ext` (`txi`,
+    /// `exr`, else PNG or JPEG by content), as [`Texture::load`] does.
+    ///
+    /// # Errors
+    /// As [`Texture::load`], without the file's name.
+    pub fn decode(bytes: Vec<u8>, ext: &str) -> Result<Self> {
+        load::decode(bytes, &ext.to_ascii_lowercase())
     }
 
     /// Width in texels.

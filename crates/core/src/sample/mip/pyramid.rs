@@ -46,7 +46,28 @@ fn half(t: &Texture) -> Texture {
     Texture::from_words(w, h, words)
 }
 
+/// The sides of levels 1, 2, … of a `w × h` texture, down to 1×1, as
+/// [`halve`] makes them.
+pub(crate) fn level_sides(w: u32, h: u32) -> impl Iterator<Item = (u32, u32)> {
+    std::iter::successors(Some((w, h)), |&(w, h)| {
+        (w > 1 || h > 1).then(|| ((w / 2).max(1), (h / 2).max(1)))
+    })
+    .skip(1)
+}
+
 impl MipPyramid {
+    /// Heap bytes [`MipPyramid::new`] takes for a `w × h` base.
+    pub(crate) fn bytes_for(w: u32, h: u32) -> u64 {
+        level_sides(w, h)
+            .map(|(a, b)| 4 * u64::from(a) * u64::from(b))
+            .sum()
+    }
+
+    /// Heap bytes held.
+    pub(crate) fn heap_bytes(&self) -> u64 {
+        self.levels.iter().map(Texture::heap_bytes).sum()
+    }
+
     /// Builds every level down to 1×1.
     #[must_use]
     pub fn new(base: &Texture) -> Self {

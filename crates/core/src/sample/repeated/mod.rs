@@ -35,16 +35,23 @@ const MIN_WIDTH: f32 = 4.0;
 /// can centre a kernel: [0, n) for repeat, [0, n] for mirror (the kernel
 /// is symmetric, so a mirrored position gives the same sum), and within
 /// `q` texels of the texture for clamp (beyond that every texel is the
-/// edge texel).
+/// edge texel). Coordinates too large for `f32` to resolve a period
+/// (past about 2²⁴ periods) still land inside the table, at some texel.
 fn fold(u: f32, n: u32, wrap: Wrap, q: f32) -> f32 {
     let n = n as f32;
-    match wrap {
+    let folded = match wrap {
         Wrap::Repeat => u - floor_index(u / n) as f32 * n,
         Wrap::Mirror => {
             let m = u - floor_index(u / (2.0 * n)) as f32 * (2.0 * n);
             if m > n { 2.0 * n - m } else { m }
         }
-        Wrap::Clamp => u.clamp(-q, n + q),
+        Wrap::Clamp => return u.clamp(-q, n + q),
+    };
+    // NaN-free: `floor_index` maps NaN to 0, and `clamp` of NaN is NaN.
+    if folded.is_nan() {
+        0.0
+    } else {
+        folded.clamp(0.0, n)
     }
 }
 

@@ -101,6 +101,25 @@ pub struct RepeatedTable {
 }
 
 impl RepeatedTable {
+    /// Heap bytes [`RepeatedTable::new`] of order `n` (2–4) takes for a
+    /// `w × h` base: one padded table a level, and one row of running sums.
+    pub(crate) fn bytes_for(w: u32, h: u32, n: u32) -> u64 {
+        let p = u64::from(pad(n));
+        let level =
+            |(a, b): (u32, u32)| 16 * (u64::from(a) + 2 * p + 1) * (u64::from(b) + 2 * p + 1);
+        let stride = 16 * (u64::from(w) + 2 * p + 1);
+        std::iter::once((w, h))
+            .chain(super::super::mip::pyramid::level_sides(w, h))
+            .map(level)
+            .sum::<u64>()
+            + stride
+    }
+
+    /// Heap bytes held.
+    pub(crate) fn heap_bytes(&self) -> u64 {
+        self.levels.iter().map(|l| 16 * l.sums.len() as u64).sum()
+    }
+
     /// Tables of order `order` for `base` and its pyramid (order 1, which
     /// the summed-area table serves, builds order 2).
     #[must_use]

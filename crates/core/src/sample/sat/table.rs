@@ -29,6 +29,20 @@ pub struct SumTable {
 }
 
 impl SumTable {
+    /// Heap bytes [`SumTable::new`] takes for a `w × h` texture at its
+    /// peak (the table, the coarse blocks and the row being summed).
+    pub(crate) fn bytes_for(w: u32, h: u32) -> u64 {
+        let stride = u64::from(w + PAD.min(w)) + 1;
+        let rows = u64::from(h + PAD.min(h));
+        let coarse = u64::from(w / BLOCK + 1) * u64::from(h / BLOCK + 1);
+        32 * stride * rows + 16 * stride + 24 * coarse
+    }
+
+    /// Heap bytes held.
+    pub(crate) fn heap_bytes(&self) -> u64 {
+        (32 * self.sums.len() + 24 * self.coarse.len()) as u64
+    }
+
     /// Builds the table of `tex`.
     #[must_use]
     pub fn new(tex: &Texture) -> Self {

@@ -1,0 +1,133 @@
+//! The memory budget `prepare` checks before it allocates anything: every
+//! texture's tables (from its size alone — a file's header), every
+//! model's mesh (from its parameters) and the frame, weighed against
+//! `render.memory_limit` (default: half of physical memory).
+
+use crate::error::{Error, Location, Result};
+use crate::memory::{default_limit, format_bytes};
+use crate::sample::Tables;
+use crate::scene::{Scene, TextureSource, Wrap};
+
+/// Heap bytes a vertex takes while a model is prepared and drawn: the
+/// object- and world-space copies, the weld map of the normals and the
+/// clip-space vertex of a frame.
+const VERTEX_BYTES: u64 = 2 * 32 + 48 + 40;
+
+/// Heap bytes a triangle takes: two index copies and its share of a
+/// frame's scratch (the screen triangle, its draw-order and bin entries).
+const TRIANGLE_BYTES: u64 = 2 * 12 + 176;
+
+/// Heap bytes a pixel of the frame takes: colour, depth, coverage and the
+/// 8-bit display's copies.
+const PIXEL_BYTES: u64 = 3 + 4 + 2 + 7;
+
+/// What a scene will take, by part.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Estimate {
+    /// Texels and tables of every distinct texture.
+    pub textures: u64,
+    /// Meshes of every model.
+    pub meshes: u64,
+    /// The frame.
+    pub frame: u64,
+    /// The largest part: its field and bytes.
+    pub largest: Option<(String, u64)>,
+}
+
+impl Estimate {
+    /// The whole.
+    #[must_use]
+    pub fn total(&self) -> u64 {
+        self.textures
+            .saturating_add(self.meshes)
+            .saturating_add(self.frame)
+    }
+
+    fn add(&mut self, field: impl FnOnce() -> String, bytes: u64) {
+        if self.largest.as_ref().is_none_or(|(_, b)| bytes > *b) {
+            self.largest = Some((field(), bytes));
+        }
+    }
+}
+
+/// What `scene` will take in memory, estimated from sizes alone; reads
+/// image headers, nothing more.
+///
+/// # Errors
+/// A texture whose header cannot be read, named by its layer.
+pub fn estimate(scene: &Scene) -> Result<Estimate> {
+    let mut est = Estimate::default();
+    let opts = &scene.render;
+    // Each distinct texture once, with the distinct wraps it is used with.
+    let mut seen: Vec<(&TextureSource, Vec<Wrap>, String)> = Vec::new();
+    for (k, m) in scene.models.iter().enumerate() {
+        for (l, layer) in m.layers.iter().enumerate() {
+            match seen.iter_mut().find(|(s, ..)| **s == layer.texture) {
+                Some((_, wraps, _)) if !wraps.contains(&layer.wrap) => wraps.push(layer.wrap),
+                Some(_) => {}
+                None => seen.push((
+                    &layer.texture,
+                    vec![layer.wrap],
+                    format!("model[{k}].layer[{l}].texture"),
+                )),
+            }
+        }
+        let (v, t) = m.model.geometry.mesh_size();
+        let bytes = v
+            .saturating_mul(VERTEX_BYTES)
+            .saturating_add(t.saturating_mul(TRIANGLE_BYTES));
+        est.meshes = est.meshes.saturating_add(bytes);
+        est.add(
+            || format!("model[{k}] ({v} vertices, {t} triangles)"),
+            bytes,
+        );
+    }
+    for (source, wraps, field) in &seen {
+        let (w, h) = source.dimensions().map_err(|e| super::at_layer(e, field))?;
+        let bytes = Tables::estimate_bytes(w, h, opts.filter, opts.filter_space, wraps.len());
+        est.textures = est.textures.saturating_add(bytes);
+        est.add(
+            || format!("{field} ({source}, {w}×{h}, with {})", opts.filter),
+            bytes,
+        );
+    }
+    let [w, h] = scene.output.size;
+    est.frame = u64::from(w) * u64::from(h) * PIXEL_BYTES;
+    Ok(est)
+}
+
+/// Refuses `scene` if its estimate is over its memory limit.
+///
+/// # Errors
+/// The estimate, its parts and the limit, at `render.memory_limit`.
+pub(crate) fn check(scene: &Scene) -> Result<()> {
+    let (limit, whose) = match scene.render.memory_limit {
+        Some(l) => (l, "render.memory_limit"),
+        None => (
+            default_limit(),
+            "the default, half of this machine's memory",
+        ),
+    };
+    let est = estimate(scene)?;
+    if est.total() <= limit {
+        return Ok(());
+    }
+    let largest = est
+        .largest
+        .as_ref()
+        .map(|(what, b)| format!("; the largest part is {what} at {}", format_bytes(*b)))
+        .unwrap_or_default();
+    Err(Error::limit(
+        Location::field("render.memory_limit"),
+        format!(
+            "the scene needs about {} (textures and their tables {}, meshes {}, frame {}){largest}; \
+             the memory limit is {} ({whose}). Use smaller textures or segments, a filter with \
+             fewer tables, or raise the limit (`memory_limit` in [render], or --memory-limit)",
+            format_bytes(est.total()),
+            format_bytes(est.textures),
+            format_bytes(est.meshes),
+            format_bytes(est.frame),
+            format_bytes(limit),
+        ),
+    ))
+}
