@@ -1,5 +1,6 @@
 //! `txtmp`: batch use of txtmp from scene files.
 
+mod args;
 mod mesh_cmd;
 mod quality_cmd;
 mod quality_peer;

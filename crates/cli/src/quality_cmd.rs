@@ -25,8 +25,8 @@ pub struct QualityArgs {
     /// Filters to compare, comma-separated (default: all of them).
     #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = Filter::parse)]
     filters: Option<Vec<Filter>>,
-    /// Threads to render on (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    /// Threads to render on (0 = all cores; at most 256).
+    #[arg(long, default_value_t = 0, value_parser = crate::args::parse_threads)]
     threads: usize,
     /// Timed frames per filter (each right after an untimed one); the
     /// median is reported.

@@ -8,7 +8,9 @@ use clap::Args;
 use txtmp_core::colormap::{
     Indexed8, from_png, psnr_and_delta_e, quantize, read_indexed, to_png, write_indexed,
 };
+use txtmp_core::io::raster::decode_rgb8;
 use txtmp_core::io::{read_bytes, write_atomic};
+use txtmp_core::limits::MAX_IMAGE_SIDE;
 use txtmp_core::scene::{Colormap, Dither};
 use txtmp_core::{Error, Location};
 
@@ -68,17 +70,9 @@ fn load(path: &Path) -> txtmp_core::Result<Image> {
         }
         _ => {}
     }
-    let img = image::open(path)
-        .map_err(|e| match e {
-            image::ImageError::IoError(io) => Error::io(path, "read", io),
-            other => Error::input(
-                Location::file(path),
-                format!("cannot decode image: {other}"),
-            ),
-        })?
-        .to_rgb8();
-    let (w, h) = img.dimensions();
-    Ok(Image::Rgb(w, h, img.pixels().map(|p| p.0).collect()))
+    let bytes = read_bytes(path)?;
+    let (w, h, rgb) = decode_rgb8(&bytes, MAX_IMAGE_SIDE, "image").map_err(|e| e.in_file(path))?;
+    Ok(Image::Rgb(w, h, rgb))
 }
 
 fn save(path: &Path, img: &Indexed8) -> txtmp_core::Result<()> {
@@ -103,6 +97,7 @@ fn check_output(path: &Path) -> txtmp_core::Result<()> {
 
 pub fn run_quantize(args: &QuantizeArgs) -> txtmp_core::Result<()> {
     check_output(&args.output)?;
+    crate::args::not_an_input(&args.output, [args.input.as_path()])?;
     let (w, h, rgb) = match load(&args.input)? {
         Image::Indexed(img) => (img.width(), img.height(), img.to_rgb()),
         Image::Rgb(w, h, rgb) => (w, h, rgb),
@@ -142,6 +137,7 @@ pub fn run_quantize(args: &QuantizeArgs) -> txtmp_core::Result<()> {
 
 pub fn run_convert(args: &ConvertArgs) -> txtmp_core::Result<()> {
     check_output(&args.output)?;
+    crate::args::not_an_input(&args.output, [args.input.as_path()])?;
     let img = match load(&args.input)? {
         Image::Indexed(img) => *img,
         Image::Rgb(w, h, rgb) => quantize(w, h, &rgb, Colormap::Adaptive, Dither::None, 256),

@@ -7,7 +7,7 @@ use clap::Args;
 use txtmp_core::colormap::{display, to_png};
 use txtmp_core::io::write_atomic;
 use txtmp_core::render::write::{FrameFormat, write_frame};
-use txtmp_core::scene::{Colormap, Dither, Filter, FilterSpace};
+use txtmp_core::scene::{Colormap, Dither, Filter, FilterSpace, TextureSource};
 use txtmp_core::{Control, Error, Location, Renderer, Scene};
 
 /// Render a scene file to an image.
@@ -23,7 +23,7 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "OUT.png")]
     output: PathBuf,
     /// Output size, overriding the scene's `output.size`.
-    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", value_parser = crate::args::parse_size)]
     size: Option<[u32; 2]>,
     /// Texture filter, overriding the scene's `render.filter`.
     #[arg(long, value_name = "NAME", value_parser = Filter::parse)]
@@ -41,9 +41,13 @@ pub struct RenderArgs {
     /// scene's `render.dither`.
     #[arg(long, value_name = "DITHER", value_parser = ["none", "ordered", "fs"])]
     dither: Option<String>,
-    /// Threads to render on (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    /// Threads to render on (0 = all cores; at most 256).
+    #[arg(long, default_value_t = 0, value_parser = crate::args::parse_threads)]
     threads: usize,
+    /// Memory budget (e.g. 8GiB, 512MB), overriding the scene's
+    /// `render.memory_limit` (default: half of physical memory).
+    #[arg(long, value_name = "SIZE", value_parser = crate::args::parse_memory)]
+    memory_limit: Option<u64>,
     /// Print timings and render statistics.
     #[arg(short, long)]
     verbose: bool,
@@ -56,15 +60,6 @@ fn parse_space(s: &str) -> Result<FilterSpace, String> {
             FilterSpace::NAMES.join(", ")
         )
     })
-}
-
-fn parse_size(s: &str) -> Result<[u32; 2], String> {
-    let bad = || format!("\"{s}\": expected WIDTHxHEIGHT, e.g. 640x480");
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok([
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    ])
 }
 
 pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
@@ -86,10 +81,35 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
     if let Some(d) = &args.dither {
         scene.render.dither = Dither::from_name(d).expect("clap checked the name");
     }
+    if let Some(limit) = args.memory_limit {
+        scene.render.memory_limit = Some(limit);
+    }
+    let textures = scene
+        .models
+        .iter()
+        .flat_map(|m| &m.layers)
+        .filter_map(|l| match &l.texture {
+            TextureSource::Image(path) => Some(path.as_path()),
+            _ => None,
+        });
+    crate::args::not_an_input(
+        &args.output,
+        std::iter::once(args.scene.as_path()).chain(textures),
+    )?;
     let renderer = Renderer::new(args.threads);
-    let prepared = renderer
-        .prepare(&scene)
-        .map_err(|e| in_scene(e, &args.scene))?;
+    let prepared = renderer.prepare(&scene).map_err(|e| match e {
+        // The limit came from the flag: blame the flag, not the scene.
+        Error::Limit { at, message }
+            if args.memory_limit.is_some()
+                && at.field.as_deref() == Some("render.memory_limit") =>
+        {
+            Error::limit(
+                Location::field("--memory-limit"),
+                message.replace("(render.memory_limit)", "(--memory-limit)"),
+            )
+        }
+        other => in_scene(scene.lines.locate(other), &args.scene),
+    })?;
     let mut target = prepared.new_target()?;
     let t1 = Instant::now();
     let stats = renderer.render(&prepared, &mut target, &Control::default())?;

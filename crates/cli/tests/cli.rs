@@ -306,8 +306,11 @@ fn render_rejects_bad_requests_and_leaves_no_file() {
     let out = dir.join("out.png");
     let out_s = out.to_str().unwrap();
     let missing = dir.join("no/folder/out.png");
-    let cases: [(&[&str], &str); 8] = [
-        (&["--size", "0x10"], "at least 1"),
+    let cases: [(&[&str], &str); 11] = [
+        (&["--size", "0x10"], "--size <WxH>"),
+        (&["--size", "0x0"], "from 1 to 16384"),
+        (&["--threads", "100000"], "the most is 256"),
+        (&["--threads", "18446744073709551615"], "--threads"),
         (&["--size", "20000x10"], "16384"),
         (&["--size", "12"], "WIDTHxHEIGHT"),
         (&["--filter", "gaussian"], "unknown filter"),
