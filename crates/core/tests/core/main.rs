@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod colormap;
+mod corpus;
 mod files;
 mod filters;
 mod hand_mesh;

@@ -327,6 +327,7 @@ mode = "wireframe"
 interpolation = "affine"
 colormap = "adaptive"
 dither = "fs"
+memory_limit = "1.5GiB"
 [[model]]
 name = "a \"quoted\" \\ name\twith a tab"
 kind = "supertoroid"

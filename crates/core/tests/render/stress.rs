@@ -250,3 +250,142 @@ fn one_and_two_million_triangles() {
         assert!(s.pixels_shaded > 10_000);
     }
 }
+
+/// Whether the ray from `eye` along the unit `d`, from distance `from`
+/// on, meets one of `mesh`'s triangles (Möller–Trumbore in f64, every
+/// triangle tried: brute force, independent of the rasterizer).
+fn ray_hits(mesh: &txtmp_core::Mesh, eye: DVec3, d: DVec3, from: f64) -> bool {
+    (0..mesh.triangle_count()).any(|k| {
+        let [a, b, c] = mesh.triangle_positions(k).map(|p| p.as_dvec3());
+        let (e1, e2) = (b - a, c - a);
+        let p = d.cross(e2);
+        let det = e1.dot(p);
+        if det.abs() < 1e-300 {
+            return false;
+        }
+        let s = (eye - a) / det;
+        let u = s.dot(p);
+        let q = s.cross(e1);
+        let v = d.dot(q);
+        let t = e2.dot(q);
+        (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && t > from
+    })
+}
+
+/// The stress matrix: superellipsoid exponents log-spaced over 0.01–10,
+/// sizes (`a` and a scale step) over 1e-6–1e6, the eye in front, far
+/// away, turned away, inside and on the surface, frames of 1×1 to 4097×3.
+/// Every frame is finite and the same on 1 and 2 threads, and on a sample
+/// of pixels its coverage matches a ray cast of the implicit surface
+/// wherever five rays across the pixel agree (elsewhere the pixel is on a
+/// silhouette, where facets and curve may differ).
+#[test]
+fn stress_matrix() {
+    let log = |k: i32| 10f64.powf(-2.0 + 0.75 * f64::from(k));
+    let mut exponents: Vec<(f64, f64)> = (0..5).map(|k| (log(k), log(k))).collect();
+    exponents.extend([(0.01, 10.0), (10.0, 0.01), (0.1, 3.16), (1.0, 0.1)]);
+    // (a, scale): the world size is their product.
+    let sizes = [
+        (1.0, 1.0),
+        (1e-6, 1.0),
+        (1e6, 1.0),
+        (1.0, 1e-6),
+        (1.0, 1e6),
+        (1e3, 1e-3),
+    ];
+    let frames = [[1u32, 1], [4097, 3], [61, 47]];
+    let (mut frames_checked, mut pixels_checked, mut mismatches) = (0, 0usize, 0usize);
+    for &(m, n) in &exponents {
+        for &(a, scale) in &sizes {
+            let size = a * scale;
+            let eyes = [
+                ("front", DVec3::new(3.0, -4.0, 2.5), DVec3::ZERO),
+                ("far", DVec3::new(3.0, -4.0, 2.5) * 2e3, DVec3::ZERO),
+                (
+                    "turned away",
+                    DVec3::new(0.0, -4.0, 0.0),
+                    DVec3::new(0.0, -8.0, 0.0),
+                ),
+                ("inside", DVec3::ZERO, DVec3::X),
+                ("on", DVec3::X, DVec3::ZERO),
+            ];
+            for (where_, eye, target) in eyes {
+                let (eye, target) = (eye * size, target * size);
+                for frame in frames {
+                    let what =
+                        format!("m {m}, n {n}, a {a}, scale {scale}, eye {where_}, {frame:?}");
+                    let camera = format!(
+                        "eye = [{:e}, {:e}, {:e}]\ntarget = [{:e}, {:e}, {:e}]\nup = [0, 0, 1]",
+                        eye.x, eye.y, eye.z, target.x, target.y, target.z
+                    );
+                    let model = format!(
+                        "kind = \"superellipsoid\"\nm = {m}\nn = {n}\na = [{a:e}, {a:e}, {a:e}]\n\
+                         segments = [32, 16]\ntransform = [{{ scale = {scale:e} }}]"
+                    );
+                    let scene = one_model(frame, &camera, "culling = false", &model);
+                    let (t1, _) = render(&scene, 1);
+                    let (t2, _) = render(&scene, 2);
+                    assert_finite(&t1, &what);
+                    assert!(t1.color() == t2.color(), "{what}: 1 and 2 threads differ");
+                    assert!(
+                        t1.depth()
+                            .iter()
+                            .zip(t2.depth())
+                            .all(|(x, y)| x.to_bits() == y.to_bits()),
+                        "{what}: depths differ between 1 and 2 threads"
+                    );
+                    frames_checked += 1;
+                    if where_ == "on" {
+                        continue; // the eye on the surface: no robust cast.
+                    }
+                    let near = Renderer::new(1).prepare(&scene).unwrap().view().near;
+                    let mesh = scene.models[0].model.world_mesh().unwrap();
+                    let forward = (target - eye).normalize();
+                    let right = forward.cross(DVec3::Z).normalize();
+                    let up = right.cross(forward);
+                    let half = (45f64.to_radians() / 2.0).tan();
+                    let [w, h] = frame.map(f64::from);
+                    let stride = |side: u32| (side as usize / 16).max(1);
+                    for y in (0..frame[1]).step_by(stride(frame[1])) {
+                        for x in (0..frame[0]).step_by(stride(frame[0])) {
+                            let cast = |dx: f64, dy: f64| {
+                                let ndc_x = 2.0 * (f64::from(x) + 0.5 + dx) / w - 1.0;
+                                let ndc_y = 1.0 - 2.0 * (f64::from(y) + 0.5 + dy) / h;
+                                let d = (forward
+                                    + right * (ndc_x * half * w / h)
+                                    + up * (ndc_y * half))
+                                    .normalize();
+                                ray_hits(&mesh, eye, d, near / d.dot(forward))
+                            };
+                            let hits = [
+                                (0.0, 0.0),
+                                (-0.45, -0.45),
+                                (0.45, -0.45),
+                                (-0.45, 0.45),
+                                (0.45, 0.45),
+                            ]
+                            .map(|(dx, dy)| cast(dx, dy));
+                            if hits.iter().any(|&h| h != hits[0]) {
+                                continue;
+                            }
+                            pixels_checked += 1;
+                            let covered = t1.depth()[(y * frame[0] + x) as usize] > 0.0;
+                            if covered != hits[0] {
+                                mismatches += 1;
+                                eprintln!(
+                                    "{what}: pixel ({x}, {y}) covered {covered}, ray cast {}",
+                                    hits[0]
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    eprintln!(
+        "stress matrix: {frames_checked} frames, {pixels_checked} pixels cast, {mismatches} disagree"
+    );
+    assert!(pixels_checked > 50_000, "{pixels_checked}");
+    assert_eq!(mismatches, 0);
+}
