@@ -1,41 +1,13 @@
 //! The `txtmp` binary, run as a user would.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
 use txtmp_core::Scene;
 use txtmp_core::io::obj::parse_obj;
 
-fn txtmp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_txtmp"))
-        .args(args)
-        .output()
-        .expect("txtmp runs")
-}
-
-/// Asserts that `run` exited 0, showing its error output if not.
-#[track_caller]
-fn assert_ok(run: &Output) {
-    assert!(
-        run.status.success(),
-        "exit {:?}\n{}",
-        run.status.code(),
-        String::from_utf8_lossy(&run.stderr)
-    );
-}
-
-fn workspace(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(rel)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod support;
+use support::{assert_ok, scratch, txtmp, workspace};
 
 #[test]
 fn mesh_writes_every_model_of_a_scene_as_obj() {

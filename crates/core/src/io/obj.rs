@@ -54,8 +54,14 @@ fn numbers<const N: usize>(
         let x: f64 = word
             .parse()
             .map_err(|_| err(line, field, format!("\"{word}\" is not a number")))?;
-        if !x.is_finite() {
-            return Err(err(line, field, format!("\"{word}\" is not finite")));
+        // Stored as f32: finite there too (found by the OBJ fuzzer: a `vt`
+        // of 2e150 passed here and failed later, far from its line).
+        if !x.is_finite() || x.abs() > f64::from(f32::MAX) {
+            return Err(err(
+                line,
+                field,
+                format!("\"{word}\" is not finite (or beyond ±3.4e38, the f32 range)"),
+            ));
         }
         if count < N {
             out[count] = x;

@@ -36,9 +36,22 @@ pub fn decode_rgb8(bytes: &[u8], max_side: u32, field: &str) -> Result<(u32, u32
     limits.max_image_width = Some(max_side);
     limits.max_image_height = Some(max_side);
     limits.max_alloc = Some(u64::from(w) * u64::from(h) * DECODED_TEXEL_BYTES + (64 << 20));
+    let max_alloc = limits.max_alloc.unwrap_or(0);
     let mut decoder = reader()?;
     decoder.limits(limits);
-    let rgb = decoder.decode().map_err(undecodable)?.to_rgb8();
+    let rgb = decoder
+        .decode()
+        .map_err(|e| match e {
+            image::ImageError::Limits(_) => Error::limit(
+                Location::field(field),
+                format!(
+                    "decoding this {w}×{h} image needs more than the {} the decoder is allowed",
+                    crate::memory::format_bytes(max_alloc)
+                ),
+            ),
+            other => undecodable(other),
+        })?
+        .to_rgb8();
     let (w, h) = rgb.dimensions();
     Ok((w, h, rgb.pixels().map(|p| p.0).collect()))
 }

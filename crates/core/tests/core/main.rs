@@ -6,6 +6,7 @@ mod corpus;
 mod files;
 mod filters;
 mod hand_mesh;
+mod hostile;
 mod patches;
 mod quality;
 mod repeated;

@@ -389,3 +389,29 @@ fn stress_matrix() {
     assert!(pixels_checked > 50_000, "{pixels_checked}");
     assert_eq!(mismatches, 0);
 }
+
+/// One tiny model ten million units away no longer moves the near plane
+/// past the others (it used to clip every model: a black frame).
+#[test]
+fn a_distant_model_does_not_blank_the_frame() {
+    let camera = "eye = [3, -4, 2]\ntarget = [0, 0, 0]";
+    let sphere = "kind = \"superellipsoid\"\nsegments = [48, 24]\n[[model.layer]]\ntexture = \"checker:64:8\"";
+    let near_only = one_model([96, 96], camera, "", sphere);
+    let with_far = crate::support::scene(&format!(
+        "[output]\nsize = [96, 96]\nbackground = [20, 30, 40]\n[camera]\n{camera}\n[[model]]\n{sphere}\n\
+         [[model]]\nkind = \"superellipsoid\"\na = [0.001, 0.001, 0.001]\ntransform = [{{ translate = [-3e7, 4e7, -2e7] }}]\n"
+    ));
+    let (a, sa) = render(&near_only, 2);
+    let (b, sb) = render(&with_far, 2);
+    assert_finite(&b, "with a distant model");
+    assert!(sa.pixels_shaded > 1000, "{sa:?}");
+    let differ = a
+        .color()
+        .iter()
+        .zip(b.color())
+        .filter(|(x, y)| x != y)
+        .count();
+    assert!(differ <= 1, "{differ} pixels differ; {sa:?} vs {sb:?}");
+    let view = Renderer::new(1).prepare(&with_far).unwrap().view().near;
+    assert!(view < 0.05, "near plane at {view}");
+}
