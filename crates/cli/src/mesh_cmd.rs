@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 use txtmp_core::io::{model_file, obj};
 use txtmp_core::mesh::TriangleMesh;
+use txtmp_core::scene::FieldLines;
 use txtmp_core::{Error, Geometry, Location, Mesh, Model, Scene};
 
 /// Write a scene's models, after their transformations, as one OBJ file.
@@ -42,10 +43,12 @@ pub fn run(args: &MeshArgs) -> txtmp_core::Result<()> {
         ));
     }
     crate::args::not_an_input(&args.output, [args.input.as_path()])?;
+    let mut lines = FieldLines::default();
     let named: Vec<(String, Model)> = if has_extension(&args.input, "txm") {
         vec![("model".into(), model_file::read_model_file(&args.input)?)]
     } else {
         let scene = Scene::from_file(&args.input)?;
+        lines = scene.lines;
         scene
             .models
             .into_iter()
@@ -62,11 +65,11 @@ pub fn run(args: &MeshArgs) -> txtmp_core::Result<()> {
     for (k, (name, model)) in named.into_iter().enumerate() {
         let mesh = model.world_mesh().map_err(|e| {
             let field = format!("model[{k}].{}", e.field);
-            e.at(Location {
+            lines.locate(e.at(Location {
                 file: Some(args.input.clone()),
                 field: Some(field),
                 ..Default::default()
-            })
+            }))
         })?;
         if args.verbose {
             eprintln!(

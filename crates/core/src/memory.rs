@@ -8,9 +8,11 @@ const GIB: u64 = 1 << 30;
 
 /// The default budget: half of physical memory (or of the cgroup's limit,
 /// if lower); 8 GiB where neither can be read.
+/// Read once per process.
 #[must_use]
 pub fn default_limit() -> u64 {
-    physical_memory().map_or(8 * GIB, |m| m / 2)
+    static LIMIT: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *LIMIT.get_or_init(|| physical_memory().map_or(8 * GIB, |m| m / 2))
 }
 
 #[cfg(target_os = "linux")]

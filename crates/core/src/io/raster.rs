@@ -51,7 +51,12 @@ pub fn decode_rgb8(bytes: &[u8], max_side: u32, field: &str) -> Result<(u32, u32
             ),
             other => undecodable(other),
         })?
-        .to_rgb8();
+        .into_rgb8();
     let (w, h) = rgb.dimensions();
-    Ok((w, h, rgb.pixels().map(|p| p.0).collect()))
+    let texels = rgb
+        .into_raw()
+        .chunks_exact(3)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    Ok((w, h, texels))
 }

@@ -327,3 +327,30 @@ fn atomic_writes_leave_only_the_file() {
     assert!(err.contains("no/such/out.bin"), "{err}");
     assert!(!dir.join("no").exists());
 }
+
+/// A true-colour PNG at the documented largest side decodes: the decoder's
+/// own default allocation limit (512 MiB) used to refuse it.
+#[test]
+fn a_true_colour_png_of_the_largest_side_decodes() {
+    use image::ImageEncoder;
+    let side = txtmp_core::limits::MAX_IMAGE_SIDE;
+    let pixels = vec![0u8; side as usize * side as usize * 3];
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new_with_quality(
+        &mut png,
+        image::codecs::png::CompressionType::Fast,
+        image::codecs::png::FilterType::NoFilter,
+    )
+    .write_image(&pixels, side, side, image::ExtendedColorType::Rgb8)
+    .unwrap();
+    drop(pixels);
+    let (w, h, texels) = txtmp_core::io::raster::decode_rgb8(&png, side, "image").unwrap();
+    assert_eq!((w, h, texels.len()), (side, side, (side * side) as usize));
+    // One more side is refused from the header, with the size and limit.
+    let err = txtmp_core::io::raster::decode_rgb8(&png, side - 1, "image").unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("16384×16384 pixels; sides must be 1 to 16383"),
+        "{err}"
+    );
+}
