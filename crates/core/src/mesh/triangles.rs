@@ -145,10 +145,12 @@ impl TriangleMesh {
                 "a mesh needs at least one triangle",
             ));
         }
-        if let Some(k) = self.positions.iter().position(|p| !p.is_finite()) {
+        // Stored as f32: finite there, not only in f64.
+        let f32_range = |p: &DVec3| p.is_finite() && p.abs().max_element() <= f64::from(f32::MAX);
+        if let Some(k) = self.positions.iter().position(|p| !f32_range(p)) {
             return Err(ParamError::new(
                 "vertices",
-                format!("vertex {k} is not finite"),
+                format!("vertex {k} is not finite (or beyond ±3.4e38, the f32 range)"),
             ));
         }
         let n = self.positions.len();
@@ -167,8 +169,8 @@ impl TriangleMesh {
                     format!("{} uv pairs for {n} vertices", uvs.len()),
                 ));
             }
-            // Stored as f32: finite there, not only in f64.
-            let f32_range = |uv: &DVec2| uv.abs().max_element() <= f64::from(f32::MAX);
+            let f32_range =
+                |uv: &DVec2| uv.is_finite() && uv.abs().max_element() <= f64::from(f32::MAX);
             if let Some(k) = uvs.iter().position(|uv| !f32_range(uv)) {
                 return Err(ParamError::new(
                     "uvs",
