@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Runs every fuzz target: the readers for RUNS executions each (default
-# 10^6), the renderer for SECONDS (default 1800). Seeds come from the
-# examples and tests; new inputs go to fuzz/corpus/TARGET, crashes to
-# fuzz/artifacts/TARGET. Prints each target's execution count.
+# Runs fuzz targets (default: all): each reader for RUNS executions
+# (default 10^6) or SECONDS (default 1800), whichever comes first, the
+# renderer for SECONDS. Seeds come from the examples and tests; new inputs
+# go to fuzz/corpus/TARGET, crashes to fuzz/artifacts/TARGET. Prints each
+# target's execution count and time.
+#   ./run.sh                 every target
+#   ./run.sh obj texture     just these
 set -uo pipefail
 cd "$(dirname "$0")"
 runs=${RUNS:-1000000}
-seconds=${SECONDS_RENDER:-1800}
+seconds=${SECONDS_LIMIT:-1800}
+targets=${*:-scene model_file txi obj png_indexed texture render}
 root=..
 seed() { # target, files...
     local t=$1; shift
@@ -28,10 +32,14 @@ done
 run() { # target, libFuzzer flags...
     local t=$1; shift
     echo "== $t"
-    cargo +nightly fuzz run -O "$t" "corpus/$t" -- -timeout=20 -rss_limit_mb=4096 "$@" 2>&1 \
-        | grep -E "^Done|^#[0-9]+ *DONE|SUMMARY|panicked|ERROR|Test unit written" | tail -5
+    cargo +nightly fuzz run -O "$t" "corpus/$t" -- -timeout=20 -rss_limit_mb=4096 \
+        -print_final_stats=1 "$@" 2>&1 \
+        | grep -E "^Done|stat::number_executed_units|SUMMARY|panicked|ERROR|Test unit written" | tail -6
 }
-for t in scene model_file txi obj png_indexed texture; do
-    run "$t" -runs="$runs"
+for t in $targets; do
+    if [ "$t" = render ]; then
+        run render -max_total_time="$seconds"
+    else
+        run "$t" -runs="$runs" -max_total_time="$seconds"
+    fi
 done
-run render -max_total_time="$seconds"

@@ -45,3 +45,9 @@ pub const MAX_TRANSFORMS: usize = 256;
 /// hardware threads or fewer. The CLI refuses more; `Renderer::new`
 /// clamps to it.
 pub const MAX_THREADS: usize = 256;
+
+/// Largest |coordinate| of the camera's eye, target and `up`, and largest
+/// axonometric view height: far beyond any scene's size, and small enough
+/// that the view's products stay exact in f64 and its clip coordinates
+/// finite in f32.
+pub const MAX_CAMERA_COORDINATE: f64 = 1e15;

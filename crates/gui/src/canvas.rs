@@ -437,16 +437,19 @@ fn move_point(app: &mut App, model: usize, index: usize, pixel: Option<GVec2>) {
 }
 
 /// Moves the eye towards the target by `factor` (axonometric: scales the
-/// view's height).
+/// view's height), within the camera limits the scene reader checks, so
+/// that a zoomed scene still saves and reads back.
 pub fn zoom(app: &mut App, factor: f64) {
+    let far = txtmp_core::limits::MAX_CAMERA_COORDINATE / 10.0;
     app.doc.edit_live("Zoom", |s| {
         let cam = &mut s.scene.camera;
         match &mut cam.projection {
-            Projection::Axonometric { height } => *height *= factor,
+            Projection::Axonometric { height } => *height = (*height * factor).clamp(1e-9, far),
             _ => {
                 let d = (cam.eye - cam.target) * factor;
-                if d.length() > 1e-6 {
-                    cam.eye = cam.target + d;
+                let eye = cam.target + d;
+                if d.length() > 1e-6 && eye.abs().max_element() < far {
+                    cam.eye = eye;
                 }
             }
         }

@@ -12,7 +12,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
-use crate::limits::{MAX_IMAGE_SIDE, MAX_LAYERS, MAX_MODELS};
+use crate::limits::{MAX_CAMERA_COORDINATE, MAX_IMAGE_SIDE, MAX_LAYERS, MAX_MODELS};
 use crate::toml_read::{Source, Table, Value};
 
 pub(super) fn scene(text: &str, name: &Path, base_dir: &Path) -> Result<Scene> {
@@ -58,11 +58,6 @@ fn output(t: &mut Table<'_>) -> Result<Output> {
     t.finish()?;
     Ok(Output { size, background })
 }
-
-/// Largest |coordinate| of the eye, the target and `up`: far beyond any
-/// scene's size, and small enough that the view's products stay exact in
-/// f64 and its clip coordinates finite in f32.
-const MAX_CAMERA_COORDINATE: f64 = 1e15;
 
 /// A point or direction of the camera within ±[`MAX_CAMERA_COORDINATE`].
 fn camera_vec3(v: &Value<'_>) -> Result<DVec3> {
