@@ -27,8 +27,13 @@ pub const MAX_IMAGE_SIDE: u32 = 16384;
 /// Largest procedural texture side, in texels.
 pub const MAX_TEXTURE_SIDE: u32 = 8192;
 
-/// Largest scene, model or OBJ file read, in bytes (1 GiB).
+/// Largest file read (OBJ, images), in bytes (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// Largest scene or model file read, in bytes (64 MiB): a TOML document
+/// takes tens of bytes of memory per value, so a 1 GiB one could take tens
+/// of GB. Meshes that large belong in an OBJ file.
+pub const MAX_TOML_BYTES: u64 = 64 << 20;
 
 /// Most models in one scene.
 pub const MAX_MODELS: usize = 4096;

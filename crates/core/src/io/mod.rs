@@ -13,32 +13,44 @@ use std::path::Path;
 use crate::error::{Error, Location, Result};
 use crate::limits::MAX_FILE_BYTES;
 
-/// Reads a regular file of at most [`MAX_FILE_BYTES`]: the cap holds
+/// Reads a regular file of at most [`MAX_FILE_BYTES`] (see
+/// [`read_bytes_at_most`]).
+///
+/// # Errors
+/// As [`read_bytes_at_most`].
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    read_bytes_at_most(path, MAX_FILE_BYTES)
+}
+
+/// Reads a regular file of at most `max` bytes: the cap holds
 /// whatever length the file reports (one that grows while it is read is
 /// cut off and refused), and folders, FIFOs and devices (`/dev/zero`) are
 /// refused before they are opened, so nothing blocks or reads forever.
 ///
 /// # Errors
 /// I/O failure, not a regular file, or a file over the limit.
-pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+pub fn read_bytes_at_most(path: &Path, max: u64) -> Result<Vec<u8>> {
     use std::io::Read;
     let meta = regular_file(path)?;
     let over = |len: u64| {
         Error::limit(
             Location::file(path),
-            format!("{len} bytes; the most read is {MAX_FILE_BYTES} (1 GiB)"),
+            format!(
+                "{len} bytes; the most read is {max} ({})",
+                crate::memory::format_bytes(max)
+            ),
         )
     };
-    if meta.len() > MAX_FILE_BYTES {
+    if meta.len() > max {
         return Err(over(meta.len()));
     }
     let file = std::fs::File::open(path).map_err(|e| Error::io(path, "read", e))?;
     // The reported length is a hint: the take() is the cap.
     let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(MAX_FILE_BYTES + 1)
+    file.take(max + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| Error::io(path, "read", e))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
+    if bytes.len() as u64 > max {
         return Err(over(bytes.len() as u64));
     }
     Ok(bytes)
@@ -104,7 +116,15 @@ pub fn regular_file(path: &Path) -> Result<std::fs::Metadata> {
 /// # Errors
 /// I/O failure, a file over the limit, or text that is not UTF-8.
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = read_bytes(path)?;
+    read_text_at_most(path, MAX_FILE_BYTES)
+}
+
+/// Reads a UTF-8 text file of at most `max` bytes.
+///
+/// # Errors
+/// As [`read_text`].
+pub fn read_text_at_most(path: &Path, max: u64) -> Result<String> {
+    let bytes = read_bytes_at_most(path, max)?;
     String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|&&b| b == b'\n').count() + 1;

@@ -49,7 +49,7 @@ pub fn read_model_file(path: &Path) -> Result<Model> {
 }
 
 fn read_model_file_nested(path: &Path, depth: u32) -> Result<Model> {
-    let text = super::read_text(path)?;
+    let text = super::read_text_at_most(path, crate::limits::MAX_TOML_BYTES)?;
     let base = path.parent().unwrap_or(Path::new("."));
     parse_model(&text, path, base, depth)
 }

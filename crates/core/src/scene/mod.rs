@@ -212,7 +212,7 @@ impl Scene {
     /// the scene names (OBJ and model files) are read too, and their errors
     /// name them.
     pub fn from_file(path: &Path) -> Result<Self> {
-        let text = crate::io::read_text(path)?;
+        let text = crate::io::read_text_at_most(path, crate::limits::MAX_TOML_BYTES)?;
         let base = path.parent().unwrap_or(Path::new("."));
         Self::from_toml(&text, path, base)
     }

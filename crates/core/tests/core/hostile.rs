@@ -354,3 +354,43 @@ fn a_true_colour_png_of_the_largest_side_decodes() {
         "{err}"
     );
 }
+
+/// Files past their limit are refused from their length (sparse files:
+/// no disk used): scene and model files at 64 MiB, whose TOML tree takes
+/// about 35 bytes of memory a byte of text, everything else at 1 GiB.
+#[test]
+fn oversized_files_are_refused_by_length() {
+    let dir = tempdir("hostile_sizes");
+    let toml_max = txtmp_core::limits::MAX_TOML_BYTES;
+    let scene = dir.join("big.toml");
+    std::fs::File::create(&scene)
+        .unwrap()
+        .set_len(toml_max + 1)
+        .unwrap();
+    let err = Scene::from_file(&scene).unwrap_err().to_string();
+    assert!(
+        err.contains(&format!("the most read is {toml_max}")),
+        "{err}"
+    );
+    let model = dir.join("big.txm");
+    std::fs::File::create(&model)
+        .unwrap()
+        .set_len(toml_max + 1)
+        .unwrap();
+    assert!(
+        read_model_file(&model)
+            .unwrap_err()
+            .to_string()
+            .contains("the most read")
+    );
+    let obj = dir.join("big.obj");
+    std::fs::File::create(&obj)
+        .unwrap()
+        .set_len(txtmp_core::limits::MAX_FILE_BYTES + 1)
+        .unwrap();
+    let err = read_obj(&obj).unwrap_err().to_string();
+    assert!(
+        err.contains("the most read is 1073741824 (1.1 GB)"),
+        "{err}"
+    );
+}
