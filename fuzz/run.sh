@@ -30,6 +30,7 @@ for f in $(find $root/crates -name '*.exr' -size -64k 2>/dev/null | head -5); do
     { printf '\1'; cat "$f"; } > "corpus/texture/exr_$(basename "$f")"
 done
 run() { # target, libFuzzer flags...
+    mkdir -p "corpus/$1"
     local t=$1; shift
     echo "== $t"
     cargo +nightly fuzz run -O "$t" "corpus/$t" -- -timeout=20 -rss_limit_mb=4096 \
