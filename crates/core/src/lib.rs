@@ -14,6 +14,7 @@ pub mod error;
 mod huge_pages;
 pub mod io;
 pub mod limits;
+pub mod mapping;
 pub mod memory;
 pub mod mesh;
 mod named;

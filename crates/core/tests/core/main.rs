@@ -15,3 +15,4 @@ mod spaces;
 mod stability;
 mod superquadric;
 mod support;
+mod templates;

@@ -1,0 +1,189 @@
+//! Templates of the two-part mapping (thesis §4, fig. 4.2): a plane,
+//! cylinder, sphere or box placed in the world, each with the (s, t)
+//! parameterization DESIGN.md fixes — the matching superquadric's own
+//! (u, v) in the template's frame (origin at its centre, z along its
+//! axis), so that a sphere template about a sphere reproduces the sphere's
+//! `uv` mapping:
+//! - sphere: s = (atan2(y, x) + π)/2π, t = (asin(z/r) + π/2)/π;
+//! - cylinder: the same s, t = (z + L/2)/L along its length L;
+//! - plane (z = 0 in its frame): s = x/W + ½, t = y/H + ½;
+//! - box: the face the point lies on, mapped as that face's plane.
+//!
+//! A point of the object is carried to the template along a line (its
+//! normal, or the ray from the centroid); [`Template::hit`] gives the
+//! template point on that line nearest to where it starts.
+
+use glam::{DMat3, DVec2, DVec3};
+
+/// The template's kind, from the layer's mapping name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TemplateShape {
+    /// `normal-plane`.
+    Plane,
+    /// `normal-cylinder`.
+    Cylinder,
+    /// `normal-sphere`.
+    Sphere,
+    /// `normal-box`.
+    Box,
+}
+
+/// A template in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Template {
+    /// Its kind.
+    pub shape: TemplateShape,
+    /// The centre of its frame.
+    pub centre: DVec3,
+    /// World from template frame: columns x, y, z (z the axis), unit and
+    /// orthogonal.
+    pub frame: DMat3,
+    /// Full extents along the frame's x, y, z: a sphere's diameter is
+    /// `size.x`, a cylinder's diameter `size.x` and length `size.z`, a
+    /// plane's width and height `size.x`, `size.y`.
+    pub size: DVec3,
+}
+
+/// The frame whose z is `axis`: x is world x made perpendicular (world y
+/// if the axis is within 25° of x), y = z × x. Along world z it is the
+/// identity, so that templates about z-up models share their (u, v).
+fn frame_about(axis: DVec3) -> DMat3 {
+    let z = axis.normalize_or(DVec3::Z);
+    let reference = if z.x.abs() > 0.9 { DVec3::Y } else { DVec3::X };
+    let x = (reference - reference.dot(z) * z).normalize();
+    DMat3::from_cols(x, z.cross(x), z)
+}
+
+/// The smallest-|λ| root of a·λ² + b·λ + c = 0, if real.
+fn nearest_root(a: f64, b: f64, c: f64) -> Option<f64> {
+    if a.abs() < 1e-300 {
+        return (b.abs() > 1e-300).then(|| -c / b);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    // The stable pair of roots.
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    let (r0, r1) = (q / a, if q == 0.0 { 0.0 } else { c / q });
+    Some(if r0.abs() <= r1.abs() { r0 } else { r1 })
+}
+
+impl Template {
+    /// A template of `shape` centred at `centre`, its axis along `axis`,
+    /// of full extents `size` in its frame.
+    #[must_use]
+    pub fn new(shape: TemplateShape, centre: DVec3, axis: DVec3, size: DVec3) -> Self {
+        Self {
+            shape,
+            centre,
+            frame: frame_about(axis),
+            size,
+        }
+    }
+
+    /// The default template of `shape` for a model whose bounding box is
+    /// `(lo, hi)`: centred on the box, its axis along the box's longest
+    /// side (z on ties, then y), its size the box's (a sphere's diameter
+    /// and a cylinder's the largest side across the axis).
+    #[must_use]
+    pub fn around(shape: TemplateShape, lo: DVec3, hi: DVec3) -> Self {
+        let ext = (hi - lo).max(DVec3::splat(f64::MIN_POSITIVE));
+        let axis = if ext.z >= ext.x && ext.z >= ext.y {
+            DVec3::Z
+        } else if ext.y >= ext.x {
+            DVec3::Y
+        } else {
+            DVec3::X
+        };
+        let t = Self::new(shape, (lo + hi) * 0.5, axis, DVec3::ONE);
+        // The box's extents in the template's frame (its axes are world
+        // axes, up to order and sign).
+        let local = (t.frame.transpose() * ext).abs();
+        let across = local.x.max(local.y);
+        let size = match shape {
+            TemplateShape::Sphere => DVec3::splat(local.max_element()),
+            TemplateShape::Cylinder => DVec3::new(across, across, local.z),
+            TemplateShape::Plane | TemplateShape::Box => local,
+        };
+        Self { size, ..t }
+    }
+
+    /// `p` (world) in the template's frame.
+    fn local(&self, p: DVec3) -> DVec3 {
+        self.frame.transpose() * (p - self.centre)
+    }
+
+    /// Where the line from `origin` along `dir` (world; need not be unit)
+    /// meets the template, the meeting nearest to `origin` (either way
+    /// along the line); `None` if it misses.
+    #[must_use]
+    pub fn hit(&self, origin: DVec3, dir: DVec3) -> Option<DVec3> {
+        let (o, d) = (self.local(origin), self.frame.transpose() * dir);
+        let h = self.size * 0.5;
+        let lambda = match self.shape {
+            TemplateShape::Sphere => nearest_root(d.dot(d), 2.0 * o.dot(d), o.dot(o) - h.x * h.x)?,
+            TemplateShape::Cylinder => {
+                let (o2, d2) = (o.truncate(), d.truncate());
+                nearest_root(d2.dot(d2), 2.0 * o2.dot(d2), o2.dot(o2) - h.x * h.x)?
+            }
+            TemplateShape::Plane => {
+                if d.z.abs() < 1e-300 {
+                    return None;
+                }
+                -o.z / d.z
+            }
+            TemplateShape::Box => {
+                // Slabs: the faces the line crosses, nearest first.
+                let mut best: Option<f64> = None;
+                for k in 0..3 {
+                    if d[k].abs() < 1e-300 {
+                        continue;
+                    }
+                    for side in [-h[k], h[k]] {
+                        let l = (side - o[k]) / d[k];
+                        let q = o + l * d;
+                        let on_face = (0..3).all(|j| j == k || q[j].abs() <= h[j] * (1.0 + 1e-12));
+                        if on_face && best.is_none_or(|b| l.abs() < b.abs()) {
+                            best = Some(l);
+                        }
+                    }
+                }
+                best?
+            }
+        };
+        lambda.is_finite().then(|| origin + lambda * dir)
+    }
+
+    /// The template's (s, t) of `p`, a point on it (world).
+    #[must_use]
+    pub fn param(&self, p: DVec3) -> DVec2 {
+        use std::f64::consts::{FRAC_PI_2, PI, TAU};
+        let q = self.local(p);
+        let h = self.size * 0.5;
+        let around = (q.y.atan2(q.x) + PI) / TAU;
+        let plane = |a: f64, ha: f64, b: f64, hb: f64| {
+            DVec2::new(a / (2.0 * ha) + 0.5, b / (2.0 * hb) + 0.5)
+        };
+        match self.shape {
+            TemplateShape::Sphere => {
+                let r = q.length().max(f64::MIN_POSITIVE);
+                DVec2::new(around, ((q.z / r).clamp(-1.0, 1.0).asin() + FRAC_PI_2) / PI)
+            }
+            TemplateShape::Cylinder => DVec2::new(around, q.z / (2.0 * h.z) + 0.5),
+            TemplateShape::Plane => plane(q.x, h.x, q.y, h.y),
+            TemplateShape::Box => {
+                // The face: the axis where the point is furthest out,
+                // relative to the box.
+                let rel = q.abs() / h.max(DVec3::splat(f64::MIN_POSITIVE));
+                if rel.x >= rel.y && rel.x >= rel.z {
+                    plane(q.y, h.y, q.z, h.z)
+                } else if rel.y >= rel.z {
+                    plane(q.x, h.x, q.z, h.z)
+                } else {
+                    plane(q.x, h.x, q.y, h.y)
+                }
+            }
+        }
+    }
+}
