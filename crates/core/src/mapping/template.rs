@@ -44,6 +44,40 @@ pub struct Template {
     pub size: DVec3,
 }
 
+/// Where a layer puts its template: each part optional, the rest from
+/// the model's bounding box ([`Template::around`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Placement {
+    /// The template's centre.
+    pub centre: Option<DVec3>,
+    /// Its axis (not zero).
+    pub axis: Option<DVec3>,
+    /// Its full extents along its frame's x, y, z (each > 0).
+    pub size: Option<DVec3>,
+}
+
+impl Placement {
+    /// Whether nothing is set.
+    #[must_use]
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// The template of `shape` this places about a model bounded by
+    /// `(lo, hi)`.
+    #[must_use]
+    pub fn resolve(&self, shape: TemplateShape, lo: DVec3, hi: DVec3) -> Template {
+        let fitted = Template::around(shape, lo, hi);
+        let frame = self.axis.map_or(fitted.frame, frame_about);
+        Template {
+            shape,
+            centre: self.centre.unwrap_or(fitted.centre),
+            frame,
+            size: self.size.unwrap_or(fitted.size),
+        }
+    }
+}
+
 /// The frame whose z is `axis`: x is world x made perpendicular (world y
 /// if the axis is within 25° of x), y = z × x. Along world z it is the
 /// identity, so that templates about z-up models share their (u, v).

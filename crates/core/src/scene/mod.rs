@@ -8,6 +8,7 @@ mod read;
 mod texture;
 mod write;
 
+pub use crate::mapping::{Placement, Ray};
 /// The filter's own choices, named in scenes; they live with the filters.
 pub use crate::sample::{Filter, FilterSpace, Level, MAX_SUPERSAMPLES, Order, Samples, Wrap};
 pub use lines::FieldLines;
@@ -153,6 +154,11 @@ pub struct Layer {
     pub wrap: Wrap,
     /// Flip t (for textures uploaded with row 0 at t = 0).
     pub flip_v: bool,
+    /// Where a `normal-*` mapping's template is (unset parts fit the
+    /// model's bounding box).
+    pub template: Placement,
+    /// The line that carries a point to a `normal-*` mapping's template.
+    pub ray: Ray,
 }
 
 impl Layer {
@@ -167,6 +173,8 @@ impl Layer {
             repeat: DVec2::ONE,
             wrap: Wrap::Repeat,
             flip_v: false,
+            template: Placement::default(),
+            ray: Ray::Normal,
         }
     }
 }

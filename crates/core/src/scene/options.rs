@@ -90,3 +90,18 @@ named_enum! {
         Solid = "solid",
     }
 }
+
+impl Mapping {
+    /// The template a `normal-*` mapping intersects.
+    #[must_use]
+    pub fn template_shape(self) -> Option<crate::mapping::TemplateShape> {
+        use crate::mapping::TemplateShape;
+        match self {
+            Self::NormalPlane => Some(TemplateShape::Plane),
+            Self::NormalCylinder => Some(TemplateShape::Cylinder),
+            Self::NormalSphere => Some(TemplateShape::Sphere),
+            Self::NormalBox => Some(TemplateShape::Box),
+            _ => None,
+        }
+    }
+}

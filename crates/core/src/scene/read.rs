@@ -7,8 +7,8 @@ use glam::{DVec2, DVec3};
 
 use super::{
     Camera, Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, Layer, Level, Light,
-    Mapping, Mode, Output, Projection, RenderOptions, Scene, SceneModel, Shading, TextureSource,
-    Wrap,
+    Mapping, Mode, Output, Placement, Projection, Ray, RenderOptions, Scene, SceneModel, Shading,
+    TextureSource, Wrap,
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
@@ -277,6 +277,26 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
         .unwrap_or(DVec2::ONE);
     let wrap = named(&mut t, "wrap", Wrap::NAMES, Wrap::from_index)?.unwrap_or(Wrap::Repeat);
     let flip_v = t.with("flip_v", |v| v.bool())?.unwrap_or(false);
+    let template = t
+        .with("template", |v| placement(&mut v.table()?))?
+        .unwrap_or_default();
+    let ray = named(&mut t, "ray", Ray::NAMES, Ray::from_index)?.unwrap_or(Ray::Normal);
+    if mapping.template_shape().is_none() {
+        for (key, set) in [
+            ("template", !template.is_default()),
+            ("ray", ray != Ray::Normal),
+        ] {
+            if set {
+                return Err(t.error(
+                    key,
+                    format!(
+                        "applies to the template mappings (normal-plane, normal-cylinder, \
+                         normal-sphere, normal-box) only, not to \"{mapping}\""
+                    ),
+                ));
+            }
+        }
+    }
     t.finish()?;
     Ok(Layer {
         texture,
@@ -285,5 +305,35 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
         repeat,
         wrap,
         flip_v,
+        template,
+        ray,
     })
+}
+
+/// A layer's `template = { centre, axis, size }`.
+fn placement(t: &mut Table<'_>) -> Result<Placement> {
+    let centre = t.with("centre", |v| camera_vec3(&v))?;
+    let axis = t.with("axis", |v| {
+        let a = camera_vec3(&v)?;
+        if a.length_squared() > 0.0 {
+            Ok(a)
+        } else {
+            Err(v.error("must not be zero"))
+        }
+    })?;
+    let size = t.with("size", |v| {
+        let s = camera_vec3(&v)?;
+        if s.min_element() > 0.0 {
+            Ok(s)
+        } else {
+            Err(v.error(format!(
+                "every extent must be positive, got [{}, {}, {}]",
+                shown(s.x),
+                shown(s.y),
+                shown(s.z)
+            )))
+        }
+    })?;
+    t.finish()?;
+    Ok(Placement { centre, axis, size })
 }

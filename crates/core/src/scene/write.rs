@@ -60,6 +60,20 @@ fn layer(out: &mut String, l: &Layer, base_dir: &Path, field: &str) -> Result<()
         l.wrap,
         l.flip_v
     );
+    if !l.template.is_default() {
+        let parts: Vec<String> = [
+            ("centre", l.template.centre),
+            ("axis", l.template.axis),
+            ("size", l.template.size),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| format!("{k} = {}", vec3(v))))
+        .collect();
+        let _ = writeln!(out, "template = {{ {} }}", parts.join(", "));
+    }
+    if l.ray != super::Ray::Normal {
+        let _ = writeln!(out, "ray = \"{}\"", l.ray);
+    }
     Ok(())
 }
 

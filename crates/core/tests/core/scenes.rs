@@ -104,6 +104,8 @@ transform = [{ translate = [1, 0, 0] }, { scale = 2 }]
 [[model.layer]]
 texture = "pictures/brick.png"
 mapping = "normal-sphere"
+template = { centre = [0.5, 0, -1e-3], axis = [1, 1, 0], size = [2, 2, 3] }
+ray = "centroid"
 transparency = 0.5
 repeat = [2, 3]
 wrap = "mirror"
@@ -335,6 +337,8 @@ k = 3
 [[model.layer]]
 texture = "pictures/brick.png"
 mapping = "normal-sphere"
+template = { centre = [0.5, 0, -1e-3], axis = [1, 1, 0], size = [2, 2, 3] }
+ray = "centroid"
 transparency = 0.5
 repeat = [2, 3]
 wrap = "mirror"

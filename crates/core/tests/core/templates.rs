@@ -226,3 +226,72 @@ fn the_default_template_fits_the_bounding_box() {
     let s = Template::around(TemplateShape::Sphere, lo, hi);
     assert_eq!(s.size, DVec3::splat(6.0));
 }
+
+#[test]
+fn a_layer_places_its_template_and_chooses_its_ray() {
+    use std::path::Path;
+    use txtmp_core::Scene;
+    use txtmp_core::scene::{Placement, Ray};
+    let text = |layer: &str| {
+        format!(
+            "[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[[model]]\nkind = \"superellipsoid\"\n[[model.layer]]\ntexture = \"checker:8:2\"\n{layer}\n"
+        )
+    };
+    let read = |layer: &str| Scene::from_toml(&text(layer), Path::new("t.toml"), Path::new("."));
+    let s = read("mapping = \"normal-cylinder\"\ntemplate = { axis = [0, 1, 0], size = [1, 1, 4] }\nray = \"reflection\"").unwrap();
+    let layer = &s.models[0].layers[0];
+    assert_eq!(layer.ray, Ray::Reflection);
+    assert_eq!(
+        layer.template,
+        Placement {
+            centre: None,
+            axis: Some(DVec3::Y),
+            size: Some(DVec3::new(1.0, 1.0, 4.0))
+        }
+    );
+    // Unset parts come from the model's bounds.
+    let t = layer.template.resolve(
+        TemplateShape::Cylinder,
+        DVec3::splat(-1.0),
+        DVec3::splat(1.0),
+    );
+    assert_eq!(
+        (t.centre, t.size, t.frame.z_axis),
+        (DVec3::ZERO, DVec3::new(1.0, 1.0, 4.0), DVec3::Y)
+    );
+    for (layer, place, words) in [
+        (
+            "template = { size = [1, 1, 1] }",
+            "t.toml:8:12: model[0].layer[0].template",
+            "normal-sphere",
+        ),
+        (
+            "mapping = \"uv\"\nray = \"centroid\"",
+            "t.toml:9:7: model[0].layer[0].ray",
+            "template mappings",
+        ),
+        (
+            "mapping = \"normal-box\"\ntemplate = { axis = [0, 0, 0] }",
+            "model[0].layer[0].template.axis",
+            "not be zero",
+        ),
+        (
+            "mapping = \"normal-box\"\ntemplate = { size = [1, 0, 1] }",
+            "model[0].layer[0].template.size",
+            "positive",
+        ),
+        (
+            "mapping = \"normal-box\"\ntemplate = { centre = [1e300, 0, 0] }",
+            "template.centre",
+            "1e15",
+        ),
+        (
+            "mapping = \"normal-box\"\ntemplate = { radius = 2 }",
+            "template.radius",
+            "unknown key",
+        ),
+    ] {
+        let err = read(layer).unwrap_err().to_string();
+        assert!(err.contains(place) && err.contains(words), "{layer}: {err}");
+    }
+}
