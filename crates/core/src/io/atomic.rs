@@ -4,7 +4,9 @@
 //! renamed over it at once — so a writer killed while writing (SIGKILL,
 //! SIGXFSZ) leaves nothing behind. Elsewhere, or on a file system without
 //! `O_TMPFILE`, a hidden `.NAME.PID.tmp` beside the target is written and
-//! renamed; a failed write removes it, a killed one cannot.
+//! renamed; a failed write removes it, a killed one cannot — so on Linux
+//! each successful write also sweeps away the `.NAME.PID.tmp` files of
+//! processes that no longer exist.
 
 use std::fs::File;
 use std::io::Write;
@@ -32,7 +34,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         let mut file = file.map_err(fail)?;
         file.write_all(bytes).map_err(fail)?;
         file.sync_all().map_err(fail)?;
-        return linux::link(&file, path, &temp_path(path)).map_err(fail);
+        linux::link(&file, path, &temp_path(path)).map_err(fail)?;
+        linux::sweep(path);
+        return Ok(());
     }
     let tmp = temp_path(path);
     let result = (|| {
@@ -102,6 +106,37 @@ mod linux {
             Ok(())
         } else {
             Err(io::Error::last_os_error())
+        }
+    }
+
+    /// Removes the `.NAME.PID.tmp` files beside `path` (NAME its file
+    /// name) whose PID is no longer a running process: what writers killed
+    /// on the fallback path (or by older txtmp versions) left. Best effort.
+    pub(super) fn sweep(path: &Path) {
+        let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else {
+            return;
+        };
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        let prefix = format!(".{}.", name.to_string_lossy());
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for entry in entries.flatten() {
+            let file = entry.file_name();
+            let file = file.to_string_lossy();
+            let pid = file
+                .strip_prefix(&prefix)
+                .and_then(|rest| rest.strip_suffix(".tmp"))
+                .and_then(|pid| pid.parse::<u32>().ok());
+            if let Some(pid) = pid
+                && !Path::new(&format!("/proc/{pid}")).exists()
+            {
+                let _ = std::fs::remove_file(entry.path());
+            }
         }
     }
 

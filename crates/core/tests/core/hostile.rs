@@ -320,6 +320,23 @@ fn atomic_writes_leave_only_the_file() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(names, ["out.bin"], "{names:?}");
+    // A dead writer's leftover (`.NAME.PID.tmp`, PID not running) is
+    // swept by the next write; a live process's and another name's stay.
+    #[cfg(target_os = "linux")]
+    {
+        let dead = dir.join(".out.bin.4294967295.tmp");
+        let live = dir.join(".out.bin.1.tmp"); // PID 1 always runs
+        let other = dir.join(".other.bin.4294967295.tmp");
+        for p in [&dead, &live, &other] {
+            std::fs::write(p, b"left").unwrap();
+        }
+        write_atomic(&path, b"third").unwrap();
+        assert!(!dead.exists(), "the dead writer's temporary was kept");
+        assert!(live.exists() && other.exists());
+        for p in [&live, &other] {
+            std::fs::remove_file(p).unwrap();
+        }
+    }
     // Into a missing folder: an error naming the file, nothing made.
     let err = write_atomic(&dir.join("no/such/out.bin"), b"x")
         .unwrap_err()
