@@ -39,11 +39,6 @@ pub fn parse_size(s: &str) -> Result<[u32; 2], String> {
     Ok([side(w)?, side(h)?])
 }
 
-/// `--memory-limit`: a size such as `8GiB` (see `txtmp_core::memory`).
-pub fn parse_memory(s: &str) -> Result<u64, String> {
-    txtmp_core::memory::parse_size(s)
-}
-
 /// Refuses to write `output` if it is one of `inputs` (the same file,
 /// under any name).
 pub fn not_an_input<'a>(

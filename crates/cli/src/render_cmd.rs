@@ -46,7 +46,7 @@ pub struct RenderArgs {
     threads: usize,
     /// Memory budget (e.g. 8GiB, 512MB), overriding the scene's
     /// `render.memory_limit` (default: half of physical memory).
-    #[arg(long, value_name = "SIZE", value_parser = crate::args::parse_memory)]
+    #[arg(long, value_name = "SIZE", value_parser = txtmp_core::memory::parse_size)]
     memory_limit: Option<u64>,
     /// Print timings and render statistics.
     #[arg(short, long)]

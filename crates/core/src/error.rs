@@ -162,6 +162,18 @@ impl Error {
         }
     }
 
+    /// The same error at `at`, its message passed through `message`; an
+    /// I/O error is returned as it is.
+    #[must_use]
+    pub fn relocated(self, at: Location, message: impl FnOnce(String) -> String) -> Self {
+        match self {
+            Self::Input { message: m, .. } => Self::input(at, message(m)),
+            Self::Limit { message: m, .. } => Self::limit(at, message(m)),
+            Self::Unsupported { message: m, .. } => Self::unsupported(at, message(m)),
+            io @ Self::Io { .. } => io,
+        }
+    }
+
     /// Fills in the file of a location that has none (used when an error
     /// from parsing a string is reported for the file it came from).
     #[must_use]

@@ -56,3 +56,10 @@ pub const MAX_THREADS: usize = 256;
 /// that the view's products stay exact in f64 and its clip coordinates
 /// finite in f32.
 pub const MAX_CAMERA_COORDINATE: f64 = 1e15;
+
+/// Whether `x` is finite in the f32 that positions, normals and (u, v)
+/// are stored in (not only in the f64 they are read and computed in).
+#[must_use]
+pub fn fits_f32(x: f64) -> bool {
+    x.is_finite() && x.abs() <= f64::from(f32::MAX)
+}

@@ -65,6 +65,21 @@ pub fn read_indexed(path: &Path) -> Result<Indexed8> {
     from_bytes(&bytes).map_err(|e| e.in_file(path))
 }
 
+/// The width and height a file's header gives (its first 20 bytes).
+///
+/// # Errors
+/// Bytes that do not start with the magic number, or are too short.
+pub(crate) fn header_size(head: &[u8]) -> Result<(u32, u32)> {
+    if head.len() < HEADER || head[..MAGIC.len()] != MAGIC {
+        return Err(Error::input(
+            Location::field("magic"),
+            "not a txtmp indexed image (wrong magic number, or shorter than its header)",
+        ));
+    }
+    let u32_at = |k: usize| u32::from_le_bytes([head[k], head[k + 1], head[k + 2], head[k + 3]]);
+    Ok((u32_at(12), u32_at(16)))
+}
+
 /// Parses the file's bytes.
 ///
 /// # Errors
@@ -87,17 +102,14 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Indexed8> {
             ),
         ));
     }
-    let u16_at = |k: usize| u16::from_le_bytes([bytes[k], bytes[k + 1]]);
-    let u32_at =
-        |k: usize| u32::from_le_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
-    let version = u16_at(8);
+    let version = u16::from_le_bytes([bytes[8], bytes[9]]);
     if version != VERSION {
         return Err(Error::unsupported(
             Location::field("version"),
             format!("version {version}; this txtmp reads version {VERSION}"),
         ));
     }
-    let (width, height) = (u32_at(12), u32_at(16));
+    let (width, height) = header_size(bytes)?;
     for (field, v) in [("width", width), ("height", height)] {
         if !(1..=MAX_IMAGE_SIDE).contains(&v) {
             return Err(Error::limit(

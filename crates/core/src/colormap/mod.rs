@@ -16,6 +16,7 @@ mod strategy;
 
 pub use adaptive::{ROUNDS, palette as adaptive_palette};
 pub use difference::{ciede2000, lab, psnr_and_delta_e};
+pub(crate) use file::header_size;
 pub use file::{MAGIC, VERSION, from_bytes, read_indexed, to_bytes, write_indexed};
 pub use map::{AMPLITUDE, display, quantize};
 pub use nearest::Nearest;

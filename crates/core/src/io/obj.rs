@@ -56,7 +56,7 @@ fn numbers<const N: usize>(
             .map_err(|_| err(line, field, format!("\"{word}\" is not a number")))?;
         // Stored as f32: finite there too (found by the OBJ fuzzer: a `vt`
         // of 2e150 passed here and failed later, far from its line).
-        if !x.is_finite() || x.abs() > f64::from(f32::MAX) {
+        if !crate::limits::fits_f32(x) {
             return Err(err(
                 line,
                 field,

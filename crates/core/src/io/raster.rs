@@ -32,11 +32,11 @@ pub fn decode_rgb8(bytes: &[u8], max_side: u32, field: &str) -> Result<(u32, u32
             format!("{w}×{h} pixels; sides must be 1 to {max_side}"),
         ));
     }
+    let max_alloc = u64::from(w) * u64::from(h) * DECODED_TEXEL_BYTES + (64 << 20);
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(max_side);
     limits.max_image_height = Some(max_side);
-    limits.max_alloc = Some(u64::from(w) * u64::from(h) * DECODED_TEXEL_BYTES + (64 << 20));
-    let max_alloc = limits.max_alloc.unwrap_or(0);
+    limits.max_alloc = Some(max_alloc);
     let mut decoder = reader()?;
     decoder.limits(limits);
     let rgb = decoder

@@ -173,7 +173,7 @@ impl Model {
             m = step.matrix() * m;
             let out = |p: glam::DVec3| {
                 let q = m.transform_point3(p);
-                q.is_nan() || q.abs().max_element() > f64::from(f32::MAX)
+                !q.to_array().into_iter().all(crate::limits::fits_f32)
             };
             if corners.clone().any(out) {
                 culprit = i;

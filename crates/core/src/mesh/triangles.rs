@@ -145,9 +145,8 @@ impl TriangleMesh {
                 "a mesh needs at least one triangle",
             ));
         }
-        // Stored as f32: finite there, not only in f64.
-        let f32_range = |p: &DVec3| p.is_finite() && p.abs().max_element() <= f64::from(f32::MAX);
-        if let Some(k) = self.positions.iter().position(|p| !f32_range(p)) {
+        let fits = |xs: &[f64]| xs.iter().all(|&x| crate::limits::fits_f32(x));
+        if let Some(k) = self.positions.iter().position(|p| !fits(&p.to_array())) {
             return Err(ParamError::new(
                 "vertices",
                 format!("vertex {k} is not finite (or beyond ±3.4e38, the f32 range)"),
@@ -169,9 +168,7 @@ impl TriangleMesh {
                     format!("{} uv pairs for {n} vertices", uvs.len()),
                 ));
             }
-            let f32_range =
-                |uv: &DVec2| uv.is_finite() && uv.abs().max_element() <= f64::from(f32::MAX);
-            if let Some(k) = uvs.iter().position(|uv| !f32_range(uv)) {
+            if let Some(k) = uvs.iter().position(|uv| !fits(&uv.to_array())) {
                 return Err(ParamError::new(
                     "uvs",
                     format!("uv {k} is not finite (or beyond ±3.4e38, the f32 range)"),

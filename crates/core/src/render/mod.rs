@@ -224,7 +224,7 @@ impl Renderer {
     /// this release does not implement yet (mappings other than `uv`).
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
-        check_size(w, h).map_err(|e| relocate(e, "output.size"))?;
+        check_size(w, h).map_err(|e| e.relocated(Location::field("output.size"), |m| m))?;
         budget::check(scene)?;
         let opts = &scene.render;
         let mut sources: Vec<&TextureSource> = Vec::new();
@@ -336,38 +336,15 @@ impl Renderer {
 /// the file it was read from kept in the message.
 fn at_layer(e: Error, field: &str) -> Error {
     let at = Location::field(field);
-    match e {
-        Error::Io { path, source, .. } => {
-            Error::input(at, format!("cannot read {}: {source}", path.display()))
-        }
-        other => {
-            // The loader's own field `texture` is the layer's: said once.
-            let place = other.location().map(|l| {
-                let mut l = l.clone();
-                if l.field.as_deref() == Some("texture") {
-                    l.field = None;
-                }
-                l.to_string()
-            });
-            let place = place.map_or_else(String::new, |p| format!("{p}: "));
-            match other {
-                Error::Input { message, .. } => Error::input(at, format!("{place}{message}")),
-                Error::Limit { message, .. } => Error::limit(at, format!("{place}{message}")),
-                Error::Unsupported { message, .. } => {
-                    Error::unsupported(at, format!("{place}{message}"))
-                }
-                io => io,
-            }
-        }
+    if let Error::Io { path, source, .. } = e {
+        return Error::input(at, format!("cannot read {}: {source}", path.display()));
     }
-}
-
-fn relocate(e: Error, field: &str) -> Error {
-    match e {
-        Error::Input { message, .. } => Error::input(Location::field(field), message),
-        Error::Limit { message, .. } => Error::limit(Location::field(field), message),
-        other => other,
+    // The loader's own field `texture` is the layer's: said once.
+    let mut place = e.location().cloned().unwrap_or_default();
+    if place.field.as_deref() == Some("texture") {
+        place.field = None;
     }
+    e.relocated(at, |m| format!("{place}: {m}"))
 }
 
 /// How near the eye the nearest model may come: the distance to the nearest

@@ -41,13 +41,12 @@ pub(super) fn dimensions(path: &Path) -> Result<(u32, u32)> {
         .map(str::to_ascii_lowercase);
     let size = match ext.as_deref() {
         Some("txi") => {
-            let mut head = [0u8; 20];
-            let mut f = std::fs::File::open(path).map_err(|e| Error::io(path, "read", e))?;
-            std::io::Read::read_exact(&mut f, &mut head)
-                .map_err(|_| undecodable("shorter than a .txi header"))?;
-            let at =
-                |k: usize| u32::from_le_bytes([head[k], head[k + 1], head[k + 2], head[k + 3]]);
-            Ok((at(12), at(16)))
+            use std::io::Read;
+            let mut head = Vec::with_capacity(20);
+            std::fs::File::open(path)
+                .and_then(|f| f.take(20).read_to_end(&mut head))
+                .map_err(|e| Error::io(path, "read", e))?;
+            crate::colormap::header_size(&head)
         }
         Some("exr") => exr::prelude::MetaData::read_from_file(path, false)
             .map_err(undecodable)
