@@ -50,28 +50,66 @@ impl Estimate {
     }
 }
 
+/// The distinct textures of a scene, each once: what `prepare` builds a
+/// [`Tables`] for.
+pub(crate) struct Distinct<'a> {
+    /// The texture.
+    pub source: &'a TextureSource,
+    /// The distinct wraps its layers use, in the order first used.
+    pub wraps: Vec<Wrap>,
+    /// The first layer that names it: `model[k].layer[l].texture`.
+    pub field: String,
+}
+
+/// Each distinct texture of `scene` once, and for every layer (by model,
+/// then layer) the index of its texture in that list.
+pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<usize>>) {
+    let mut seen: Vec<Distinct<'_>> = Vec::new();
+    let index = scene
+        .models
+        .iter()
+        .enumerate()
+        .map(|(k, m)| {
+            m.layers
+                .iter()
+                .enumerate()
+                .map(
+                    |(l, layer)| match seen.iter().position(|d| *d.source == layer.texture) {
+                        Some(i) => {
+                            if !seen[i].wraps.contains(&layer.wrap) {
+                                seen[i].wraps.push(layer.wrap);
+                            }
+                            i
+                        }
+                        None => {
+                            seen.push(Distinct {
+                                source: &layer.texture,
+                                wraps: vec![layer.wrap],
+                                field: format!("model[{k}].layer[{l}].texture"),
+                            });
+                            seen.len() - 1
+                        }
+                    },
+                )
+                .collect()
+        })
+        .collect();
+    (seen, index)
+}
+
 /// What `scene` will take in memory, estimated from sizes alone; reads
 /// image headers, nothing more.
 ///
 /// # Errors
 /// A texture whose header cannot be read, named by its layer.
 pub fn estimate(scene: &Scene) -> Result<Estimate> {
+    estimate_of(scene, &distinct_textures(scene).0)
+}
+
+fn estimate_of(scene: &Scene, seen: &[Distinct<'_>]) -> Result<Estimate> {
     let mut est = Estimate::default();
     let opts = &scene.render;
-    // Each distinct texture once, with the distinct wraps it is used with.
-    let mut seen: Vec<(&TextureSource, Vec<Wrap>, String)> = Vec::new();
     for (k, m) in scene.models.iter().enumerate() {
-        for (l, layer) in m.layers.iter().enumerate() {
-            match seen.iter_mut().find(|(s, ..)| **s == layer.texture) {
-                Some((_, wraps, _)) if !wraps.contains(&layer.wrap) => wraps.push(layer.wrap),
-                Some(_) => {}
-                None => seen.push((
-                    &layer.texture,
-                    vec![layer.wrap],
-                    format!("model[{k}].layer[{l}].texture"),
-                )),
-            }
-        }
         let (v, t) = m.model.geometry.mesh_size();
         let bytes = v
             .saturating_mul(VERTEX_BYTES)
@@ -82,7 +120,12 @@ pub fn estimate(scene: &Scene) -> Result<Estimate> {
             bytes,
         );
     }
-    for (source, wraps, field) in &seen {
+    for Distinct {
+        source,
+        wraps,
+        field,
+    } in seen
+    {
         let (w, h) = source.dimensions().map_err(|e| super::at_layer(e, field))?;
         let bytes = Tables::estimate_bytes(w, h, opts.filter, opts.filter_space, wraps.len());
         est.textures = est.textures.saturating_add(bytes);
@@ -96,11 +139,12 @@ pub fn estimate(scene: &Scene) -> Result<Estimate> {
     Ok(est)
 }
 
-/// Refuses `scene` if its estimate is over its memory limit.
+/// Refuses `scene` if its estimate of `textures` (its distinct textures)
+/// and the rest is over its memory limit.
 ///
 /// # Errors
 /// The estimate, its parts and the limit, at `render.memory_limit`.
-pub(crate) fn check(scene: &Scene) -> Result<()> {
+pub(crate) fn check(scene: &Scene, textures: &[Distinct<'_>]) -> Result<()> {
     let (limit, whose) = match scene.render.memory_limit {
         Some(l) => (l, "render.memory_limit"),
         None => (
@@ -108,7 +152,7 @@ pub(crate) fn check(scene: &Scene) -> Result<()> {
             "the default, half of this machine's memory",
         ),
     };
-    let est = estimate(scene)?;
+    let est = estimate_of(scene, textures)?;
     if est.total() <= limit {
         return Ok(());
     }

@@ -34,7 +34,7 @@ use glam::{DVec3, Vec3};
 use crate::error::{Error, Location, Result};
 use crate::mesh::Mesh;
 use crate::sample::Tables;
-use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, TextureSource, Wrap};
+use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, Wrap};
 use crate::view::View;
 use pool::Pool;
 
@@ -225,10 +225,21 @@ impl Renderer {
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         check_size(w, h).map_err(|e| e.relocated(Location::field("output.size"), |m| m))?;
-        budget::check(scene)?;
+        let (distinct, texture_of) = budget::distinct_textures(scene);
+        budget::check(scene, &distinct)?;
         let opts = &scene.render;
-        let mut sources: Vec<&TextureSource> = Vec::new();
-        let mut textures: Vec<Tables> = Vec::new();
+        let textures = distinct
+            .iter()
+            .map(|d| {
+                let texture = d.source.texture().map_err(|e| at_layer(e, &d.field))?;
+                Ok(Tables::for_layers(
+                    texture,
+                    opts.filter,
+                    opts.filter_space,
+                    &d.wraps,
+                ))
+            })
+            .collect::<Result<Vec<_>>>()?;
         let mut models = Vec::with_capacity(scene.models.len());
         for (k, m) in scene.models.iter().enumerate() {
             let mesh = m.model.world_mesh().map_err(|e| {
@@ -243,26 +254,8 @@ impl Renderer {
                         format!("mapping {} is not implemented yet; use uv", layer.mapping),
                     ));
                 }
-                let texture = match sources.iter().position(|s| **s == layer.texture) {
-                    Some(i) => {
-                        textures[i].add_wrap(opts.filter, layer.wrap);
-                        i
-                    }
-                    None => {
-                        let field = format!("model[{k}].layer[{l}].texture");
-                        let texture = layer.texture.texture().map_err(|e| at_layer(e, &field))?;
-                        textures.push(Tables::for_layers(
-                            texture,
-                            opts.filter,
-                            opts.filter_space,
-                            &[layer.wrap],
-                        ));
-                        sources.push(&layer.texture);
-                        textures.len() - 1
-                    }
-                };
                 layers.push(PreparedLayer {
-                    texture,
+                    texture: texture_of[k][l],
                     wrap: layer.wrap,
                     repeat: [layer.repeat.x as f32, layer.repeat.y as f32],
                     flip_v: layer.flip_v,
