@@ -156,6 +156,15 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
             stats.samples_magnified,
             stats.blends
         );
+        let mapped =
+            stats.template_hits + stats.reflections + stats.noise_octaves + stats.irradiance;
+        if mapped > 0 {
+            eprintln!(
+                "mappings: {} template intersections, {} reflection lookups, {} noise octaves, \
+                 {} irradiance lookups",
+                stats.template_hits, stats.reflections, stats.noise_octaves, stats.irradiance
+            );
+        }
     }
     Ok(())
 }

@@ -36,6 +36,20 @@ fn main() {
     println!("render allocates nothing after the first frame: ok");
 }
 
+/// A supertoroid, moved (so its templates live in its own frame), with a
+/// layer of each of `layers` (a checker unless a layer names its texture).
+fn mapped(layers: &[&str]) -> String {
+    let mut text = String::from(
+        "[[model]]\nkind = \"supertoroid\"\nk = 2\nsegments = [64, 32]\n\
+         transform = [{ rotate = { axis = [1, 0, 0], angle_deg = 30 } }]\n",
+    );
+    for l in layers {
+        let texture = if l.contains("texture") { "" } else { "texture = \"checker:256:16\"\n" };
+        text.push_str(&format!("[[model.layer]]\n{texture}{l}\n"));
+    }
+    text
+}
+
 fn render_allocates_nothing_after_the_first_frame() {
     let base = "[output]\nsize = [200, 150]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n";
     let torus = "[[model]]\nkind = \"supertoroid\"\nk = 2\nsegments = [64, 32]\n[[model.layer]]\ntexture = \"checker:64:8\"\n[[model.layer]]\ntexture = \"checker:32:2\"\ntransparency = 0.5\n";
@@ -53,6 +67,23 @@ fn render_allocates_nothing_after_the_first_frame() {
         format!("{base}[render]\nfilter = \"auto:0.75\"\n{fine}"),
         format!("{base}[render]\nfilter = \"auto:1\"\n{fine}"),
         format!("{base}[render]\nfilter = \"sat\"\nfilter_space = \"linear\"\n{fine}"),
+        // Every mapping of §4: templates by each ray, environments of each
+        // finish, the extruded template and a procedural solid.
+        format!("{base}[render]\nfilter = \"ewa\"\n{}", mapped(&[
+            "mapping = \"normal-sphere\"",
+            "mapping = \"normal-box\"\nray = \"centroid\"\ntransparency = 0.5",
+            "mapping = \"normal-cylinder\"\nray = \"reflection\"\ntransparency = 0.5",
+        ])),
+        format!("{base}[render]\nfilter = \"trilinear\"\n{}", mapped(&[
+            "texture = \"sky:64\"\nmapping = \"environment\"",
+            "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"glossy\"\nroughness = 0.2\ntransparency = 0.5",
+            "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"diffuse\"\ntransparency = 0.5",
+        ])),
+        format!("{base}[render]\nfilter = \"sat\"\n{}", mapped(&[
+            "mapping = \"solid\"",
+            "texture = \"marble:3\"\nmapping = \"solid\"\ntransparency = 0.5",
+            "texture = \"checker3d:4\"\nmapping = \"solid\"\ntransparency = 0.5",
+        ])),
     ];
     for threads in [1, 2, 3] {
         let renderer = Renderer::new(threads);

@@ -103,6 +103,26 @@ fn nearest_root(a: f64, b: f64, c: f64) -> Option<f64> {
     Some(if r0.abs() <= r1.abs() { r0 } else { r1 })
 }
 
+/// The smallest non-negative root of a·λ² + b·λ + c = 0, if any.
+fn first_ahead(a: f64, b: f64, c: f64) -> Option<f64> {
+    if a.abs() < 1e-300 {
+        let l = -c / b;
+        return (b.abs() > 1e-300 && l >= 0.0).then_some(l);
+    }
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let q = -0.5 * (b + b.signum() * disc.sqrt());
+    let (r0, r1) = (q / a, if q == 0.0 { 0.0 } else { c / q });
+    let (lo, hi) = (r0.min(r1), r0.max(r1));
+    if lo >= 0.0 {
+        Some(lo)
+    } else {
+        (hi >= 0.0).then_some(hi)
+    }
+}
+
 impl Template {
     /// A template of `shape` centred at `centre`, its axis along `axis`,
     /// of full extents `size` in its frame.
@@ -118,12 +138,21 @@ impl Template {
 
     /// The default template of `shape` for a model whose bounding box is
     /// `(lo, hi)`: centred on the box, its axis along the box's longest
-    /// side (z on ties, then y), its size the box's (a sphere's diameter
+    /// side (z on ties, then y) — a plane's along its shortest, so that it
+    /// lies across the other two — its size the box's (a sphere's diameter
     /// and a cylinder's the largest side across the axis).
     #[must_use]
     pub fn around(shape: TemplateShape, lo: DVec3, hi: DVec3) -> Self {
         let ext = (hi - lo).max(DVec3::splat(f64::MIN_POSITIVE));
-        let axis = if ext.z >= ext.x && ext.z >= ext.y {
+        let axis = if shape == TemplateShape::Plane {
+            if ext.z <= ext.x && ext.z <= ext.y {
+                DVec3::Z
+            } else if ext.y <= ext.x {
+                DVec3::Y
+            } else {
+                DVec3::X
+            }
+        } else if ext.z >= ext.x && ext.z >= ext.y {
             DVec3::Z
         } else if ext.y >= ext.x {
             DVec3::Y
@@ -143,29 +172,68 @@ impl Template {
         Self { size, ..t }
     }
 
-    /// `p` (world) in the template's frame.
-    fn local(&self, p: DVec3) -> DVec3 {
+    /// `p` in the template's frame.
+    #[must_use]
+    pub fn local(&self, p: DVec3) -> DVec3 {
         self.frame.transpose() * (p - self.centre)
     }
 
-    /// Where the line from `origin` along `dir` (world; need not be unit)
-    /// meets the template, the meeting nearest to `origin` (either way
-    /// along the line); `None` if it misses.
+    /// Which face of a box template the point `q` (in the template's
+    /// frame) lies on: 0, 1, 2 for the faces across x, y, z — the axis
+    /// where it is furthest out relative to the box.
+    #[must_use]
+    pub fn face(&self, q: DVec3) -> usize {
+        let rel = q.abs() / (self.size * 0.5).max(DVec3::splat(f64::MIN_POSITIVE));
+        if rel.x >= rel.y && rel.x >= rel.z {
+            0
+        } else if rel.y >= rel.z {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// Where the line from `origin` along `dir` (need not be unit) meets
+    /// the template, the meeting nearest to `origin` (either way along
+    /// the line); `None` if it misses.
     #[must_use]
     pub fn hit(&self, origin: DVec3, dir: DVec3) -> Option<DVec3> {
+        self.meet(origin, dir, false)
+    }
+
+    /// Where the ray from `origin` along `dir` first meets the template
+    /// ahead of `origin` (a reflected ray travels one way); `None` if it
+    /// misses.
+    #[must_use]
+    pub fn hit_ahead(&self, origin: DVec3, dir: DVec3) -> Option<DVec3> {
+        self.meet(origin, dir, true)
+    }
+
+    fn meet(&self, origin: DVec3, dir: DVec3, ahead: bool) -> Option<DVec3> {
+        let root = |a: f64, b: f64, c: f64| {
+            if ahead {
+                first_ahead(a, b, c)
+            } else {
+                nearest_root(a, b, c)
+            }
+        };
         let (o, d) = (self.local(origin), self.frame.transpose() * dir);
         let h = self.size * 0.5;
         let lambda = match self.shape {
-            TemplateShape::Sphere => nearest_root(d.dot(d), 2.0 * o.dot(d), o.dot(o) - h.x * h.x)?,
+            TemplateShape::Sphere => root(d.dot(d), 2.0 * o.dot(d), o.dot(o) - h.x * h.x)?,
             TemplateShape::Cylinder => {
                 let (o2, d2) = (o.truncate(), d.truncate());
-                nearest_root(d2.dot(d2), 2.0 * o2.dot(d2), o2.dot(o2) - h.x * h.x)?
+                root(d2.dot(d2), 2.0 * o2.dot(d2), o2.dot(o2) - h.x * h.x)?
             }
             TemplateShape::Plane => {
                 if d.z.abs() < 1e-300 {
                     return None;
                 }
-                -o.z / d.z
+                let l = -o.z / d.z;
+                if ahead && l < 0.0 {
+                    return None;
+                }
+                l
             }
             TemplateShape::Box => {
                 // Slabs: the faces the line crosses, nearest first.
@@ -178,7 +246,8 @@ impl Template {
                         let l = (side - o[k]) / d[k];
                         let q = o + l * d;
                         let on_face = (0..3).all(|j| j == k || q[j].abs() <= h[j] * (1.0 + 1e-12));
-                        if on_face && best.is_none_or(|b| l.abs() < b.abs()) {
+                        if on_face && !(ahead && l < 0.0) && best.is_none_or(|b| l.abs() < b.abs())
+                        {
                             best = Some(l);
                         }
                     }
@@ -206,18 +275,11 @@ impl Template {
             }
             TemplateShape::Cylinder => DVec2::new(around, q.z / (2.0 * h.z) + 0.5),
             TemplateShape::Plane => plane(q.x, h.x, q.y, h.y),
-            TemplateShape::Box => {
-                // The face: the axis where the point is furthest out,
-                // relative to the box.
-                let rel = q.abs() / h.max(DVec3::splat(f64::MIN_POSITIVE));
-                if rel.x >= rel.y && rel.x >= rel.z {
-                    plane(q.y, h.y, q.z, h.z)
-                } else if rel.y >= rel.z {
-                    plane(q.x, h.x, q.z, h.z)
-                } else {
-                    plane(q.x, h.x, q.y, h.y)
-                }
-            }
+            TemplateShape::Box => match self.face(q) {
+                0 => plane(q.y, h.y, q.z, h.z),
+                1 => plane(q.x, h.x, q.z, h.z),
+                _ => plane(q.x, h.x, q.y, h.y),
+            },
         }
     }
 }

@@ -1,7 +1,7 @@
 //! A model: one surface description (the parameters, not its triangles)
 //! and the transformation steps that place it in the world.
 
-use glam::DMat4;
+use glam::{DMat4, Vec3};
 
 use super::{BSplineSurface, BezierSurface, Mesh, Shape, Superquadric, Transform, TriangleMesh};
 use crate::error::ParamError;
@@ -134,6 +134,15 @@ impl Model {
     /// (`a`, `control_points`, `vertices`), a step that overflows is named
     /// by its index and kind.
     pub fn world_mesh(&self) -> Result<Mesh, ParamError> {
+        self.world_mesh_and_object_bounds().map(|(mesh, _)| mesh)
+    }
+
+    /// As [`Model::world_mesh`], with the bounds of the mesh before its
+    /// transform (in object space): what the mappings' templates fit.
+    ///
+    /// # Errors
+    /// As [`Model::world_mesh`].
+    pub fn world_mesh_and_object_bounds(&self) -> Result<(Mesh, Option<(Vec3, Vec3)>), ParamError> {
         // The geometry checks itself as it tessellates.
         self.transform.iter().try_for_each(Transform::validate)?;
         let mesh = self.geometry.to_mesh()?;
@@ -144,12 +153,13 @@ impl Model {
                  the f32 they are stored in",
             ));
         }
+        let bounds = mesh.bounds();
         if self.transform.is_empty() {
-            return Ok(mesh);
+            return Ok((mesh, bounds));
         }
         let world = mesh.transformed(&self.world_from_object());
         if world.is_finite() {
-            return Ok(world);
+            return Ok((world, bounds));
         }
         Err(ParamError::new("transform", self.overflowing_step(&mesh)))
     }

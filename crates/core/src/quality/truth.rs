@@ -156,7 +156,13 @@ pub fn exact(prepared: &Prepared) -> Result<Reference> {
     }
     let plane = Plane::of(prepared)?;
     let layer = &prepared.models[0].layers[0];
-    let tables = &prepared.textures[layer.texture];
+    let crate::render::Source::Texture {
+        texture, map: None, ..
+    } = layer.source
+    else {
+        return Err(not_exact("the layer's mapping must be uv"));
+    };
+    let tables = &prepared.textures[texture];
     let area = AreaTexture::new(&tables.texture);
     let (tw, th) = (
         f64::from(tables.texture.width()),

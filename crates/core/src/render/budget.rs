@@ -3,10 +3,11 @@
 //! model's mesh (from its parameters) and the frame, weighed against
 //! `render.memory_limit` (default: half of physical memory).
 
+use super::layers::LayerTexture;
 use crate::error::{Error, Location, Result};
 use crate::memory::{default_limit, format_bytes};
 use crate::sample::Tables;
-use crate::scene::{Scene, TextureSource, Wrap};
+use crate::scene::{Filter, Scene, TextureSource, Wrap};
 
 /// Heap bytes a vertex takes while a model is prepared and drawn: the
 /// object- and world-space copies, the weld map of the normals and the
@@ -59,11 +60,28 @@ pub(crate) struct Distinct<'a> {
     pub wraps: Vec<Wrap>,
     /// The first layer that names it: `model[k].layer[l].texture`.
     pub field: String,
+    /// Whether a layer filters it (every layer but a diffuse
+    /// environment's, which reads only its irradiance): else it needs no
+    /// filter tables.
+    pub filtered: bool,
+}
+
+impl Distinct<'_> {
+    /// The filter its tables serve: the scene's, or point sampling (no
+    /// tables) when no layer filters it.
+    pub fn filter(&self, scene_filter: Filter) -> Filter {
+        if self.filtered {
+            scene_filter
+        } else {
+            Filter::Point
+        }
+    }
 }
 
 /// Each distinct texture of `scene` once, and for every layer (by model,
-/// then layer) the index of its texture in that list.
-pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<usize>>) {
+/// then layer) the index of its texture in that list (or the solid
+/// texture it names, which has no texels).
+pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<LayerTexture>>) {
     let mut seen: Vec<Distinct<'_>> = Vec::new();
     let index = scene
         .models
@@ -73,24 +91,32 @@ pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<us
             m.layers
                 .iter()
                 .enumerate()
-                .map(
-                    |(l, layer)| match seen.iter().position(|d| *d.source == layer.texture) {
-                        Some(i) => {
-                            if !seen[i].wraps.contains(&layer.wrap) {
-                                seen[i].wraps.push(layer.wrap);
+                .map(|(l, layer)| {
+                    if let TextureSource::Solid(solid) = layer.texture {
+                        return LayerTexture::Solid(solid);
+                    }
+                    let filtered = !layer.is_diffuse_environment();
+                    LayerTexture::Texels(
+                        match seen.iter().position(|d| *d.source == layer.texture) {
+                            Some(i) => {
+                                if !seen[i].wraps.contains(&layer.wrap) {
+                                    seen[i].wraps.push(layer.wrap);
+                                }
+                                seen[i].filtered |= filtered;
+                                i
                             }
-                            i
-                        }
-                        None => {
-                            seen.push(Distinct {
-                                source: &layer.texture,
-                                wraps: vec![layer.wrap],
-                                field: format!("model[{k}].layer[{l}].texture"),
-                            });
-                            seen.len() - 1
-                        }
-                    },
-                )
+                            None => {
+                                seen.push(Distinct {
+                                    source: &layer.texture,
+                                    wraps: vec![layer.wrap],
+                                    field: format!("model[{k}].layer[{l}].texture"),
+                                    filtered,
+                                });
+                                seen.len() - 1
+                            }
+                        },
+                    )
+                })
                 .collect()
         })
         .collect();
@@ -120,17 +146,14 @@ fn estimate_of(scene: &Scene, seen: &[Distinct<'_>]) -> Result<Estimate> {
             bytes,
         );
     }
-    for Distinct {
-        source,
-        wraps,
-        field,
-    } in seen
-    {
+    for d in seen {
+        let (source, field) = (d.source, &d.field);
         let (w, h) = source.dimensions().map_err(|e| super::at_layer(e, field))?;
-        let bytes = Tables::estimate_bytes(w, h, opts.filter, opts.filter_space, wraps.len());
+        let filter = d.filter(opts.filter);
+        let bytes = Tables::estimate_bytes(w, h, filter, opts.filter_space, d.wraps.len());
         est.textures = est.textures.saturating_add(bytes);
         est.add(
-            || format!("{field} ({source}, {w}×{h}, with {})", opts.filter),
+            || format!("{field} ({source}, {w}×{h}, with {filter})"),
             bytes,
         );
     }

@@ -89,6 +89,10 @@ pub(super) fn render(
     stats.samples = counts.samples;
     stats.samples_magnified = counts.magnified;
     stats.blends = counts.blends;
+    stats.template_hits = counts.lookups.template_hits;
+    stats.reflections = counts.lookups.reflections;
+    stats.noise_octaves = counts.lookups.octaves;
+    stats.irradiance = counts.lookups.irradiance;
     stats.cancelled = control.cancel.load(Ordering::Relaxed);
     Ok(stats)
 }
@@ -293,12 +297,7 @@ fn draw_bands(
         Cut::new(&mut target.depth, band_len),
         Cut::new(coverage, band_len),
     );
-    let (shaded, samples, magnified, blends) = (
-        AtomicU64::new(0),
-        AtomicU64::new(0),
-        AtomicU64::new(0),
-        AtomicU64::new(0),
-    );
+    let totals: [AtomicU64; Counts::LEN] = std::array::from_fn(|_| AtomicU64::new(0));
     pool.for_each_chunk_mut(p.bands(), cuts, &|b, (color, depth, coverage)| {
         if control.cancel.load(Ordering::Relaxed) {
             return;
@@ -334,18 +333,12 @@ fn draw_bands(
                 rows: &mut rows,
             }),
         };
-        shaded.fetch_add(c.shaded, Ordering::Relaxed);
-        samples.fetch_add(c.samples, Ordering::Relaxed);
-        magnified.fetch_add(c.magnified, Ordering::Relaxed);
-        blends.fetch_add(c.blends, Ordering::Relaxed);
+        for (t, v) in totals.iter().zip(c.to_array()) {
+            t.fetch_add(v, Ordering::Relaxed);
+        }
         control.bands_done.fetch_add(1, Ordering::Relaxed);
     });
-    Counts {
-        shaded: shaded.into_inner(),
-        samples: samples.into_inner(),
-        magnified: magnified.into_inner(),
-        blends: blends.into_inner(),
-    }
+    Counts::from_array(totals.map(AtomicU64::into_inner))
 }
 
 /// [`shade_band`] with the scene's sampler, through
@@ -383,6 +376,7 @@ fn shade_band<'t, S: Sampler>(
         depth_only: wire,
         pending: Pending::new(),
         counts: Counts::default(),
+        y0,
     };
     let shaded = band(tris.clone(), y0, y1, w, p.perspective, &mut op);
     op.flush();

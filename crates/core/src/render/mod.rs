@@ -19,6 +19,7 @@
 pub mod budget;
 mod clip;
 mod frame;
+mod layers;
 mod pool;
 mod raster;
 mod shade;
@@ -27,14 +28,17 @@ pub mod write;
 
 pub use target::{Target, check_size};
 
+pub(crate) use layers::{PreparedLayer, Source};
+
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
-use glam::{DVec3, Vec3};
+use glam::{DAffine3, DVec3, Vec3};
 
 use crate::error::{Error, Location, Result};
+use crate::mapping::surface::Eye;
 use crate::mesh::Mesh;
 use crate::sample::Tables;
-use crate::scene::{Filter, Hidden, Mapping, Mode, Scene, Shading, Wrap};
+use crate::scene::{Filter, Hidden, Mode, Scene, Shading};
 use crate::view::View;
 use pool::Pool;
 
@@ -71,6 +75,16 @@ pub struct RenderStats {
     /// Layer colours blended over the one below (0 when every pixel's
     /// layers are one opaque layer).
     pub blends: u64,
+    /// Lines met with a mapping template, the footprint's differences
+    /// included (0 without `normal-*` layers).
+    pub template_hits: u64,
+    /// Reflected view rays looked up: environment layers and templates
+    /// reached by `ray = "reflection"`, differences included.
+    pub reflections: u64,
+    /// Noise octaves evaluated by procedural solid textures.
+    pub noise_octaves: u64,
+    /// Irradiance evaluations of diffuse environment layers.
+    pub irradiance: u64,
     /// Whether the frame was cancelled (bands not drawn keep the background).
     pub cancelled: bool,
 }
@@ -99,17 +113,6 @@ pub struct Control {
     pub bands_done: AtomicUsize,
 }
 
-/// A layer ready to sample.
-#[derive(Clone, Debug)]
-pub(crate) struct PreparedLayer {
-    pub texture: usize,
-    pub wrap: Wrap,
-    pub repeat: [f32; 2],
-    pub flip_v: bool,
-    /// Weight of what lies below, in 1/256 (transparency · 256).
-    pub keep: u32,
-}
-
 /// A model ready to draw: its world-space mesh and layers.
 #[derive(Clone, Debug)]
 pub(crate) struct PreparedModel {
@@ -121,6 +124,10 @@ pub(crate) struct PreparedModel {
 #[derive(Clone, Debug)]
 pub struct Prepared {
     pub(crate) view: View,
+    /// What recovers the surface at a pixel, for the mappings of §4.
+    pub(crate) eye: Eye,
+    /// Whether any layer reads the surface (any mapping but `uv`).
+    pub(crate) surface: bool,
     pub(crate) models: Vec<PreparedModel>,
     pub(crate) textures: Vec<Tables>,
     pub(crate) background: [u8; 3],
@@ -220,8 +227,8 @@ impl Renderer {
     /// Prepares `scene`: meshes in world space, each texture once, the view.
     ///
     /// # Errors
-    /// A size out of range, a texture that cannot be loaded, or an option
-    /// this release does not implement yet (mappings other than `uv`).
+    /// A size out of range, a texture that cannot be loaded, a scene over
+    /// the memory limit.
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         check_size(w, h).map_err(|e| e.relocated(Location::field("output.size"), |m| m))?;
@@ -234,7 +241,7 @@ impl Renderer {
                 let texture = d.source.texture().map_err(|e| at_layer(e, &d.field))?;
                 Ok(Tables::for_layers(
                     texture,
-                    opts.filter,
+                    d.filter(opts.filter),
                     opts.filter_space,
                     &d.wraps,
                 ))
@@ -242,26 +249,23 @@ impl Renderer {
             .collect::<Result<Vec<_>>>()?;
         let mut models = Vec::with_capacity(scene.models.len());
         for (k, m) in scene.models.iter().enumerate() {
-            let mesh = m.model.world_mesh().map_err(|e| {
+            let (mesh, bounds) = m.model.world_mesh_and_object_bounds().map_err(|e| {
                 let field = format!("model[{k}].{}", e.field);
                 e.at(Location::field(field))
             })?;
-            let mut layers = Vec::with_capacity(m.layers.len());
-            for (l, layer) in m.layers.iter().enumerate() {
-                if layer.mapping != Mapping::Uv {
-                    return Err(Error::unsupported(
-                        Location::field(format!("model[{k}].layer[{l}].mapping")),
-                        format!("mapping {} is not implemented yet; use uv", layer.mapping),
-                    ));
-                }
-                layers.push(PreparedLayer {
-                    texture: texture_of[k][l],
-                    wrap: layer.wrap,
-                    repeat: [layer.repeat.x as f32, layer.repeat.y as f32],
-                    flip_v: layer.flip_v,
-                    keep: (layer.transparency * 256.0).round() as u32,
-                });
-            }
+            let (lo, hi) = bounds.unwrap_or_default();
+            let place = layers::Placing {
+                lo: lo.as_dvec3(),
+                hi: hi.as_dvec3(),
+                object: (!m.model.transform.is_empty())
+                    .then(|| DAffine3::from_mat4(m.model.world_from_object().inverse())),
+            };
+            let layers = m
+                .layers
+                .iter()
+                .zip(&texture_of[k])
+                .map(|(layer, &t)| layers::prepare_layer(layer, t, &textures, &place))
+                .collect();
             models.push(PreparedModel { mesh, layers });
         }
         let bounds = bounding_sphere(&models);
@@ -275,7 +279,13 @@ impl Renderer {
                 .push(triangle_start.last().copied().unwrap_or(0) + m.mesh.triangles.len());
         }
         let light = &scene.light;
+        let camera = &scene.camera;
+        let surface = models
+            .iter()
+            .any(|m| m.layers.iter().any(PreparedLayer::needs_surface));
         Ok(Prepared {
+            eye: Eye::new(&view, camera.eye, camera.target - camera.eye),
+            surface,
             view,
             models,
             textures,

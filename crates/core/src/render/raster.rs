@@ -11,7 +11,8 @@
 //! perspective-correct (through 1/w) or affinely; the normal only for pixel
 //! operations that ask for it. The footprint — (u, v) and its derivatives
 //! along x and y — is computed here, in [`Setup::footprint`], and nowhere
-//! else.
+//! else; so are the screen derivatives of depth and of the unit normal
+//! that the mappings of §4 difference ([`Fragment::dz`], [`Fragment::dn`]).
 
 use glam::{Vec2, Vec3};
 
@@ -171,9 +172,12 @@ pub(crate) struct Fragment {
     /// Gouraud intensity.
     pub shade: f32,
     /// Unit normal (zero unless asked for).
-    // Read by the tests now, and by the mapping ops that will ask for it.
-    #[cfg_attr(not(test), allow(dead_code))]
     pub normal: Vec3,
+    /// ∂(z/w)/∂x and ∂(z/w)/∂y (zero unless the surface is asked for).
+    pub dz: Vec2,
+    /// ∂n/∂x and ∂n/∂y of the unit normal (zero unless the surface is
+    /// asked for).
+    pub dn: [Vec3; 2],
 }
 
 /// Per-pixel work: decides (by depth) whether to take a fragment and
@@ -189,6 +193,11 @@ pub(crate) trait PixelOp {
     /// Handles the fragment at column `x` of the current row; returns
     /// whether the pixel was shaded.
     fn pixel(&mut self, x: usize, model: u32, frag: &Fragment) -> bool;
+    /// Whether fragments need the surface: the unit normal with its
+    /// derivatives and the derivatives of depth (for the mappings of §4).
+    fn needs_surface(&self) -> bool {
+        false
+    }
 }
 
 /// Σ a_k·w_k over a triangle's three vertices.
@@ -250,7 +259,7 @@ impl Setup {
 
     /// The fragment at barycentrics `l`.
     #[inline]
-    fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool) -> Fragment {
+    fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool, surface: bool) -> Fragment {
         let z = dot(&self.z, &l);
         let qq = dot(&self.q, &l);
         let inv = 1.0 / qq;
@@ -263,19 +272,45 @@ impl Setup {
         } else {
             (Vec2::ZERO, Vec2::ZERO)
         };
-        let normal = if normal {
-            (self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2]).normalize_or_zero()
-        } else {
-            Vec3::ZERO
-        };
-        Fragment {
+        let mut frag = Fragment {
             z,
             uv,
             d_dx,
             d_dy,
             shade,
-            normal,
+            ..Fragment::default()
+        };
+        if surface {
+            self.surface(l, qq, &mut frag);
+        } else if normal {
+            frag.normal =
+                (self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2]).normalize_or_zero();
         }
+        frag
+    }
+
+    /// The unit normal n̂ = n/|n| at barycentrics `l` (n = Σ nq·λ / Q) with
+    /// its screen derivatives — ∂n̂ = (∂n − n̂(n̂·∂n))/|n|, ∂n by the
+    /// quotient rule as in [`Setup::footprint`] — and those of depth.
+    #[inline]
+    fn surface(&self, l: [f32; 3], qq: f32, frag: &mut Fragment) {
+        let inv = 1.0 / qq;
+        let nsum = self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2];
+        let n = nsum * inv;
+        let len = n.length();
+        if len <= 0.0 || !len.is_finite() {
+            return;
+        }
+        let unit = n / len;
+        let d = |dl: &[f32; 3]| {
+            let qx = dot(&self.q, dl);
+            let nx = self.nq[0] * dl[0] + self.nq[1] * dl[1] + self.nq[2] * dl[2];
+            let dn = (nx * qq - nsum * qx) * (inv * inv);
+            (dn - unit * unit.dot(dn)) / len
+        };
+        frag.normal = unit;
+        frag.dn = [d(&self.dl_dx), d(&self.dl_dy)];
+        frag.dz = Vec2::new(dot(&self.z, &self.dl_dx), dot(&self.z, &self.dl_dy));
     }
 
     /// The footprint's derivatives (thesis §5.4): with u = N/Q for planes
@@ -307,10 +342,11 @@ impl Setup {
         let step = self.e.map(|e| e.a * ONE);
         let bias = self.e.map(|e| e.bias);
         let mut shaded = 0;
+        let surface = op.needs_surface();
         for x in x0..=x1 {
             if (ev[0] + bias[0]) | (ev[1] + bias[1]) | (ev[2] + bias[2]) >= 0 {
                 let l = ev.map(|e| e as f32 * self.inv_area);
-                let frag = self.fragment(l, P::NEEDS_DERIVATIVES, P::NEEDS_NORMAL);
+                let frag = self.fragment(l, P::NEEDS_DERIVATIVES, P::NEEDS_NORMAL, surface);
                 shaded += u64::from(op.pixel(x as usize, model, &frag));
             }
             for k in 0..3 {

@@ -8,8 +8,12 @@
 //! per call (vector code), and are written in arrival order when the batch
 //! fills, the model changes or the band ends ([`Shade::flush`]).
 
+use glam::Vec2;
+
 use super::raster::{Fragment, PixelOp};
-use super::{Prepared, PreparedLayer};
+use super::{Prepared, PreparedLayer, Source};
+use crate::mapping::Lookups;
+use crate::mapping::surface::Surface;
 use crate::sample::{Footprint, Sampler};
 
 /// The colour of a surface without texture layers.
@@ -61,16 +65,66 @@ pub(super) struct Shade<'a, 'b, S> {
     pub depth_only: bool,
     pub pending: Pending,
     pub counts: Counts,
+    /// The band's first row.
+    pub y0: u32,
 }
 
 /// What a band did (see `RenderStats`): the shading counts its samples,
-/// the magnified ones and its blends; the band adds the pixels shaded.
+/// the magnified ones, its blends and the mappings' work; the band adds
+/// the pixels shaded.
 #[derive(Clone, Copy, Default)]
 pub(super) struct Counts {
     pub shaded: u64,
     pub samples: u64,
     pub magnified: u64,
     pub blends: u64,
+    pub lookups: Lookups,
+}
+
+impl Counts {
+    /// How many numbers a `Counts` holds.
+    pub const LEN: usize = 8;
+
+    /// Its numbers in a fixed order (for summing across bands).
+    pub fn to_array(self) -> [u64; Self::LEN] {
+        let l = self.lookups;
+        [
+            self.shaded,
+            self.samples,
+            self.magnified,
+            self.blends,
+            l.template_hits,
+            l.reflections,
+            l.octaves,
+            l.irradiance,
+        ]
+    }
+
+    /// The inverse of [`Counts::to_array`].
+    pub fn from_array(a: [u64; Self::LEN]) -> Self {
+        let [
+            shaded,
+            samples,
+            magnified,
+            blends,
+            template_hits,
+            reflections,
+            octaves,
+            irradiance,
+        ] = a;
+        Self {
+            shaded,
+            samples,
+            magnified,
+            blends,
+            lookups: Lookups {
+                template_hits,
+                reflections,
+                octaves,
+                irradiance,
+            },
+        }
+    }
 }
 
 /// Blends `new` over `below`, keeping `keep`/256 of what lies below.
@@ -83,51 +137,110 @@ fn blend(below: [u8; 3], new: [u8; 3], keep: u32) -> [u8; 3] {
     out
 }
 
-/// The footprint of `layer` at a fragment, in that texture's texels.
+/// The footprint of `layer` at texture coordinates `st` with derivatives
+/// `d_dx`, `d_dy` (per unit texture), in that texture's texels.
 #[inline]
-fn footprint(layer: &PreparedLayer, w: u32, h: u32, frag: &Fragment) -> Footprint {
+fn footprint(layer: &PreparedLayer, w: u32, h: u32, st: Vec2, d_dx: Vec2, d_dy: Vec2) -> Footprint {
     let (sw, sh) = (layer.repeat[0] * w as f32, layer.repeat[1] * h as f32);
     let (t, dir) = if layer.flip_v {
-        (1.0 - frag.uv.y, -1.0)
+        (1.0 - st.y, -1.0)
     } else {
-        (frag.uv.y, 1.0)
+        (st.y, 1.0)
     };
     Footprint {
-        s: frag.uv.x * sw,
+        s: st.x * sw,
         t: t * sh,
-        d_dx: [frag.d_dx.x * sw, dir * frag.d_dx.y * sh],
-        d_dy: [frag.d_dy.x * sw, dir * frag.d_dy.y * sh],
+        d_dx: [d_dx.x * sw, dir * d_dx.y * sh],
+        d_dy: [d_dy.x * sw, dir * d_dy.y * sh],
     }
 }
 
 impl<S: Sampler> Shade<'_, '_, S> {
+    /// The surface at each waiting pixel, for the mappings that read it.
+    fn surfaces(&self, out: &mut [Surface]) {
+        let w = self.p.view.size[0] as usize;
+        let pending = &self.pending;
+        for ((s, &i), f) in out.iter_mut().zip(&pending.index).zip(&pending.frag) {
+            let (x, y) = (i % w, self.y0 as usize + i / w);
+            *s = self
+                .p
+                .eye
+                .surface(x as f64 + 0.5, y as f64 + 0.5, f.z, f.dz, f.normal, f.dn);
+        }
+    }
+
     /// Samples, blends, shades and writes the waiting pixels.
     pub(super) fn flush(&mut self) {
         let n = std::mem::take(&mut self.pending.n);
         if n == 0 {
             return;
         }
+        let layers = &self.p.models[self.pending.model as usize].layers;
+        let mut surfaces = [Surface::default(); BATCH];
+        if layers.iter().any(PreparedLayer::needs_surface) {
+            self.surfaces(&mut surfaces[..n]);
+        }
+        let surfaces = &surfaces[..n];
         let pending = &self.pending;
         let frags = &pending.frag[..n];
         let mut color = [BASE; BATCH];
         let mut texel = [[0u8; 3]; BATCH];
         let mut fps = [Footprint::default(); BATCH];
-        for layer in &self.p.models[pending.model as usize].layers {
-            let tex = &self.p.textures[layer.texture];
-            let (w, h) = (tex.texture.width(), tex.texture.height());
-            for (fp, frag) in fps.iter_mut().zip(frags) {
-                *fp = footprint(layer, w, h, frag);
-            }
-            self.counts.samples += n as u64;
-            if S::NEEDS_DERIVATIVES {
-                let magnified = fps[..n].iter().filter(|fp| !fp.is_minified()).count();
-                self.counts.magnified += magnified as u64;
+        let mut covered = [true; BATCH];
+        for layer in layers {
+            match &layer.source {
+                Source::Texture { texture, map } => {
+                    let tex = &self.p.textures[*texture];
+                    let (w, h) = (tex.texture.width(), tex.texture.height());
+                    match map {
+                        None => {
+                            for (fp, frag) in fps.iter_mut().zip(frags) {
+                                *fp = footprint(layer, w, h, frag.uv, frag.d_dx, frag.d_dy);
+                            }
+                        }
+                        Some(map) => {
+                            let counts = &mut self.counts;
+                            for ((fp, s), hit) in fps.iter_mut().zip(surfaces).zip(&mut covered) {
+                                let c = map.coords(s, S::NEEDS_DERIVATIVES, &mut counts.lookups);
+                                *hit = c.is_some();
+                                let c = c.unwrap_or_default();
+                                *fp = footprint(
+                                    layer,
+                                    w,
+                                    h,
+                                    c.st.as_vec2(),
+                                    c.d_dx.as_vec2(),
+                                    c.d_dy.as_vec2(),
+                                );
+                            }
+                        }
+                    }
+                    self.counts.samples += n as u64;
+                    if S::NEEDS_DERIVATIVES {
+                        let magnified = fps[..n].iter().filter(|fp| !fp.is_minified()).count();
+                        self.counts.magnified += magnified as u64;
+                    }
+                    tex.sample_batch(&self.sampler, layer.wrap, &fps[..n], &mut texel[..n]);
+                }
+                Source::Irradiance(irradiance) => {
+                    for (t, s) in texel.iter_mut().zip(surfaces) {
+                        *t = irradiance.color(s.at.n);
+                    }
+                    self.counts.lookups.irradiance += n as u64;
+                }
+                Source::Solid(solid) => {
+                    for (t, s) in texel.iter_mut().zip(surfaces) {
+                        *t = solid.color(s, &mut self.counts.lookups.octaves);
+                    }
+                }
             }
             if layer.keep != 0 {
                 self.counts.blends += n as u64;
             }
-            tex.sample_batch(&self.sampler, layer.wrap, &fps[..n], &mut texel[..n]);
-            for (c, &t) in color.iter_mut().zip(&texel[..n]) {
+            for ((c, &t), hit) in color.iter_mut().zip(&texel[..n]).zip(&mut covered) {
+                if !std::mem::replace(hit, true) {
+                    continue; // the layer misses here: what lies below shows
+                }
                 *c = if layer.keep == 0 {
                     t
                 } else {
@@ -151,6 +264,10 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
 
     fn set_row(&mut self, offset: usize) {
         self.rows.row = offset;
+    }
+
+    fn needs_surface(&self) -> bool {
+        self.p.surface && !self.depth_only
     }
 
     #[inline]

@@ -8,7 +8,7 @@ mod read;
 mod texture;
 mod write;
 
-pub use crate::mapping::{Placement, Ray};
+pub use crate::mapping::{Finish, Placement, Ray};
 /// The filter's own choices, named in scenes; they live with the filters.
 pub use crate::sample::{Filter, FilterSpace, Level, MAX_SUPERSAMPLES, Order, Samples, Wrap};
 pub use lines::FieldLines;
@@ -159,6 +159,10 @@ pub struct Layer {
     pub template: Placement,
     /// The line that carries a point to a `normal-*` mapping's template.
     pub ray: Ray,
+    /// How an `environment` layer reflects its environment.
+    pub finish: Finish,
+    /// A `glossy` environment's lobe width in radians (0 to π/2).
+    pub roughness: f64,
 }
 
 impl Layer {
@@ -175,7 +179,15 @@ impl Layer {
             flip_v: false,
             template: Placement::default(),
             ray: Ray::Normal,
+            finish: Finish::Mirror,
+            roughness: 0.0,
         }
+    }
+
+    /// Whether the layer reads only its environment's irradiance.
+    #[must_use]
+    pub fn is_diffuse_environment(&self) -> bool {
+        self.mapping == Mapping::Environment && self.finish == Finish::Diffuse
     }
 }
 

@@ -6,9 +6,9 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{
-    Camera, Colormap, Dither, Filter, FilterSpace, Hidden, Interpolation, Layer, Level, Light,
-    Mapping, Mode, Output, Placement, Projection, Ray, RenderOptions, Scene, SceneModel, Shading,
-    TextureSource, Wrap,
+    Camera, Colormap, Dither, Filter, FilterSpace, Finish, Hidden, Interpolation, Layer, Level,
+    Light, Mapping, Mode, Output, Placement, Projection, Ray, RenderOptions, Scene, SceneModel,
+    Shading, TextureSource, Wrap,
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
@@ -281,21 +281,59 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
         .with("template", |v| placement(&mut v.table()?))?
         .unwrap_or_default();
     let ray = named(&mut t, "ray", Ray::NAMES, Ray::from_index)?.unwrap_or(Ray::Normal);
-    if mapping.template_shape().is_none() {
-        for (key, set) in [
-            ("template", !template.is_default()),
-            ("ray", ray != Ray::Normal),
-        ] {
-            if set {
-                return Err(t.error(
-                    key,
-                    format!(
-                        "applies to the template mappings (normal-plane, normal-cylinder, \
-                         normal-sphere, normal-box) only, not to \"{mapping}\""
-                    ),
-                ));
+    let finish =
+        named(&mut t, "finish", Finish::NAMES, Finish::from_index)?.unwrap_or(Finish::Mirror);
+    let roughness = t
+        .with("roughness", |v| {
+            let r = v.f64()?;
+            if (0.0..=std::f64::consts::FRAC_PI_2).contains(&r) {
+                Ok(r)
+            } else {
+                Err(v.error(format!("must be in [0, π/2] radians, got {}", shown(r))))
             }
+        })?
+        .unwrap_or(0.0);
+    let templated = mapping.template_shape().is_some();
+    let environment = mapping == Mapping::Environment;
+    for (key, set, applies, to) in [
+        (
+            "template",
+            !template.is_default(),
+            templated || mapping == Mapping::Solid,
+            "the template mappings (normal-plane, normal-cylinder, normal-sphere, normal-box) \
+             and solid",
+        ),
+        (
+            "ray",
+            ray != Ray::Normal,
+            templated,
+            "the template mappings (normal-plane, normal-cylinder, normal-sphere, normal-box)",
+        ),
+        (
+            "finish",
+            finish != Finish::Mirror,
+            environment,
+            "environment",
+        ),
+        ("roughness", roughness != 0.0, environment, "environment"),
+    ] {
+        if set && !applies {
+            return Err(t.error(key, format!("applies to {to} only, not to \"{mapping}\"")));
         }
+    }
+    if roughness != 0.0 && finish != Finish::Glossy {
+        return Err(t.error(
+            "roughness",
+            format!("applies to finish = \"glossy\" only, not to \"{finish}\""),
+        ));
+    }
+    if matches!(texture, TextureSource::Solid(_)) && mapping != Mapping::Solid {
+        return Err(t.error(
+            "texture",
+            format!(
+                "{texture} is a solid texture: it needs mapping = \"solid\", not \"{mapping}\""
+            ),
+        ));
     }
     t.finish()?;
     Ok(Layer {
@@ -307,6 +345,8 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
         flip_v,
         template,
         ray,
+        finish,
+        roughness,
     })
 }
 

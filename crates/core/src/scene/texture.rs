@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::limits::MAX_TEXTURE_SIDE;
 
 /// A layer's texture.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum TextureSource {
     /// An image file (PNG, JPEG, EXR or the thesis's format), resolved
@@ -30,6 +30,17 @@ pub enum TextureSource {
         /// Side in texels, 2 to [`MAX_TEXTURE_SIDE`].
         size: u32,
     },
+    /// `sky:SIZE`: a 2·SIZE × SIZE lat-long environment (world z up): a
+    /// sky brightening towards the horizon with a sun disc, over ground
+    /// checked 24 × 6 in longitude and latitude.
+    Sky {
+        /// Height in texels, 2 to [`MAX_TEXTURE_SIDE`]/2.
+        size: u32,
+    },
+    /// A procedural solid texture (`noise:…`, `marble:…`, `wood:…`,
+    /// `checker3d:…`, see [`crate::mapping::solid::Solid`]): for
+    /// `mapping = "solid"` only; it has no texels.
+    Solid(crate::mapping::solid::Solid),
     /// A texture held in memory (the app's paint brush canvas): mapped
     /// as it is, without a file. Scene files cannot name one; writing a
     /// scene that holds one is an error.
@@ -42,8 +53,9 @@ pub enum TextureSource {
 }
 
 impl TextureSource {
-    /// Parses a layer's `texture` string: `checker:SIZE:CHECKS`, or else an
-    /// image path relative to `base_dir`.
+    /// Parses a layer's `texture` string: `checker:SIZE:CHECKS`,
+    /// `zoneplate:SIZE`, `sky:SIZE`, a solid texture, or else an image path relative
+    /// to `base_dir`.
     ///
     /// # Errors
     /// A malformed `checker:` description, or an empty path.
@@ -71,6 +83,21 @@ impl TextureSource {
                 format!("\"{text}\": expected zoneplate:SIZE with 2 ≤ SIZE ≤ {MAX_TEXTURE_SIDE}")
             });
         }
+        if let Some(rest) = text.strip_prefix("sky:") {
+            let size = rest
+                .parse()
+                .ok()
+                .filter(|s| (2..=MAX_TEXTURE_SIDE / 2).contains(s));
+            return size.map(|size| Self::Sky { size }).ok_or_else(|| {
+                format!(
+                    "\"{text}\": expected sky:SIZE with 2 ≤ SIZE ≤ {}",
+                    MAX_TEXTURE_SIDE / 2
+                )
+            });
+        }
+        if let Some(solid) = crate::mapping::solid::Solid::parse(text) {
+            return solid.map(Self::Solid);
+        }
         if text.is_empty() {
             return Err("an empty texture path".into());
         }
@@ -89,23 +116,30 @@ impl TextureSource {
         match self {
             Self::Checker { size, checks } => Ok(Texture::checker(*size, *checks)),
             Self::Zoneplate { size } => Ok(Texture::zoneplate(*size)),
+            Self::Sky { size } => crate::mapping::environment::sky(*size),
             Self::Image(path) => Texture::load(path),
             Self::Memory { texture, .. } => Ok((**texture).clone()),
+            Self::Solid(solid) => Err(crate::error::Error::input(
+                crate::error::Location::field("texture"),
+                format!("{solid} is a solid texture: it has no image"),
+            )),
         }
     }
 }
 
 impl TextureSource {
     /// The texture's size in texels without making it: a file's header,
-    /// a procedural texture's size.
+    /// a procedural texture's size (0 × 0 for a solid texture).
     ///
     /// # Errors
     /// As [`crate::texture::Texture::file_dimensions`].
     pub fn dimensions(&self) -> crate::error::Result<(u32, u32)> {
         match self {
             Self::Checker { size, .. } | Self::Zoneplate { size } => Ok((*size, *size)),
+            Self::Sky { size } => Ok((2 * size, *size)),
             Self::Image(path) => crate::texture::Texture::file_dimensions(path),
             Self::Memory { texture, .. } => Ok((texture.width(), texture.height())),
+            Self::Solid(_) => Ok((0, 0)),
         }
     }
 }
@@ -117,8 +151,10 @@ impl std::fmt::Display for TextureSource {
         match self {
             Self::Checker { size, checks } => write!(f, "checker:{size}:{checks}"),
             Self::Zoneplate { size } => write!(f, "zoneplate:{size}"),
+            Self::Sky { size } => write!(f, "sky:{size}"),
             Self::Image(path) => write!(f, "{}", path.display()),
             Self::Memory { name, .. } => write!(f, "memory:{name}"),
+            Self::Solid(solid) => write!(f, "{solid}"),
         }
     }
 }

@@ -74,6 +74,12 @@ fn layer(out: &mut String, l: &Layer, base_dir: &Path, field: &str) -> Result<()
     if l.ray != super::Ray::Normal {
         let _ = writeln!(out, "ray = \"{}\"", l.ray);
     }
+    if l.finish != super::Finish::Mirror {
+        let _ = writeln!(out, "finish = \"{}\"", l.finish);
+    }
+    if l.roughness != 0.0 {
+        let _ = writeln!(out, "roughness = {}", num(l.roughness));
+    }
     Ok(())
 }
 

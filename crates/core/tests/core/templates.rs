@@ -225,6 +225,16 @@ fn the_default_template_fits_the_bounding_box() {
     assert_eq!(t.centre, DVec3::new(4.0, 1.0, 0.5));
     let s = Template::around(TemplateShape::Sphere, lo, hi);
     assert_eq!(s.size, DVec3::splat(6.0));
+    // A plane lies across the two longest sides: its axis is the shortest.
+    let p = Template::around(
+        TemplateShape::Plane,
+        DVec3::new(-1.0, -1.0, 0.0),
+        DVec3::new(1.0, 1.0, 0.0),
+    );
+    assert_eq!(p.frame.z_axis, DVec3::Z);
+    assert_eq!((p.size.x, p.size.y), (2.0, 2.0));
+    let p = Template::around(TemplateShape::Plane, lo, hi);
+    assert_eq!(p.frame.z_axis, DVec3::X);
 }
 
 #[test]

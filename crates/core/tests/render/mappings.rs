@@ -1,0 +1,392 @@
+//! Every mapping of §4 against a ray cast written here in f64: the scene
+//! is a flat square (exact as a mesh) or a finely tessellated sphere, the
+//! texture an index image whose texel (i, j) has colour (4i, 4j, 128), so
+//! a point-sampled frame says which texel each pixel took; the ray cast
+//! computes, from the camera, the surface and the mapping's own formulas
+//! (DESIGN.md's parameterizations, not the library's code), which texel it
+//! should be.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::sync::Arc;
+
+use txtmp_core::Scene;
+use txtmp_core::glam::{DVec2, DVec3};
+use txtmp_core::scene::TextureSource;
+use txtmp_core::texture::Texture;
+
+use super::support::{render, scene};
+
+/// Side of the index texture in texels.
+const N: u32 = 64;
+
+/// The index texture: texel (i, j), j the row from the top, is (4i, 4j, 128).
+fn index_texture() -> Texture {
+    let rows: Vec<[u8; 3]> = (0..N * N)
+        .map(|k| [(4 * (k % N)) as u8, (4 * (k / N)) as u8, 128])
+        .collect();
+    Texture::from_top_rows(N, N, &rows).unwrap()
+}
+
+/// The texel (i, j) a colour of the index texture names.
+fn decode(c: [u8; 3]) -> Option<(i64, i64)> {
+    (c[2] == 128 && c[0].is_multiple_of(4) && c[1].is_multiple_of(4))
+        .then(|| (i64::from(c[0] / 4), i64::from(c[1] / 4)))
+}
+
+/// The texel point sampling takes at (s, t), repeated: column ⌊s·N⌋, row
+/// from the top N − 1 − ⌊t·N⌋.
+fn texel_of(st: DVec2) -> (i64, i64) {
+    let n = f64::from(N);
+    let i = (st.x.rem_euclid(1.0) * n).floor() as i64 % i64::from(N);
+    let k = (st.y.rem_euclid(1.0) * n).floor() as i64 % i64::from(N);
+    (i, i64::from(N) - 1 - k)
+}
+
+/// A pinhole camera as the scene file describes it: eye, target, world
+/// z up, vertical field of view; or a parallel one of a world height.
+struct Camera {
+    eye: DVec3,
+    forward: DVec3,
+    right: DVec3,
+    up: DVec3,
+    /// tan(fov/2) for a pinhole; `None` with the parallel height.
+    tan_half: Option<f64>,
+    height: f64,
+    size: [u32; 2],
+}
+
+impl Camera {
+    fn new(eye: DVec3, target: DVec3, fov_deg: Option<f64>, height: f64, size: [u32; 2]) -> Self {
+        let forward = (target - eye).normalize();
+        let right = forward.cross(DVec3::Z).normalize();
+        Self {
+            eye,
+            forward,
+            right,
+            up: right.cross(forward),
+            tan_half: fov_deg.map(|f| (f.to_radians() / 2.0).tan()),
+            height,
+            size,
+        }
+    }
+
+    fn toml(&self) -> String {
+        let v = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
+        let target = self.eye + self.forward;
+        match self.tan_half {
+            Some(t) => format!(
+                "eye = {}\ntarget = {}\nfov_y_deg = {}",
+                v(self.eye),
+                v(target),
+                (t.atan() * 2.0).to_degrees()
+            ),
+            None => format!(
+                "projection = \"axonometric\"\nheight = {}\neye = {}\ntarget = {}",
+                self.height,
+                v(self.eye),
+                v(target)
+            ),
+        }
+    }
+
+    /// The ray through the centre of pixel (x, y): origin and unit direction.
+    fn ray(&self, x: u32, y: u32) -> (DVec3, DVec3) {
+        let [w, h] = self.size.map(f64::from);
+        let nx = (f64::from(x) + 0.5) / w * 2.0 - 1.0;
+        let ny = 1.0 - (f64::from(y) + 0.5) / h * 2.0;
+        let aspect = w / h;
+        match self.tan_half {
+            Some(t) => {
+                let d = self.forward + self.right * (nx * t * aspect) + self.up * (ny * t);
+                (self.eye, d.normalize())
+            }
+            None => {
+                let half = self.height / 2.0;
+                let o = self.eye + self.right * (nx * half * aspect) + self.up * (ny * half);
+                (o, self.forward)
+            }
+        }
+    }
+}
+
+/// The sphere's (s, t) of `q` relative to its centre (DESIGN.md).
+fn sphere_st(q: DVec3) -> DVec2 {
+    DVec2::new(
+        (q.y.atan2(q.x) + PI) / TAU,
+        ((q.z / q.length()).asin() + FRAC_PI_2) / PI,
+    )
+}
+
+/// Reflects `v` about the unit normal `n`.
+fn reflect(v: DVec3, n: DVec3) -> DVec3 {
+    v - 2.0 * v.dot(n) * n
+}
+
+/// How a frame agreed with the ray cast.
+#[derive(Debug)]
+struct Agreement {
+    /// Pixels both the frame and the ray cast cover.
+    both: usize,
+    /// Of those, the same texel.
+    exact: usize,
+    /// The largest texel distance of the rest (s wrapping).
+    worst: i64,
+    /// Pixels the ray cast textures but the frame shows as background or
+    /// a miss, and the other way round.
+    disputed: usize,
+}
+
+impl Agreement {
+    fn check(&self, what: &str) {
+        assert!(self.both > 2000, "{what}: {self:?}");
+        let share = self.exact as f64 / self.both as f64;
+        assert!(share >= 0.995, "{what}: {share:.4} exact, {self:?}");
+        assert!(self.worst <= 1, "{what}: {self:?}");
+        // Coverage differs only along the square's edges.
+        assert!(self.disputed * 50 < self.both, "{what}: {self:?}");
+    }
+}
+
+/// Renders `scene` (its one layer's texture replaced by the index
+/// texture, point-sampled) and compares each pixel with `cast`'s (s, t)
+/// for the ray through it (`None`: no texture there).
+fn agree(mut s: Scene, cam: &Camera, cast: impl Fn(DVec3, DVec3) -> Option<DVec2>) -> Agreement {
+    s.models[0].layers[0].texture = TextureSource::Memory {
+        name: "index".into(),
+        texture: Arc::new(index_texture()),
+    };
+    let (t, _) = render(&s, 2);
+    let [w, h] = cam.size;
+    let mut a = Agreement {
+        both: 0,
+        exact: 0,
+        worst: 0,
+        disputed: 0,
+    };
+    for y in 0..h {
+        for x in 0..w {
+            let got = decode(t.color()[(y * w + x) as usize]);
+            let (o, d) = cam.ray(x, y);
+            let want = cast(o, d).map(texel_of);
+            match (got, want) {
+                (Some(g), Some(e)) => {
+                    a.both += 1;
+                    if g == e {
+                        a.exact += 1;
+                    } else {
+                        let di = (g.0 - e.0).rem_euclid(i64::from(N));
+                        let di = di.min(i64::from(N) - di);
+                        a.worst = a.worst.max(di.max((g.1 - e.1).abs()));
+                    }
+                }
+                (None, None) => {}
+                _ => a.disputed += 1,
+            }
+        }
+    }
+    a
+}
+
+const SIZE: [u32; 2] = [200, 150];
+
+fn oblique() -> Camera {
+    Camera::new(
+        DVec3::new(0.3, -2.2, 1.6),
+        DVec3::ZERO,
+        Some(50.0),
+        0.0,
+        SIZE,
+    )
+}
+
+/// The square [−1, 1]² in z = 0 (normal +z), with `transform` and one
+/// layer of `layer`, seen by `cam`.
+fn square_scene(cam: &Camera, transform: &str, layer: &str) -> Scene {
+    scene(&format!(
+        "[output]\nsize = [{}, {}]\nbackground = [0, 0, 0]\n[camera]\n{}\n[render]\nfilter = \"point\"\nshading = \"none\"\nculling = false\n\
+         [[model]]\nkind = \"mesh\"\nvertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]\ntriangles = [[0, 1, 2], [0, 2, 3]]\n{transform}\n\
+         [[model.layer]]\ntexture = \"checker:8:2\"\n{layer}\n",
+        cam.size[0],
+        cam.size[1],
+        cam.toml()
+    ))
+}
+
+/// Where the ray (o, d) meets the square z = 0, |x|, |y| ≤ 1.
+fn on_square(o: DVec3, d: DVec3) -> Option<DVec3> {
+    let l = -o.z / d.z;
+    let p = o + d * l;
+    (l > 0.0 && p.x.abs() <= 1.0 && p.y.abs() <= 1.0).then_some(p)
+}
+
+#[test]
+fn normal_plane_by_default_lies_across_the_square() {
+    let cam = oblique();
+    let a = agree(
+        square_scene(&cam, "", "mapping = \"normal-plane\""),
+        &cam,
+        |o, d| on_square(o, d).map(|p| DVec2::new(p.x / 2.0 + 0.5, p.y / 2.0 + 0.5)),
+    );
+    a.check("normal-plane");
+}
+
+#[test]
+fn normal_sphere_meets_the_sphere_above_each_point() {
+    let cam = oblique();
+    let layer = "mapping = \"normal-sphere\"\ntemplate = { centre = [0, 0, -0.5], axis = [0, 0, 1], size = [3, 3, 3] }";
+    // The normal is +z: the vertical line through (x, y) meets the sphere
+    // of radius 1.5 about (0, 0, −0.5) nearest the point at its top.
+    let cast = |o, d| {
+        let p = on_square(o, d)?;
+        let z = -0.5 + (2.25 - p.x * p.x - p.y * p.y).sqrt();
+        Some(sphere_st(DVec3::new(p.x, p.y, z + 0.5)))
+    };
+    agree(square_scene(&cam, "", layer), &cam, cast).check("normal-sphere");
+}
+
+#[test]
+fn normal_cylinder_about_x_meets_it_above_each_point() {
+    let cam = oblique();
+    let layer = "mapping = \"normal-cylinder\"\ntemplate = { centre = [0, 0, -1], axis = [1, 0, 0], size = [3, 3, 4] }";
+    // The frame about x: its x is world y (x made perpendicular to x is
+    // nothing, so y), its y = z × x = world z. The vertical line meets the
+    // cylinder of radius 1.5 about the line y = 0, z = −1 at its top.
+    let cast = |o, d| {
+        let p = on_square(o, d)?;
+        let up = (2.25 - p.y * p.y).sqrt();
+        let (qx, qy, qz) = (p.y, up, p.x);
+        Some(DVec2::new((qy.atan2(qx) + PI) / TAU, qz / 4.0 + 0.5))
+    };
+    agree(square_scene(&cam, "", layer), &cam, cast).check("normal-cylinder");
+}
+
+#[test]
+fn normal_box_meets_its_nearer_face() {
+    let cam = oblique();
+    let layer = "mapping = \"normal-box\"\ntemplate = { centre = [0, 0, 0.2], axis = [0, 0, 1], size = [3, 3, 1] }";
+    // Faces at z = 0.7 and z = −0.3: the lower is nearer; it maps as the
+    // plane across z, s = x/3 + ½, t = y/3 + ½.
+    let cast = |o, d| on_square(o, d).map(|p| DVec2::new(p.x / 3.0 + 0.5, p.y / 3.0 + 0.5));
+    agree(square_scene(&cam, "", layer), &cam, cast).check("normal-box");
+}
+
+#[test]
+fn the_centroid_ray_runs_out_from_the_centre() {
+    let cam = oblique();
+    let layer = "mapping = \"normal-sphere\"\nray = \"centroid\"\ntemplate = { centre = [0, 0, 1], axis = [0, 0, 1], size = [4, 4, 4] }";
+    // From the centroid (the origin) through (x, y, 0): the horizontal
+    // line meets the sphere of radius 2 about (0, 0, 1) at distance √3
+    // from the axis, nearest the point on its own side.
+    let cast = |o, d| {
+        let p = on_square(o, d)?;
+        let r = p.truncate().length();
+        if r < 1e-9 {
+            return None;
+        }
+        let h = p * (3f64.sqrt() / r);
+        Some(sphere_st(h - DVec3::Z))
+    };
+    let a = agree(square_scene(&cam, "", layer), &cam, cast);
+    a.check("centroid");
+}
+
+#[test]
+fn the_reflected_ray_meets_the_sphere_ahead() {
+    let cam = oblique();
+    let layer = "mapping = \"normal-sphere\"\nray = \"reflection\"\ntemplate = { centre = [0, 0, 0], axis = [0, 0, 1], size = [8, 8, 8] }";
+    let cast = |o, d| {
+        let p = on_square(o, d)?;
+        let r = reflect(d, DVec3::Z);
+        // |p + λr|² = 16, the root ahead.
+        let (b, c) = (p.dot(r), p.dot(p) - 16.0);
+        let l = -b + (b * b - c).sqrt();
+        Some(sphere_st(p + r * l))
+    };
+    agree(square_scene(&cam, "", layer), &cam, cast).check("reflection");
+}
+
+#[test]
+fn an_environment_on_a_mirror_floor_is_the_reflected_sky() {
+    let cam = oblique();
+    let cast = |o, d| {
+        on_square(o, d)?;
+        let r = reflect(d, DVec3::Z);
+        Some(sphere_st(r))
+    };
+    agree(
+        square_scene(&cam, "", "mapping = \"environment\""),
+        &cam,
+        cast,
+    )
+    .check("environment");
+}
+
+#[test]
+fn templates_and_extrusions_move_with_their_model() {
+    let cam = oblique();
+    // Turned 40° about z, then moved: the template stays in the model's
+    // own frame.
+    let transform = "transform = [{ rotate = { axis = [0, 0, 1], angle_deg = 40 } }, { translate = [0.3, 0.1, 0] }]";
+    let (sin, cos) = 40f64.to_radians().sin_cos();
+    let object = move |p: DVec3| {
+        let q = p - DVec3::new(0.3, 0.1, 0.0);
+        DVec3::new(cos * q.x + sin * q.y, -sin * q.x + cos * q.y, q.z)
+    };
+    let on_moved = move |o: DVec3, d: DVec3| {
+        let l = -o.z / d.z;
+        let p = object(o + d * l);
+        (l > 0.0 && p.x.abs() <= 1.0 && p.y.abs() <= 1.0).then_some(p)
+    };
+    let sphere = "mapping = \"normal-sphere\"\ntemplate = { centre = [0, 0, -0.5], axis = [0, 0, 1], size = [3, 3, 3] }";
+    let cast = |o, d| {
+        let p = on_moved(o, d)?;
+        let z = -0.5 + (2.25 - p.x * p.x - p.y * p.y).sqrt();
+        Some(sphere_st(DVec3::new(p.x, p.y, z + 0.5)))
+    };
+    agree(square_scene(&cam, transform, sphere), &cam, cast).check("moved normal-sphere");
+    // `solid` with an image: the image swept along the template's axis
+    // (z, the square's shortest side), s = x/2 + ½, t = y/2 + ½ in the
+    // model's frame.
+    let cast = |o, d| on_moved(o, d).map(|p| DVec2::new(p.x / 2.0 + 0.5, p.y / 2.0 + 0.5));
+    agree(
+        square_scene(&cam, transform, "mapping = \"solid\""),
+        &cam,
+        cast,
+    )
+    .check("extruded");
+}
+
+#[test]
+fn a_mirror_sphere_head_on_shows_the_environment_at_the_reflections() {
+    // Parallel projection along +y: every view ray is (0, 1, 0); it meets
+    // the unit sphere at n = (x, −√(1 − x² − z²), z), and reflects to
+    // v − 2(v·n)n.
+    let cam = Camera::new(
+        DVec3::new(0.0, -5.0, 0.0),
+        DVec3::ZERO,
+        None,
+        2.2,
+        [160, 160],
+    );
+    let s = scene(&format!(
+        "[output]\nsize = [160, 160]\nbackground = [0, 0, 0]\n[camera]\n{}\n[render]\nfilter = \"point\"\nshading = \"none\"\n\
+         [[model]]\nkind = \"superellipsoid\"\nsegments = [512, 256]\n\
+         [[model.layer]]\ntexture = \"checker:8:2\"\nmapping = \"environment\"\n",
+        cam.toml()
+    ));
+    let cast = |o: DVec3, d: DVec3| {
+        let r2 = o.x * o.x + o.z * o.z;
+        // Away from the rim, where the reflection turns fastest.
+        if r2 > 0.97 {
+            return None;
+        }
+        let n = DVec3::new(o.x, -(1.0 - r2).sqrt(), o.z);
+        Some(sphere_st(reflect(d, n)))
+    };
+    let a = agree(s, &cam, cast);
+    // The rim (left out of the cast) is all the frame covers beyond it.
+    assert!(a.both > 12_000, "{a:?}");
+    let share = a.exact as f64 / a.both as f64;
+    assert!(share >= 0.995, "{share:.4} exact, {a:?}");
+    assert!(a.worst <= 1, "{a:?}");
+}
