@@ -44,7 +44,11 @@ fn mapped(layers: &[&str]) -> String {
          transform = [{ rotate = { axis = [1, 0, 0], angle_deg = 30 } }]\n",
     );
     for l in layers {
-        let texture = if l.contains("texture") { "" } else { "texture = \"checker:256:16\"\n" };
+        let texture = if l.contains("texture") {
+            ""
+        } else {
+            "texture = \"checker:256:16\"\n"
+        };
         text.push_str(&format!("[[model.layer]]\n{texture}{l}\n"));
     }
     text
@@ -69,21 +73,30 @@ fn render_allocates_nothing_after_the_first_frame() {
         format!("{base}[render]\nfilter = \"sat\"\nfilter_space = \"linear\"\n{fine}"),
         // Every mapping of §4: templates by each ray, environments of each
         // finish, the extruded template and a procedural solid.
-        format!("{base}[render]\nfilter = \"ewa\"\n{}", mapped(&[
-            "mapping = \"normal-sphere\"",
-            "mapping = \"normal-box\"\nray = \"centroid\"\ntransparency = 0.5",
-            "mapping = \"normal-cylinder\"\nray = \"reflection\"\ntransparency = 0.5",
-        ])),
-        format!("{base}[render]\nfilter = \"trilinear\"\n{}", mapped(&[
-            "texture = \"sky:64\"\nmapping = \"environment\"",
-            "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"glossy\"\nroughness = 0.2\ntransparency = 0.5",
-            "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"diffuse\"\ntransparency = 0.5",
-        ])),
-        format!("{base}[render]\nfilter = \"sat\"\n{}", mapped(&[
-            "mapping = \"solid\"",
-            "texture = \"marble:3\"\nmapping = \"solid\"\ntransparency = 0.5",
-            "texture = \"checker3d:4\"\nmapping = \"solid\"\ntransparency = 0.5",
-        ])),
+        format!(
+            "{base}[render]\nfilter = \"ewa\"\n{}",
+            mapped(&[
+                "mapping = \"normal-sphere\"",
+                "mapping = \"normal-box\"\nray = \"centroid\"\ntransparency = 0.5",
+                "mapping = \"normal-cylinder\"\nray = \"reflection\"\ntransparency = 0.5",
+            ])
+        ),
+        format!(
+            "{base}[render]\nfilter = \"trilinear\"\n{}",
+            mapped(&[
+                "texture = \"sky:64\"\nmapping = \"environment\"",
+                "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"glossy\"\nroughness = 0.2\ntransparency = 0.5",
+                "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"diffuse\"\ntransparency = 0.5",
+            ])
+        ),
+        format!(
+            "{base}[render]\nfilter = \"sat\"\n{}",
+            mapped(&[
+                "mapping = \"solid\"",
+                "texture = \"marble:3\"\nmapping = \"solid\"\ntransparency = 0.5",
+                "texture = \"checker3d:4\"\nmapping = \"solid\"\ntransparency = 0.5",
+            ])
+        ),
     ];
     for threads in [1, 2, 3] {
         let renderer = Renderer::new(threads);

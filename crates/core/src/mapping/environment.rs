@@ -22,6 +22,54 @@ pub fn lat_long(d: DVec3) -> DVec2 {
     )
 }
 
+/// Rows a lat-long image of `height` rows gains past each pole when it is
+/// filtered ([`pad_poles`]): ⌈height/8⌉, 22.5° of latitude.
+#[must_use]
+pub fn pole_rows(height: u32) -> u32 {
+    height.div_ceil(8)
+}
+
+/// `env` with [`pole_rows`] rows added past each pole, each the row as
+/// far on the other side of the pole, half way round: crossing a pole
+/// goes on down the opposite meridian. So a footprint that crosses a pole
+/// reads what lies beyond it, not the other pole (which a repeating t
+/// would), while s still repeats. The mapping's t moves to
+/// [`padded_t`].
+///
+/// # Errors
+/// A padded height beyond the texture limits.
+pub fn pad_poles(env: &Texture) -> crate::error::Result<Texture> {
+    let (w, h) = (env.width(), env.height());
+    let p = pole_rows(h);
+    let half = w / 2;
+    let mut rows = Vec::with_capacity(w as usize * (h + 2 * p) as usize);
+    // Top first: padded row r from the top is original row k from the
+    // bottom with k = h − 1 − (r − p); past the top (k ≥ h) it is row
+    // 2h − 1 − k turned half way round, past the bottom (k < 0) row −1 − k.
+    for r in 0..h + 2 * p {
+        let k = i64::from(h) - 1 - (i64::from(r) - i64::from(p));
+        let (row, turn) = if k >= i64::from(h) {
+            (2 * i64::from(h) - 1 - k, half)
+        } else if k < 0 {
+            (-1 - k, half)
+        } else {
+            (k, 0)
+        };
+        let row = row.clamp(0, i64::from(h) - 1) as u32;
+        rows.extend((0..w).map(|i| env.texel((i + turn) % w, row)));
+    }
+    Texture::from_top_rows(w, h + 2 * p, &rows)
+}
+
+/// The t of a [`pad_poles`] texture of `height` original rows for the
+/// lat-long `t`, and the factor its derivatives take.
+#[must_use]
+pub fn padded_t(t: f64, height: u32) -> (f64, f64) {
+    let (h, p) = (f64::from(height), f64::from(pole_rows(height)));
+    let total = h + 2.0 * p;
+    ((t * h + p) / total, h / total)
+}
+
 /// The unit direction whose [`lat_long`] is (s, t).
 #[must_use]
 pub fn direction(st: DVec2) -> DVec3 {

@@ -11,7 +11,7 @@
 
 use glam::{DAffine3, DVec2, DVec3};
 
-use super::environment::lat_long;
+use super::environment::{self, lat_long};
 use super::solid::SolidTexture;
 use super::surface::{Point, Surface, reflect};
 use super::{Lookups, Ray, Template, TemplateShape};
@@ -32,10 +32,13 @@ pub enum Map {
         object: Option<DAffine3>,
     },
     /// An environment: the reflected view ray's lat-long (s, t), the
-    /// footprint widened by a lobe of `roughness` radians.
+    /// footprint widened by a lobe of `roughness` radians, t moved to the
+    /// image padded past its poles ([`environment::padded_t`]).
     Environment {
         /// The lobe's width, 0 for a mirror.
         roughness: f64,
+        /// The image's rows before padding.
+        rows: u32,
     },
     /// The extruded template (`solid` with an image): the object point's
     /// (x, y) in the template's frame over its size, shifted to [0, 1] —
@@ -129,9 +132,29 @@ impl Map {
             st,
             ..Coords::default()
         };
-        if !derivatives {
-            return Some(out);
+        if derivatives {
+            (out.d_dx, out.d_dy) = self.differences(s, st, chart, counts);
         }
+        if let Self::Environment { roughness, rows } = self {
+            if derivatives && *roughness > 0.0 {
+                widen(&mut out, *roughness);
+            }
+            let (t, k) = environment::padded_t(out.st.y, *rows);
+            out.st.y = t;
+            out.d_dx.y *= k;
+            out.d_dy.y *= k;
+        }
+        Some(out)
+    }
+
+    /// ∂(s, t)/∂x and ∂(s, t)/∂y at `s`, whose (s, t) is `st` in `chart`.
+    fn differences(
+        &self,
+        s: &Surface,
+        st: DVec2,
+        chart: usize,
+        counts: &mut Lookups,
+    ) -> (DVec2, DVec2) {
         let periodic = self.periodic();
         let unwrap = |mut d: DVec2| {
             if periodic {
@@ -151,14 +174,7 @@ impl Map {
                 (None, Some(b)) => unwrap(st - b) * 2.0,
                 (None, None) => DVec2::ZERO,
             };
-        out.d_dx = diff(1.0, 0.0);
-        out.d_dy = diff(0.0, 1.0);
-        if let Self::Environment { roughness } = self
-            && *roughness > 0.0
-        {
-            widen(&mut out, *roughness);
-        }
-        Some(out)
+        (diff(1.0, 0.0), diff(0.0, 1.0))
     }
 }
 
@@ -208,10 +224,15 @@ impl Procedural {
 
     /// The texture's colour over the pixel's footprint on the surface
     /// (its width the longer of the point's steps per pixel in x and y),
-    /// adding the noise octaves evaluated to `octaves`.
+    /// or at its centre alone unless `filtered` (a filter that reads no
+    /// footprint, such as `point`), adding the noise octaves evaluated to
+    /// `octaves`.
     #[must_use]
-    pub fn color(&self, s: &Surface, octaves: &mut u64) -> [u8; 3] {
+    pub fn color(&self, s: &Surface, filtered: bool, octaves: &mut u64) -> [u8; 3] {
         let p = self.unit(s.at.p);
+        if !filtered {
+            return self.texture.color(p, 0.0, octaves);
+        }
         let step = |d: DVec3| {
             let d = self.template.frame.transpose() * vector_to(self.object.as_ref(), d);
             d.length() / self.scale()

@@ -14,8 +14,8 @@ use glam::DVec3;
 pub const OCTAVES: u32 = 6;
 
 /// The mean of |noise| over space, what a turbulence octave fades to
-/// (measured over 10⁶ points; the test `turbulence_mean` checks it).
-pub const MEAN_ABS_NOISE: f64 = 0.196;
+/// (measured over 4·10⁵ points; the test `turbulence_mean…` checks it).
+pub const MEAN_ABS_NOISE: f64 = 0.219;
 
 /// Which solid texture, with its parameters (in units of the template:
 /// the model's bounding box's longest side is 1 by default).

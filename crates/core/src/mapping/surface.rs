@@ -61,12 +61,24 @@ impl Eye {
     /// `forward`.
     #[must_use]
     pub fn new(view: &View, eye: DVec3, forward: DVec3) -> Self {
+        let frame = Self {
+            world_from_ndc: DMat4::IDENTITY,
+            scale: [1.0; 2],
+            eye: (!view.axonometric).then_some(eye),
+            forward: forward.normalize_or(DVec3::NEG_Z),
+        };
+        frame.for_view(view)
+    }
+
+    /// This eye for `view` (the same camera, its projection changed: the
+    /// quality harness's sub-pixel shifts).
+    #[must_use]
+    pub fn for_view(&self, view: &View) -> Self {
         let [w, h] = view.size.map(|s| f64::from(s.max(1)));
         Self {
             world_from_ndc: view.clip_from_world.inverse(),
             scale: [2.0 / w, -2.0 / h],
-            eye: (!view.axonometric).then_some(eye),
-            forward: forward.normalize_or(DVec3::NEG_Z),
+            ..*self
         }
     }
 

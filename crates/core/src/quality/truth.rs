@@ -274,6 +274,7 @@ pub fn dense(renderer: &Renderer, prepared: &Prepared, n: u32, seed: u64) -> Res
             );
             // NDC x' = x − 2·ox/W, y' = y + 2·oy/H (clip x' = x + dx·w).
             p.view.clip_from_world = shift * base;
+            p.eye = prepared.eye.for_view(&p.view);
             renderer.render(&p, &mut target, &Control::default())?;
             for (k, (&d, rgb)) in target.depth.iter().zip(&target.color).enumerate() {
                 if d > 0.0 {

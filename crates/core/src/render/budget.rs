@@ -7,7 +7,7 @@ use super::layers::LayerTexture;
 use crate::error::{Error, Location, Result};
 use crate::memory::{default_limit, format_bytes};
 use crate::sample::Tables;
-use crate::scene::{Filter, Scene, TextureSource, Wrap};
+use crate::scene::{Filter, Mapping, Scene, TextureSource, Wrap};
 
 /// Heap bytes a vertex takes while a model is prepared and drawn: the
 /// object- and world-space copies, the weld map of the normals and the
@@ -64,6 +64,10 @@ pub(crate) struct Distinct<'a> {
     /// environment's, which reads only its irradiance): else it needs no
     /// filter tables.
     pub filtered: bool,
+    /// Whether it is a lat-long environment that a layer filters: built
+    /// with rows past each pole ([`pad_poles`](crate::mapping::environment::pad_poles)),
+    /// and distinct from the same image used otherwise.
+    pub polar: bool,
 }
 
 impl Distinct<'_> {
@@ -96,26 +100,27 @@ pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<La
                         return LayerTexture::Solid(solid);
                     }
                     let filtered = !layer.is_diffuse_environment();
-                    LayerTexture::Texels(
-                        match seen.iter().position(|d| *d.source == layer.texture) {
-                            Some(i) => {
-                                if !seen[i].wraps.contains(&layer.wrap) {
-                                    seen[i].wraps.push(layer.wrap);
-                                }
-                                seen[i].filtered |= filtered;
-                                i
+                    let polar = filtered && layer.mapping == Mapping::Environment;
+                    let same = |d: &Distinct<'_>| *d.source == layer.texture && d.polar == polar;
+                    LayerTexture::Texels(match seen.iter().position(same) {
+                        Some(i) => {
+                            if !seen[i].wraps.contains(&layer.wrap) {
+                                seen[i].wraps.push(layer.wrap);
                             }
-                            None => {
-                                seen.push(Distinct {
-                                    source: &layer.texture,
-                                    wraps: vec![layer.wrap],
-                                    field: format!("model[{k}].layer[{l}].texture"),
-                                    filtered,
-                                });
-                                seen.len() - 1
-                            }
-                        },
-                    )
+                            seen[i].filtered |= filtered;
+                            i
+                        }
+                        None => {
+                            seen.push(Distinct {
+                                source: &layer.texture,
+                                wraps: vec![layer.wrap],
+                                field: format!("model[{k}].layer[{l}].texture"),
+                                filtered,
+                                polar,
+                            });
+                            seen.len() - 1
+                        }
+                    })
                 })
                 .collect()
         })
@@ -148,7 +153,10 @@ fn estimate_of(scene: &Scene, seen: &[Distinct<'_>]) -> Result<Estimate> {
     }
     for d in seen {
         let (source, field) = (d.source, &d.field);
-        let (w, h) = source.dimensions().map_err(|e| super::at_layer(e, field))?;
+        let (w, mut h) = source.dimensions().map_err(|e| super::at_layer(e, field))?;
+        if d.polar {
+            h += 2 * crate::mapping::environment::pole_rows(h);
+        }
         let filter = d.filter(opts.filter);
         let bytes = Tables::estimate_bytes(w, h, filter, opts.filter_space, d.wraps.len());
         est.textures = est.textures.saturating_add(bytes);

@@ -60,11 +60,13 @@ pub(crate) enum LayerTexture {
     Solid(Solid),
 }
 
-/// `layer` ready to draw, with its `texture`.
+/// `layer` ready to draw, with its `texture` (`textures[i]` built from an
+/// image of `heights[i]` rows, before any pole rows).
 pub(crate) fn prepare_layer(
     layer: &Layer,
     texture: LayerTexture,
     textures: &[Tables],
+    heights: &[u32],
     place: &Placing,
 ) -> PreparedLayer {
     let Placing { lo, hi, object } = *place;
@@ -81,6 +83,10 @@ pub(crate) fn prepare_layer(
                 layer.roughness
             } else {
                 0.0
+            },
+            rows: match texture {
+                LayerTexture::Texels(t) => heights[t],
+                LayerTexture::Solid(_) => 0,
             },
         }),
         (Mapping::Solid, _) => Some(Map::Extruded {

@@ -235,18 +235,23 @@ impl Renderer {
         let (distinct, texture_of) = budget::distinct_textures(scene);
         budget::check(scene, &distinct)?;
         let opts = &scene.render;
-        let textures = distinct
+        // Each texture's tables, and its height before any pole rows.
+        let (textures, heights): (Vec<_>, Vec<_>) = distinct
             .iter()
             .map(|d| {
-                let texture = d.source.texture().map_err(|e| at_layer(e, &d.field))?;
-                Ok(Tables::for_layers(
-                    texture,
-                    d.filter(opts.filter),
-                    opts.filter_space,
-                    &d.wraps,
-                ))
+                let mut texture = d.source.texture().map_err(|e| at_layer(e, &d.field))?;
+                let height = texture.height();
+                if d.polar {
+                    texture = crate::mapping::environment::pad_poles(&texture)
+                        .map_err(|e| at_layer(e, &d.field))?;
+                }
+                let tables =
+                    Tables::for_layers(texture, d.filter(opts.filter), opts.filter_space, &d.wraps);
+                Ok((tables, height))
             })
-            .collect::<Result<Vec<_>>>()?;
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .unzip();
         let mut models = Vec::with_capacity(scene.models.len());
         for (k, m) in scene.models.iter().enumerate() {
             let (mesh, bounds) = m.model.world_mesh_and_object_bounds().map_err(|e| {
@@ -264,7 +269,7 @@ impl Renderer {
                 .layers
                 .iter()
                 .zip(&texture_of[k])
-                .map(|(layer, &t)| layers::prepare_layer(layer, t, &textures, &place))
+                .map(|(layer, &t)| layers::prepare_layer(layer, t, &textures, &heights, &place))
                 .collect();
             models.push(PreparedModel { mesh, layers });
         }

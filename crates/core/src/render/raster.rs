@@ -388,6 +388,9 @@ mod tests {
             self.seen.push((self.row + x, *frag));
             true
         }
+        fn needs_surface(&self) -> bool {
+            true
+        }
     }
 
     #[test]
@@ -449,6 +452,15 @@ mod tests {
                     dy,
                     f.d_dy
                 );
+                // Depth is affine on screen: its differences are exact.
+                let dz = Vec2::new((r.z - l.z) / 2.0, (d.z - u.z) / 2.0);
+                assert!((dz - f.dz).length() < 1e-4 * f.dz.length().max(1e-6));
+                // The unit normal's derivatives.
+                let dn = [(r.normal - l.normal) / 2.0, (d.normal - u.normal) / 2.0];
+                for (want, got) in dn.iter().zip(f.dn) {
+                    let scale = f.dn[0].length().max(f.dn[1].length());
+                    assert!((*want - got).length() < 0.03 * scale, "{want:?} vs {got:?}");
+                }
                 checked += 1;
             }
         }

@@ -230,7 +230,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
                 }
                 Source::Solid(solid) => {
                     for (t, s) in texel.iter_mut().zip(surfaces) {
-                        *t = solid.color(s, &mut self.counts.lookups.octaves);
+                        *t = solid.color(s, S::NEEDS_DERIVATIVES, &mut self.counts.lookups.octaves);
                     }
                 }
             }

@@ -3,6 +3,7 @@
 mod bad_input;
 mod colormap;
 mod corpus;
+mod environment;
 mod files;
 mod filters;
 mod hand_mesh;
@@ -11,6 +12,7 @@ mod patches;
 mod quality;
 mod repeated;
 mod scenes;
+mod solid;
 mod spaces;
 mod stability;
 mod superquadric;

@@ -4,6 +4,7 @@
 //! `tests/output/` (ignored by git).
 
 mod frames;
+mod mapped_filtering;
 mod mappings;
 mod pixels;
 mod references;

@@ -390,3 +390,75 @@ fn a_mirror_sphere_head_on_shows_the_environment_at_the_reflections() {
     assert!(share >= 0.995, "{share:.4} exact, {a:?}");
     assert!(a.worst <= 1, "{a:?}");
 }
+
+#[test]
+fn a_solid_texture_is_seamless_across_a_cubes_edges() {
+    use txtmp_core::mapping::solid::{Solid, SolidTexture};
+    // The cube [−1, 1]³ from a corner: its three visible faces meet at
+    // shared edges. Each pixel's colour must be the noise at the point
+    // the ray cast meets (in the texture's units, the cube's side is 1),
+    // on whichever face — so nothing changes at an edge but the point.
+    let cam = Camera::new(
+        DVec3::new(3.0, -4.0, 2.5),
+        DVec3::ZERO,
+        Some(40.0),
+        0.0,
+        [160, 120],
+    );
+    let s = scene(&format!(
+        "[output]\nsize = [160, 120]\nbackground = [0, 0, 0]\n[camera]\n{}\n[render]\nfilter = \"point\"\nshading = \"none\"\n\
+         [[model]]\nkind = \"mesh\"\nvertices = [[-1, -1, -1], [1, -1, -1], [1, 1, -1], [-1, 1, -1], [-1, -1, 1], [1, -1, 1], [1, 1, 1], [-1, 1, 1]]\n\
+         triangles = [[0, 2, 1], [0, 3, 2], [4, 5, 6], [4, 6, 7], [0, 1, 5], [0, 5, 4], [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6], [3, 0, 4], [3, 4, 7]]\n\
+         [[model.layer]]\ntexture = \"noise:3:5\"\nmapping = \"solid\"\n",
+        cam.toml()
+    ));
+    let (t, stats) = render(&s, 2);
+    assert!(stats.noise_octaves > 0);
+    let noise = SolidTexture::new(Solid::parse("noise:3:5").unwrap().unwrap());
+    let (mut both, mut close, mut edge) = (0, 0, 0);
+    let mut face_of = vec![None; 160 * 120];
+    for y in 0..120u32 {
+        for x in 0..160u32 {
+            let (o, d) = cam.ray(x, y);
+            // Slabs: the entry point of the box.
+            let (mut near, mut face) = (f64::NEG_INFINITY, 0);
+            let mut far = f64::INFINITY;
+            for k in 0..3 {
+                let (a, b) = ((-1.0 - o[k]) / d[k], (1.0 - o[k]) / d[k]);
+                let (lo, hi) = (a.min(b), a.max(b));
+                if lo > near {
+                    (near, face) = (lo, k);
+                }
+                far = far.min(hi);
+            }
+            let c = t.color()[(y * 160 + x) as usize];
+            if near > far || c == [0, 0, 0] {
+                continue;
+            }
+            face_of[(y * 160 + x) as usize] = Some(face);
+            let want = noise.color((o + d * near) / 2.0, 0.0, &mut 0);
+            both += 1;
+            let off = (0..3)
+                .map(|k| (i32::from(c[k]) - i32::from(want[k])).abs())
+                .max();
+            close += usize::from(off <= Some(1));
+        }
+    }
+    // Pixels whose neighbour lies on another face: the edges.
+    for y in 0..119usize {
+        for x in 0..159usize {
+            let (a, r, b) = (
+                face_of[y * 160 + x],
+                face_of[y * 160 + x + 1],
+                face_of[y * 160 + x + 160],
+            );
+            edge +=
+                usize::from(a.is_some() && ((r.is_some() && r != a) || (b.is_some() && b != a)));
+        }
+    }
+    assert!(both > 5000 && edge > 150, "{both} pixels, {edge} on edges");
+    assert!(
+        close as f64 >= 0.995 * both as f64,
+        "{close} of {both} within 1"
+    );
+}
