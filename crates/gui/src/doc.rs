@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use txtmp_core::glam::DVec3;
 use txtmp_core::io::model_file::{read_model_file, write_model_file};
 use txtmp_core::mesh::{Geometry, Model, Shape, Transform, TriangleMesh};
-use txtmp_core::scene::{Layer, SceneModel, TextureSource};
+use txtmp_core::scene::{Layer, Mapping, SceneModel, TextureSource};
 use txtmp_core::{Error, ParamError, Scene};
 
 use crate::params::SurfaceParams;
@@ -514,9 +514,11 @@ impl Document {
         });
     }
 
-    /// TEXTURE FILE NAME: `text` (an image path, `checker:…` or
-    /// `zoneplate:…`) becomes the texture of the selected model's top layer
-    /// and of what is made next, once it loads.
+    /// TEXTURE FILE NAME: `text` (an image path, `checker:…`,
+    /// `zoneplate:…`, `sky:…` or a solid texture such as `marble:4`)
+    /// becomes the texture of the selected model's top layer and of what
+    /// is made next, once it loads (a solid texture sets the layer's
+    /// mapping to `solid`).
     ///
     /// # Errors
     /// A name that does not parse or a file that does not load; nothing
@@ -524,7 +526,9 @@ impl Document {
     pub fn set_texture(&mut self, text: &str) -> Result<(), String> {
         let source =
             TextureSource::parse(text.trim(), Path::new(".")).map_err(|e| e.to_string())?;
-        source.texture().map_err(|e| e.to_string())?;
+        if !matches!(source, TextureSource::Solid(_)) {
+            source.texture().map_err(|e| e.to_string())?;
+        }
         self.edit("Texture", |s| put_texture(s, source));
         Ok(())
     }
@@ -634,7 +638,12 @@ fn put_texture(s: &mut State, source: TextureSource) {
     if let Some(k) = s.selected {
         let layers = &mut s.scene.models[k].layers;
         match layers.last_mut() {
-            Some(top) => top.texture = source.clone(),
+            Some(top) => {
+                if matches!(source, TextureSource::Solid(_)) {
+                    top.mapping = Mapping::Solid;
+                }
+                top.texture = source.clone();
+            }
             None => layers.push(Layer::new(source.clone())),
         }
     }

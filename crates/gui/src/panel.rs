@@ -7,7 +7,8 @@
 use eframe::egui::{self, Ui};
 use txtmp_core::glam::DVec3;
 use txtmp_core::scene::{
-    Colormap, Dither, Filter, FilterSpace, Level, Mapping, Projection, Shading, Wrap,
+    Colormap, Dither, Filter, FilterSpace, Finish, Layer, Level, Mapping, Placement, Projection,
+    Ray, Shading, TextureSource, Wrap,
 };
 
 use crate::app::App;
@@ -416,27 +417,7 @@ fn layers(app: &mut App, ui: &mut Ui) {
     for (i, l) in layers.iter().enumerate() {
         ui.separator();
         ui.label(format!("Layer {i}: {}", l.texture));
-        let mut picked = None;
-        egui::ComboBox::from_label(format!("mapping {i}"))
-            .selected_text(l.mapping.name())
-            .show_ui(ui, |ui| {
-                for &n in Mapping::NAMES {
-                    let ready = n == Mapping::Uv.name();
-                    let r = ui
-                        .add_enabled(ready, egui::Button::selectable(n == l.mapping.name(), n))
-                        .on_disabled_hover_text(
-                            "not implemented yet: the normal-vector, environment and solid \
-                             mappings come with the mapping issue (thesis §4)",
-                        );
-                    if r.clicked() {
-                        picked = Mapping::from_name(n);
-                    }
-                }
-            });
-        if let Some(v) = picked.filter(|&v| v != l.mapping) {
-            app.doc
-                .edit("Mapping", |s| s.scene.models[k].layers[i].mapping = v);
-        }
+        mapping(app, ui, k, i, l);
         if let Some(n) = choice(ui, &format!("wrap {i}"), l.wrap.name(), Wrap::NAMES)
             && let Some(v) = Wrap::from_name(n)
         {
@@ -471,6 +452,95 @@ fn layers(app: &mut App, ui: &mut Ui) {
                 s.scene.models[k].layers[i].repeat = txtmp_core::glam::DVec2::new(r[0], r[1]);
             });
         }
+    }
+}
+
+/// A layer's mapping (thesis §4) and the options of the one chosen: the
+/// template's ray, an environment's finish and roughness.
+fn mapping(app: &mut App, ui: &mut Ui, k: usize, i: usize, l: &Layer) {
+    let solid_texture = matches!(l.texture, TextureSource::Solid(_));
+    let mut picked = None;
+    egui::ComboBox::from_label(format!("mapping {i}"))
+        .selected_text(l.mapping.name())
+        .show_ui(ui, |ui| {
+            for &n in Mapping::NAMES {
+                let ready = !solid_texture || n == Mapping::Solid.name();
+                let r = ui
+                    .add_enabled(ready, egui::Button::selectable(n == l.mapping.name(), n))
+                    .on_hover_text(mapping_hint(n))
+                    .on_disabled_hover_text(format!(
+                        "{}: a solid texture is evaluated at the object-space point; \
+                         it needs the solid mapping",
+                        l.texture
+                    ));
+                if r.clicked() {
+                    picked = Mapping::from_name(n);
+                }
+            }
+        });
+    if let Some(v) = picked.filter(|&v| v != l.mapping) {
+        app.doc.edit("Mapping", |s| {
+            let layer = &mut s.scene.models[k].layers[i];
+            layer.mapping = v;
+            // Options of another mapping would not read back.
+            if v.template_shape().is_none() {
+                layer.ray = Ray::Normal;
+                if v != Mapping::Solid {
+                    layer.template = Placement::default();
+                }
+            }
+            if v != Mapping::Environment {
+                layer.finish = Finish::Mirror;
+                layer.roughness = 0.0;
+            }
+        });
+    }
+    if l.mapping.template_shape().is_some()
+        && let Some(n) = choice(ui, &format!("ray {i}"), l.ray.name(), Ray::NAMES)
+        && let Some(v) = Ray::from_name(n)
+    {
+        app.doc.edit("Ray", |s| s.scene.models[k].layers[i].ray = v);
+    }
+    if l.mapping == Mapping::Environment {
+        if let Some(n) = choice(ui, &format!("finish {i}"), l.finish.name(), Finish::NAMES)
+            && let Some(v) = Finish::from_name(n)
+        {
+            app.doc.edit("Finish", |s| {
+                let layer = &mut s.scene.models[k].layers[i];
+                layer.finish = v;
+                layer.roughness = if v == Finish::Glossy { 0.2 } else { 0.0 };
+            });
+        }
+        if l.finish == Finish::Glossy {
+            let mut r = l.roughness;
+            let changed = ui
+                .add(
+                    egui::Slider::new(&mut r, 0.0..=std::f64::consts::FRAC_PI_2)
+                        .text(format!("roughness {i}")),
+                )
+                .on_hover_text("the glossy lobe's width, radians")
+                .changed();
+            if changed {
+                app.doc
+                    .edit_live("Roughness", |s| s.scene.models[k].layers[i].roughness = r);
+            }
+        }
+    }
+}
+
+/// What a mapping does, for its tooltip.
+fn mapping_hint(name: &str) -> &'static str {
+    match Mapping::from_name(name) {
+        Some(Mapping::Uv) => "the surface's own parameters (u, v)",
+        Some(Mapping::NormalPlane) => "the normal meets a plane across the bounding box",
+        Some(Mapping::NormalCylinder) => "the normal meets a cylinder about the longest axis",
+        Some(Mapping::NormalSphere) => "the normal meets a sphere about the bounding box",
+        Some(Mapping::NormalBox) => "the normal meets the bounding box",
+        Some(Mapping::Environment) => "the reflected view ray looks up a lat-long environment",
+        Some(Mapping::Solid) => {
+            "the object-space point: a solid texture, or the image swept along an axis"
+        }
+        _ => "",
     }
 }
 

@@ -633,3 +633,62 @@ fn a_cancelled_t_map_shows_nothing_new_and_quitting_dirty_asks() {
     press(&mut h, "Keep editing");
     assert!(!h.state().quitting);
 }
+
+#[test]
+fn a_layer_takes_every_mapping_with_its_options() {
+    use txtmp_core::scene::{Finish, Mapping, Ray};
+    // Tall enough that the layers, at the panel's foot, are on screen
+    // (clicks land where a node is drawn).
+    let mut h = Harness::builder()
+        .with_size([1280.0, 2000.0])
+        .build_ui_state(
+            |ui, app: &mut App| app.ui(ui),
+            App::new(Scene::default_scene(), None),
+        );
+    h.run_steps(3);
+    h.state_mut()
+        .doc
+        .edit("Select model", |s| s.selected = Some(0));
+    h.run_steps(3);
+    press(&mut h, "Models and layers");
+    let layer = |h: &Harness<'_, App>| h.state().doc.scene().models[0].layers[0].clone();
+    press(&mut h, "mapping 0");
+    press(&mut h, "normal-sphere");
+    assert_eq!(layer(&h).mapping, Mapping::NormalSphere);
+    // The template's ray appears with a template mapping.
+    press(&mut h, "ray 0");
+    press(&mut h, "reflection");
+    assert_eq!(layer(&h).ray, Ray::Reflection);
+    // An environment offers its finish; leaving the template resets its ray.
+    press(&mut h, "mapping 0");
+    press(&mut h, "environment");
+    assert_eq!(
+        (layer(&h).mapping, layer(&h).ray),
+        (Mapping::Environment, Ray::Normal)
+    );
+    press(&mut h, "finish 0");
+    press(&mut h, "glossy");
+    assert_eq!(layer(&h).finish, Finish::Glossy);
+    assert!(layer(&h).roughness > 0.0);
+    assert!(
+        h.query_all_by_label_contains("roughness 0")
+            .next()
+            .is_some()
+    );
+    // The frame renders with it (prepare accepts every mapping).
+    let scene = h.state().doc.scene().clone();
+    let r = txtmp_core::Renderer::new(1);
+    r.prepare(&scene).expect("an environment layer prepares");
+    // A solid texture by name makes the layer solid, and only solid is
+    // offered for it.
+    h.state_mut().doc.set_texture("marble:4").unwrap();
+    h.run_steps(3);
+    assert_eq!(layer(&h).mapping, Mapping::Solid);
+    assert_eq!(
+        layer(&h).finish,
+        Finish::Glossy,
+        "set_texture keeps the rest"
+    );
+    press(&mut h, "mapping 0");
+    assert!(h.get_by_label("uv").accesskit_node().is_disabled());
+}

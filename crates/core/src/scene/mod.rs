@@ -166,13 +166,19 @@ pub struct Layer {
 }
 
 impl Layer {
-    /// An opaque `uv` layer of `texture`, repeated once, with wrap
-    /// `repeat`: the defaults of a scene's `[[model.layer]]`.
+    /// An opaque `uv` layer of `texture` (a `solid` one for a solid
+    /// texture, which needs it), repeated once, with wrap `repeat`: the
+    /// defaults of a scene's `[[model.layer]]`.
     #[must_use]
     pub fn new(texture: TextureSource) -> Self {
+        let mapping = if matches!(texture, TextureSource::Solid(_)) {
+            Mapping::Solid
+        } else {
+            Mapping::Uv
+        };
         Self {
             texture,
-            mapping: Mapping::Uv,
+            mapping,
             transparency: 0.0,
             repeat: DVec2::ONE,
             wrap: Wrap::Repeat,

@@ -144,6 +144,27 @@ fn thesis_figures() {
     check("default_scene", &t);
 }
 
+/// The example scene of each mapping of §4, at half size.
+#[test]
+fn mapping_examples() {
+    let dir = Path::new(crate::support::WORKSPACE).join("examples/scenes");
+    for name in [
+        "map_normal_plane",
+        "map_normal_cylinder",
+        "map_normal_sphere",
+        "map_normal_box",
+        "map_environment",
+        "map_solid",
+    ] {
+        let mut scene = Scene::from_file(&dir.join(format!("{name}.toml"))).unwrap();
+        scene.output.size = scene.output.size.map(|s| s / 2);
+        let (t, stats) = render(&scene, 2);
+        let mapped = stats.template_hits + stats.reflections + stats.noise_octaves;
+        assert!(mapped > 0, "{name}: {stats:?}");
+        check(name, &t);
+    }
+}
+
 /// The grazing checker plane (thesis fig. 5.5 in spirit) with `filter`,
 /// averaging in `space`.
 fn grazing_checker(filter: &str, space: &str) -> Target {
