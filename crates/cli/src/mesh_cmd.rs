@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use txtmp_core::io::{model_file, obj};
-use txtmp_core::mesh::TriangleMesh;
+use txtmp_core::mesh::{TriangleMesh, charts};
 use txtmp_core::scene::FieldLines;
 use txtmp_core::{Error, Geometry, Location, Mesh, Model, Scene};
 
@@ -24,7 +24,9 @@ pub struct MeshArgs {
     /// Output file (.obj, or .txm).
     #[arg(short, long, value_name = "OUT.obj")]
     output: PathBuf,
-    /// Print the vertex and triangle counts of each model.
+    /// Print each model's vertex and triangle counts and the distortion of
+    /// its (u, v): pieces (charts), angle error, area ratio, flipped
+    /// triangles.
     #[arg(short, long)]
     verbose: bool,
 }
@@ -77,6 +79,11 @@ pub fn run(args: &MeshArgs) -> txtmp_core::Result<()> {
                 mesh.vertices.len(),
                 mesh.triangle_count()
             );
+            // The (u, v) against the shape they were made for (before
+            // the transform, which may stretch it).
+            if let Ok(own) = model.geometry.to_mesh() {
+                eprintln!("  {}", uv_report(&own));
+            }
         }
         meshes.push((name, mesh));
     }
@@ -85,6 +92,29 @@ pub fn run(args: &MeshArgs) -> txtmp_core::Result<()> {
     }
     let refs: Vec<(&str, &Mesh)> = meshes.iter().map(|(n, m)| (n.as_str(), m)).collect();
     obj::write_obj(&args.output, &refs)
+}
+
+/// The distortion of a mesh's (u, v), one line.
+fn uv_report(mesh: &Mesh) -> String {
+    let p: Vec<_> = mesh
+        .vertices
+        .iter()
+        .map(|v| v.position.as_dvec3())
+        .collect();
+    let uv: Vec<_> = mesh.vertices.iter().map(|v| v.uv.as_dvec2()).collect();
+    let d = charts::distortion(&p, &uv, &mesh.triangles);
+    format!(
+        "(u, v): {} pieces; angle error {:.2}° mean, {:.2}° max; area ratio {:.3}–{:.3} \
+         (mean |log2| {:.3}); {} flipped of {} triangles",
+        charts::pieces(&mesh.triangles),
+        d.angle_mean,
+        d.angle_max,
+        d.area_ratio[0],
+        d.area_ratio[1],
+        d.area_log2_mean,
+        d.flipped,
+        d.triangles
+    )
 }
 
 /// The meshes as one triangle-mesh model, their (u, v) kept as uvs.

@@ -6,8 +6,8 @@
 //! split as a fan, which is exact for the planar convex quads and polygons
 //! modelling tools write. `vn` is checked but not used: txtmp averages face
 //! normals as the thesis does (§3.1). Texture coordinates must be given for
-//! every corner or for none (then the planar projection of
-//! [`TriangleMesh`] applies). Other statements (`o`, `g`, `s`, `usemtl`, …)
+//! every corner or for none (then [`TriangleMesh`] makes conformal
+//! charts). Other statements (`o`, `g`, `s`, `usemtl`, …)
 //! are ignored. Every error names the file and line.
 
 use std::collections::HashMap;

@@ -13,6 +13,7 @@
 
 mod bezier;
 mod bspline;
+pub mod charts;
 mod control;
 mod grid;
 mod model;

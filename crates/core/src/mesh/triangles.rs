@@ -2,9 +2,8 @@
 //! and A.2 (each new triangle attached to the nearest free edge), or
 //! imported from an OBJ file.
 //!
-//! Without explicit (u, v), a vertex gets the planar projection of its
-//! position onto the two axes along which the mesh is widest, scaled to the
-//! bounding box, so every mesh can carry a texture.
+//! Without explicit (u, v), the mesh gets continuous ones, chart by chart
+//! ([`super::charts`]), so every mesh can carry a texture.
 
 use glam::{DVec2, DVec3, Vec2};
 
@@ -17,7 +16,7 @@ use crate::limits::{MAX_MESH_TRIANGLES, MAX_MESH_VERTICES};
 pub struct TriangleMesh {
     /// Vertex positions.
     pub positions: Vec<DVec3>,
-    /// Surface parameters per vertex, or `None` for the planar projection.
+    /// Surface parameters per vertex, or `None` for conformal charts.
     pub uvs: Option<Vec<DVec2>>,
     /// Triangles as indices into `positions`.
     pub triangles: Vec<[u32; 3]>,
@@ -178,64 +177,46 @@ impl TriangleMesh {
         Ok(())
     }
 
-    /// The planar (u, v) of every vertex: the two widest bounding-box axes,
-    /// in x, y, z order, scaled to [0, 1].
-    fn planar_uvs(&self) -> Vec<DVec2> {
-        let lo = self
-            .positions
-            .iter()
-            .fold(DVec3::INFINITY, |a, &p| a.min(p));
-        let hi = self
-            .positions
-            .iter()
-            .fold(DVec3::NEG_INFINITY, |a, &p| a.max(p));
-        let ext = (hi - lo).to_array();
-        let narrowest = (0..3)
-            .min_by(|&a, &b| ext[a].total_cmp(&ext[b]).then(b.cmp(&a)))
-            .unwrap_or(2);
-        let axes: Vec<usize> = (0..3).filter(|&a| a != narrowest).collect();
-        let scale = |p: DVec3, a: usize| {
-            if ext[a] > 0.0 {
-                (p[a] - lo[a]) / ext[a]
-            } else {
-                0.0
-            }
-        };
-        self.positions
-            .iter()
-            .map(|&p| DVec2::new(scale(p, axes[0]), scale(p, axes[1])))
-            .collect()
-    }
-
-    /// The render mesh: shared vertices, averaged normals.
+    /// The render mesh: shared vertices, averaged normals; without (u, v),
+    /// the conformal charts of [`super::charts::parameterize`] (vertices
+    /// split along the charts' seams, each copy keeping the shared
+    /// normal).
     ///
     /// # Errors
     /// As [`TriangleMesh::validate`].
     pub fn to_mesh(&self) -> Result<Mesh, ParamError> {
         self.validate()?;
-        let planar;
-        let uvs = match &self.uvs {
-            Some(uvs) => uvs,
-            None => {
-                planar = self.planar_uvs();
-                &planar
-            }
+        let vertex = |p: &DVec3, uv: DVec2| Vertex {
+            position: p.as_vec3(),
+            normal: glam::Vec3::Z,
+            uv: Vec2::new(uv.x as f32, uv.y as f32),
         };
-        let vertices = self
-            .positions
-            .iter()
-            .zip(uvs)
-            .map(|(p, uv)| Vertex {
-                position: p.as_vec3(),
-                normal: glam::Vec3::Z,
-                uv: Vec2::new(uv.x as f32, uv.y as f32),
-            })
-            .collect();
         let mut mesh = Mesh {
-            vertices,
+            vertices: self
+                .positions
+                .iter()
+                .enumerate()
+                .map(|(k, p)| vertex(p, self.uvs.as_ref().map_or(DVec2::ZERO, |uv| uv[k])))
+                .collect(),
             triangles: self.triangles.clone(),
         };
         mesh.compute_normals();
-        Ok(mesh)
+        if self.uvs.is_some() {
+            return Ok(mesh);
+        }
+        let charts = super::charts::parameterize(&self.positions, &self.triangles);
+        let vertices = charts
+            .source
+            .iter()
+            .zip(&charts.uv)
+            .map(|(&v, &uv)| Vertex {
+                uv: Vec2::new(uv.x as f32, uv.y as f32),
+                ..mesh.vertices[v as usize]
+            })
+            .collect();
+        Ok(Mesh {
+            vertices,
+            triangles: charts.triangles.clone(),
+        })
     }
 }

@@ -1,6 +1,6 @@
 //! The hand-built triangle mesh of thesis A.2.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use txtmp_core::mesh::TriangleMesh;
 
 use crate::support::Rng;
@@ -89,15 +89,26 @@ fn remove_last_undoes_attach_exactly() {
 }
 
 #[test]
-fn planar_uvs_span_the_widest_axes() {
+fn a_flat_mesh_without_uvs_keeps_its_shape_in_uv() {
     let mut mesh = TriangleMesh::new();
-    // In the x-z plane: u follows x, v follows z.
+    // In the x-z plane, a right triangle with legs 2 and 4.
     mesh.add_triangle(
         DVec3::ZERO,
         DVec3::new(2.0, 0.0, 0.0),
         DVec3::new(0.0, 0.0, 4.0),
     );
     let m = mesh.to_mesh().unwrap();
-    let uvs: Vec<_> = m.vertices.iter().map(|v| v.uv.to_array()).collect();
-    assert_eq!(uvs, vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
+    let uv: Vec<_> = m.vertices.iter().map(|v| v.uv.as_dvec2()).collect();
+    assert!(
+        uv.iter()
+            .all(|q| q.min_element() >= 0.0 && q.max_element() <= 1.0 + 1e-6)
+    );
+    // Similar to the 3-D triangle, counter-clockwise, filling [0, 1]² on
+    // its longer side.
+    let (a, b) = (uv[1] - uv[0], uv[2] - uv[0]);
+    assert!(a.dot(b).abs() < 1e-6, "the right angle stays: {uv:?}");
+    assert!((b.length() / a.length() - 2.0).abs() < 1e-5, "{uv:?}");
+    assert!(a.perp_dot(b) > 0.0, "not flipped: {uv:?}");
+    let extent = uv.iter().fold(DVec2::ZERO, |e, q| e.max(*q));
+    assert!((extent.max_element() - 1.0).abs() < 1e-6, "{uv:?}");
 }

@@ -1,6 +1,7 @@
 //! Integration tests of the library, a module per area.
 
 mod bad_input;
+mod charts;
 mod colormap;
 mod corpus;
 mod environment;
