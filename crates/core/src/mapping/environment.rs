@@ -122,22 +122,52 @@ impl Irradiance {
     #[must_use]
     pub fn of(env: &Texture) -> Self {
         let (w, h) = (env.width(), env.height());
+        let cell = (TAU / f64::from(w)) * (PI / f64::from(h));
+        Self::project((0..h).flat_map(|k| {
+            let t = (f64::from(k) + 0.5) / f64::from(h);
+            let weight = cell * (t * PI - FRAC_PI_2).cos();
+            (0..w).map(move |i| {
+                let s = (f64::from(i) + 0.5) / f64::from(w);
+                (direction(DVec2::new(s, t)), weight, env.texel(i, k))
+            })
+        }))
+    }
+
+    /// Projects a cube's faces over their texels' centres, each weighted
+    /// by its solid angle (2/N)²/(1 + a² + b²)^{3/2} at face coordinates
+    /// (a, b) ∈ [−1, 1]².
+    #[must_use]
+    pub fn of_cube(cube: &super::cube::Cube) -> Self {
+        let n = cube.size;
+        let texel = (2.0 / f64::from(n)).powi(2);
+        Self::project((0..6).flat_map(move |f| {
+            (0..n * n).map(move |k| {
+                let (i, j) = (k % n, k / n);
+                let st = DVec2::new(
+                    (f64::from(i) + 0.5) / f64::from(n),
+                    (f64::from(j) + 0.5) / f64::from(n),
+                );
+                let c = super::cube::direction(f, st);
+                let weight = texel / c.length_squared().powf(1.5);
+                let d = super::cube::world_from_cube(c).normalize();
+                (d, weight, cube.faces[f].texel(i, n - 1 - j))
+            })
+        }))
+    }
+
+    /// The projection of radiance samples: (unit world direction, solid
+    /// angle, sRGB texel).
+    fn project(samples: impl Iterator<Item = (DVec3, f64, [u8; 3])>) -> Self {
         let decode: Vec<f64> = (0..=255)
             .map(|c| srgb_decode(f64::from(c) / 255.0))
             .collect();
         let mut sum = [[0.0; 3]; 9];
-        let cell = (TAU / f64::from(w)) * (PI / f64::from(h));
-        for k in 0..h {
-            let t = (f64::from(k) + 0.5) / f64::from(h);
-            let weight = cell * (t * PI - FRAC_PI_2).cos();
-            for i in 0..w {
-                let s = (f64::from(i) + 0.5) / f64::from(w);
-                let y = harmonics(direction(DVec2::new(s, t)));
-                let c = env.texel(i, k).map(|v| decode[usize::from(v)] * weight);
-                for (acc, yk) in sum.iter_mut().zip(y) {
-                    for ch in 0..3 {
-                        acc[ch] += c[ch] * yk;
-                    }
+        for (d, weight, texel) in samples {
+            let y = harmonics(d);
+            let c = texel.map(|v| decode[usize::from(v)] * weight);
+            for (acc, yk) in sum.iter_mut().zip(y) {
+                for ch in 0..3 {
+                    acc[ch] += c[ch] * yk;
                 }
             }
         }

@@ -11,6 +11,7 @@
 
 use glam::{DAffine3, DVec2, DVec3};
 
+use super::cube;
 use super::environment::{self, lat_long};
 use super::solid::SolidTexture;
 use super::surface::{Point, Surface, reflect};
@@ -31,14 +32,15 @@ pub enum Map {
         /// Object from world (`None`: the same).
         object: Option<DAffine3>,
     },
-    /// An environment: the reflected view ray's lat-long (s, t), the
-    /// footprint widened by a lobe of `roughness` radians, t moved to the
-    /// image padded past its poles ([`environment::padded_t`]).
+    /// An environment: the reflected view ray's (s, t) in a lat-long
+    /// image (t moved to the image padded past its poles,
+    /// [`environment::padded_t`]) or a cube's atlas, the footprint widened
+    /// by a lobe of `roughness` radians.
     Environment {
         /// The lobe's width, 0 for a mirror.
         roughness: f64,
-        /// The image's rows before padding.
-        rows: u32,
+        /// How the environment is laid out.
+        layout: Layout,
     },
     /// The extruded template (`solid` with an image): the object point's
     /// (x, y) in the template's frame over its size, shifted to [0, 1] —
@@ -48,6 +50,21 @@ pub enum Map {
         template: Template,
         /// Object from world (`None`: the same).
         object: Option<DAffine3>,
+    },
+}
+
+/// How an environment's texture is laid out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Layout {
+    /// Lat-long, padded past the poles; `rows` before padding.
+    LatLong {
+        /// The image's rows.
+        rows: u32,
+    },
+    /// A cube's atlas ([`super::cube::Cube::atlas`]) of faces of `size`.
+    Cube {
+        /// The faces' side in texels.
+        size: u32,
     },
 }
 
@@ -78,7 +95,7 @@ impl Map {
                 template.shape,
                 TemplateShape::Sphere | TemplateShape::Cylinder
             ),
-            Self::Environment { .. } => true,
+            Self::Environment { layout, .. } => matches!(layout, Layout::LatLong { .. }),
             Self::Extruded { .. } => false,
         }
     }
@@ -112,9 +129,16 @@ impl Map {
                 };
                 Some((template.param(hit), face))
             }
-            Self::Environment { .. } => {
+            Self::Environment { layout, .. } => {
                 counts.reflections += 1;
-                Some((lat_long(reflect(q.v, q.n)), 0))
+                let r = reflect(q.v, q.n);
+                Some(match layout {
+                    Layout::LatLong { .. } => (lat_long(r), 0),
+                    Layout::Cube { .. } => {
+                        let (face, st) = cube::face_of(cube::cube_from_world(r));
+                        (st, face)
+                    }
+                })
             }
             Self::Extruded { template, object } => {
                 Some((template.param(point_to(object.as_ref(), q.p)), 0))
@@ -135,14 +159,37 @@ impl Map {
         if derivatives {
             (out.d_dx, out.d_dy) = self.differences(s, st, chart, counts);
         }
-        if let Self::Environment { roughness, rows } = self {
-            if derivatives && *roughness > 0.0 {
-                widen(&mut out, *roughness);
+        if let Self::Environment { roughness, layout } = self {
+            let r = if derivatives { *roughness } else { 0.0 };
+            match *layout {
+                Layout::LatLong { rows } => {
+                    if r > 0.0 {
+                        // s spans 2π of longitude, shrinking by cos φ with
+                        // latitude φ; t spans π.
+                        let lat = out.st.y * std::f64::consts::PI - std::f64::consts::FRAC_PI_2;
+                        let ws = r / (std::f64::consts::TAU * lat.cos().max(1e-3));
+                        widen(&mut out, ws, r / std::f64::consts::PI);
+                    }
+                    let (t, k) = environment::padded_t(out.st.y, rows);
+                    out.st.y = t;
+                    out.d_dx.y *= k;
+                    out.d_dy.y *= k;
+                }
+                Layout::Cube { size } => {
+                    if r > 0.0 {
+                        // A face spans 2 in the tangent plane, where an
+                        // angle δ at face coordinates (a, b) moves about
+                        // δ·(1 + a² + b²).
+                        let ab = out.st * 2.0 - 1.0;
+                        let w = r * (1.0 + ab.length_squared()) / 2.0;
+                        widen(&mut out, w, w);
+                    }
+                    let (st, k) = cube::atlas_st(chart, out.st, size);
+                    out.st = st;
+                    out.d_dx *= k;
+                    out.d_dy *= k;
+                }
             }
-            let (t, k) = environment::padded_t(out.st.y, *rows);
-            out.st.y = t;
-            out.d_dx.y *= k;
-            out.d_dy.y *= k;
         }
         Some(out)
     }
@@ -178,16 +225,11 @@ impl Map {
     }
 }
 
-/// Widens a lat-long footprint by a lobe of `roughness` radians: the
-/// footprint's covariance J·Jᵀ plus the lobe's, diag((r/2π cos φ)², (r/π)²)
-/// (s spans 2π of longitude, shrinking by cos φ with latitude φ; t spans
-/// π), refactored as J' = its Cholesky factor — what an elliptical filter
+/// Widens a footprint by a lobe of widths `ws`, `wt` along s and t: the
+/// footprint's covariance J·Jᵀ plus the lobe's, diag(ws², wt²),
+/// refactored as J' = its Cholesky factor — what an elliptical filter
 /// reads is J'·J'ᵀ, the sum.
-fn widen(c: &mut Coords, roughness: f64) {
-    use std::f64::consts::{FRAC_PI_2, PI, TAU};
-    let lat = c.st.y * PI - FRAC_PI_2;
-    let ws = roughness / (TAU * lat.cos().max(1e-3));
-    let wt = roughness / PI;
+fn widen(c: &mut Coords, ws: f64, wt: f64) {
     let (a, b) = (c.d_dx, c.d_dy);
     // Covariance of (s, t): columns a, b of J.
     let css = a.x * a.x + b.x * b.x + ws * ws;

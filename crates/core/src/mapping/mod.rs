@@ -5,13 +5,14 @@
 //! they read ([`surface`]) and a layer's mapping there with its footprint
 //! ([`Map`], [`Procedural`]).
 
+pub mod cube;
 pub mod environment;
 mod map;
 pub mod solid;
 pub mod surface;
 mod template;
 
-pub use map::{Coords, Map, Procedural};
+pub use map::{Coords, Layout, Map, Procedural};
 
 /// The mappings' work in a frame, counted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

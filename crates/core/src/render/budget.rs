@@ -64,10 +64,13 @@ pub(crate) struct Distinct<'a> {
     /// environment's, which reads only its irradiance): else it needs no
     /// filter tables.
     pub filtered: bool,
-    /// Whether it is a lat-long environment that a layer filters: built
-    /// with rows past each pole ([`pad_poles`](crate::mapping::environment::pad_poles)),
-    /// and distinct from the same image used otherwise.
-    pub polar: bool,
+    /// Whether environment layers use it: built as an environment (a
+    /// lat-long image with rows past each pole, or a cube's atlas; see
+    /// [`environment_texture`](super::layers::environment_texture)), and
+    /// distinct from the same image used otherwise.
+    pub environment: bool,
+    /// Whether a diffuse environment layer uses it (its irradiance).
+    pub diffuse: bool,
 }
 
 impl Distinct<'_> {
@@ -99,15 +102,19 @@ pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<La
                     if let TextureSource::Solid(solid) = layer.texture {
                         return LayerTexture::Solid(solid);
                     }
-                    let filtered = !layer.is_diffuse_environment();
-                    let polar = filtered && layer.mapping == Mapping::Environment;
-                    let same = |d: &Distinct<'_>| *d.source == layer.texture && d.polar == polar;
+                    let diffuse = layer.is_diffuse_environment();
+                    let filtered = !diffuse;
+                    let environment = layer.mapping == Mapping::Environment;
+                    let same = |d: &Distinct<'_>| {
+                        *d.source == layer.texture && d.environment == environment
+                    };
                     LayerTexture::Texels(match seen.iter().position(same) {
                         Some(i) => {
                             if !seen[i].wraps.contains(&layer.wrap) {
                                 seen[i].wraps.push(layer.wrap);
                             }
                             seen[i].filtered |= filtered;
+                            seen[i].diffuse |= diffuse;
                             i
                         }
                         None => {
@@ -116,7 +123,8 @@ pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<La
                                 wraps: vec![layer.wrap],
                                 field: format!("model[{k}].layer[{l}].texture"),
                                 filtered,
-                                polar,
+                                environment,
+                                diffuse,
                             });
                             seen.len() - 1
                         }
@@ -154,7 +162,8 @@ fn estimate_of(scene: &Scene, seen: &[Distinct<'_>]) -> Result<Estimate> {
     for d in seen {
         let (source, field) = (d.source, &d.field);
         let (w, mut h) = source.dimensions().map_err(|e| super::at_layer(e, field))?;
-        if d.polar {
+        if d.environment {
+            // Rows past the poles (a cube's atlas is smaller than its cross).
             h += 2 * crate::mapping::environment::pole_rows(h);
         }
         let filter = d.filter(opts.filter);

@@ -4,11 +4,16 @@
 
 use glam::{DAffine3, DVec3};
 
-use crate::mapping::environment::Irradiance;
+use std::path::Path;
+
+use crate::error::{Error, Location, Result};
+use crate::mapping::Layout;
+use crate::mapping::cube::{Cube, FACES, is_cross};
+use crate::mapping::environment::{Irradiance, pad_poles};
 use crate::mapping::solid::{Solid, SolidTexture};
 use crate::mapping::{Finish, Map, Procedural, TemplateShape};
-use crate::sample::Tables;
-use crate::scene::{Layer, Mapping, Wrap};
+use crate::scene::{Layer, Mapping, TextureSource, Wrap};
+use crate::texture::Texture;
 
 /// Where a layer's colour comes from.
 #[derive(Clone, Debug)]
@@ -60,13 +65,72 @@ pub(crate) enum LayerTexture {
     Solid(Solid),
 }
 
-/// `layer` ready to draw, with its `texture` (`textures[i]` built from an
-/// image of `heights[i]` rows, before any pole rows).
+/// An environment as prepared: how its texture is laid out, and its
+/// irradiance if a diffuse layer reads it.
+#[derive(Clone, Debug)]
+pub(crate) struct Environment {
+    pub layout: Layout,
+    pub irradiance: Option<Irradiance>,
+}
+
+/// The texture an environment layer filters — a lat-long image with rows
+/// past its poles, or a cube's atlas (from a `cube:` folder or a cross
+/// layout image) — with its layout, and its irradiance if `diffuse`.
+///
+/// # Errors
+/// As the texture's loading, or a cube whose faces do not match.
+pub(crate) fn environment_texture(
+    source: &TextureSource,
+    diffuse: bool,
+) -> Result<(Texture, Environment)> {
+    let cube = match source {
+        TextureSource::Cube(dir) => Cube::from_faces(
+            FACES
+                .iter()
+                .map(|f| cube_face(dir, f))
+                .collect::<Result<Vec<_>>>()?,
+        )?,
+        _ => {
+            let t = source.texture()?;
+            if !is_cross(t.width(), t.height()) {
+                let env = Environment {
+                    layout: Layout::LatLong { rows: t.height() },
+                    irradiance: diffuse.then(|| Irradiance::of(&t)),
+                };
+                return Ok((pad_poles(&t)?, env));
+            }
+            Cube::from_cross(&t)?
+        }
+    };
+    let env = Environment {
+        layout: Layout::Cube { size: cube.size },
+        irradiance: diffuse.then(|| Irradiance::of_cube(&cube)),
+    };
+    Ok((cube.atlas()?, env))
+}
+
+/// The face `name` of the cube in folder `dir`: the first of
+/// NAME.png, NAME.jpg, NAME.jpeg, NAME.exr that exists.
+fn cube_face(dir: &Path, name: &str) -> Result<Texture> {
+    let path = ["png", "jpg", "jpeg", "exr"]
+        .iter()
+        .map(|e| dir.join(format!("{name}.{e}")))
+        .find(|p| p.is_file())
+        .ok_or_else(|| {
+            Error::input(
+                Location::file(dir),
+                format!("the cube folder has no face {name} ({name}.png, .jpg, .jpeg or .exr)"),
+            )
+        })?;
+    Texture::load(&path)
+}
+
+/// `layer` ready to draw, with its `texture` (an environment's
+/// `environments[i]` for texture i).
 pub(crate) fn prepare_layer(
     layer: &Layer,
     texture: LayerTexture,
-    textures: &[Tables],
-    heights: &[u32],
+    environments: &[Option<Environment>],
     place: &Placing,
 ) -> PreparedLayer {
     let Placing { lo, hi, object } = *place;
@@ -84,9 +148,11 @@ pub(crate) fn prepare_layer(
             } else {
                 0.0
             },
-            rows: match texture {
-                LayerTexture::Texels(t) => heights[t],
-                LayerTexture::Solid(_) => 0,
+            layout: match texture {
+                LayerTexture::Texels(t) => environments[t]
+                    .as_ref()
+                    .map_or(Layout::LatLong { rows: 1 }, |e| e.layout),
+                LayerTexture::Solid(_) => Layout::LatLong { rows: 1 },
             },
         }),
         (Mapping::Solid, _) => Some(Map::Extruded {
@@ -101,8 +167,14 @@ pub(crate) fn prepare_layer(
             template: resolve(TemplateShape::Box),
             object,
         })),
-        LayerTexture::Texels(t) if layer.is_diffuse_environment() => {
-            Source::Irradiance(Irradiance::of(&textures[t].texture))
+        LayerTexture::Texels(t)
+            if layer.is_diffuse_environment()
+                && let Some(Some(Environment {
+                    irradiance: Some(irradiance),
+                    ..
+                })) = environments.get(t) =>
+        {
+            Source::Irradiance(irradiance.clone())
         }
         LayerTexture::Texels(texture) => Source::Texture {
             texture,

@@ -235,19 +235,21 @@ impl Renderer {
         let (distinct, texture_of) = budget::distinct_textures(scene);
         budget::check(scene, &distinct)?;
         let opts = &scene.render;
-        // Each texture's tables, and its height before any pole rows.
-        let (textures, heights): (Vec<_>, Vec<_>) = distinct
+        // Each texture's tables, and for an environment its layout and
+        // (for diffuse layers) its irradiance.
+        let (textures, environments): (Vec<_>, Vec<_>) = distinct
             .iter()
             .map(|d| {
-                let mut texture = d.source.texture().map_err(|e| at_layer(e, &d.field))?;
-                let height = texture.height();
-                if d.polar {
-                    texture = crate::mapping::environment::pad_poles(&texture)
+                let (texture, env) = if d.environment {
+                    let (t, env) = layers::environment_texture(d.source, d.diffuse)
                         .map_err(|e| at_layer(e, &d.field))?;
-                }
+                    (t, Some(env))
+                } else {
+                    (d.source.texture().map_err(|e| at_layer(e, &d.field))?, None)
+                };
                 let tables =
                     Tables::for_layers(texture, d.filter(opts.filter), opts.filter_space, &d.wraps);
-                Ok((tables, height))
+                Ok((tables, env))
             })
             .collect::<Result<Vec<_>>>()?
             .into_iter()
@@ -269,7 +271,7 @@ impl Renderer {
                 .layers
                 .iter()
                 .zip(&texture_of[k])
-                .map(|(layer, &t)| layers::prepare_layer(layer, t, &textures, &heights, &place))
+                .map(|(layer, &t)| layers::prepare_layer(layer, t, &environments, &place))
                 .collect();
             models.push(PreparedModel { mesh, layers });
         }

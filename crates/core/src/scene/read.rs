@@ -327,6 +327,14 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
             format!("applies to finish = \"glossy\" only, not to \"{finish}\""),
         ));
     }
+    if matches!(texture, TextureSource::Cube(_)) && mapping != Mapping::Environment {
+        return Err(t.error(
+            "texture",
+            format!(
+                "{texture} is a cube map: it needs mapping = \"environment\", not \"{mapping}\""
+            ),
+        ));
+    }
     if matches!(texture, TextureSource::Solid(_)) && mapping != Mapping::Solid {
         return Err(t.error(
             "texture",

@@ -37,6 +37,11 @@ pub enum TextureSource {
         /// Height in texels, 2 to [`MAX_TEXTURE_SIDE`]/2.
         size: u32,
     },
+    /// `cube:FOLDER`: a cube-map environment, the six faces `px`, `nx`,
+    /// `py`, `ny`, `pz`, `nz` (`.png`, `.jpg`, `.jpeg` or `.exr`) in
+    /// FOLDER, resolved against the scene file's folder; for
+    /// `mapping = "environment"` only.
+    Cube(PathBuf),
     /// A procedural solid texture (`noise:…`, `marble:…`, `wood:…`,
     /// `checker3d:…`, see [`crate::mapping::solid::Solid`]): for
     /// `mapping = "solid"` only; it has no texels.
@@ -54,7 +59,7 @@ pub enum TextureSource {
 
 impl TextureSource {
     /// Parses a layer's `texture` string: `checker:SIZE:CHECKS`,
-    /// `zoneplate:SIZE`, `sky:SIZE`, a solid texture, or else an image path relative
+    /// `zoneplate:SIZE`, `sky:SIZE`, `cube:FOLDER`, a solid texture, or else an image path relative
     /// to `base_dir`.
     ///
     /// # Errors
@@ -95,6 +100,12 @@ impl TextureSource {
                 )
             });
         }
+        if let Some(dir) = text.strip_prefix("cube:") {
+            if dir.is_empty() {
+                return Err(format!("\"{text}\": expected cube:FOLDER"));
+            }
+            return Ok(Self::Cube(base_dir.join(dir)));
+        }
         if let Some(solid) = crate::mapping::solid::Solid::parse(text) {
             return solid.map(Self::Solid);
         }
@@ -123,6 +134,13 @@ impl TextureSource {
                 crate::error::Location::field("texture"),
                 format!("{solid} is a solid texture: it has no image"),
             )),
+            Self::Cube(dir) => Err(crate::error::Error::input(
+                crate::error::Location::field("texture"),
+                format!(
+                    "cube:{} is a cube map: environment layers only",
+                    dir.display()
+                ),
+            )),
         }
     }
 }
@@ -140,6 +158,21 @@ impl TextureSource {
             Self::Image(path) => crate::texture::Texture::file_dimensions(path),
             Self::Memory { texture, .. } => Ok((texture.width(), texture.height())),
             Self::Solid(_) => Ok((0, 0)),
+            // Six faces: as many texels as a 3 × 2 atlas of them.
+            Self::Cube(dir) => {
+                let face = ["png", "jpg", "jpeg", "exr"]
+                    .iter()
+                    .map(|e| dir.join(format!("px.{e}")))
+                    .find(|p| p.is_file())
+                    .ok_or_else(|| {
+                        crate::error::Error::input(
+                            crate::error::Location::file(dir),
+                            "the cube folder has no face px (px.png, .jpg, .jpeg or .exr)",
+                        )
+                    })?;
+                let (w, h) = crate::texture::Texture::file_dimensions(&face)?;
+                Ok((w.saturating_mul(3), h.saturating_mul(2)))
+            }
         }
     }
 }
@@ -155,6 +188,7 @@ impl std::fmt::Display for TextureSource {
             Self::Image(path) => write!(f, "{}", path.display()),
             Self::Memory { name, .. } => write!(f, "memory:{name}"),
             Self::Solid(solid) => write!(f, "{solid}"),
+            Self::Cube(dir) => write!(f, "cube:{}", dir.display()),
         }
     }
 }

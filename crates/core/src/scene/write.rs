@@ -31,6 +31,15 @@ fn string(s: &str) -> String {
 fn texture(source: &TextureSource, base_dir: &Path, field: &str) -> Result<String> {
     let path = match source {
         TextureSource::Image(path) => path,
+        TextureSource::Cube(dir) => {
+            let rel = dir.strip_prefix(base_dir).unwrap_or(dir);
+            return rel.to_str().map(|d| format!("cube:{d}")).ok_or_else(|| {
+                Error::unsupported(
+                    Location::field(field),
+                    format!("the path {} is not UTF-8", dir.display()),
+                )
+            });
+        }
         TextureSource::Memory { name, .. } => {
             return Err(Error::unsupported(
                 Location::field(field),

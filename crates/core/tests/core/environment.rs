@@ -144,3 +144,131 @@ fn rows_past_a_pole_are_those_beyond_it() {
     assert!((t1 - f64::from(h + p) / total).abs() < 1e-12);
     assert!((k - f64::from(h) / total).abs() < 1e-12);
 }
+
+#[test]
+fn cube_faces_and_directions_invert_and_meet_at_their_edges() {
+    use txtmp_core::mapping::cube::{
+        cube_from_world, direction as face_direction, face_of, world_from_cube,
+    };
+    let mut rng = Rng::new(12);
+    for _ in 0..2000 {
+        let d = direction(DVec2::new(rng.next_f64(), rng.next_f64()));
+        assert!((world_from_cube(cube_from_world(d)) - d).length() < 1e-12);
+        let c = cube_from_world(d);
+        let (f, st) = face_of(c);
+        assert!(st.min_element() >= 0.0 && st.max_element() <= 1.0);
+        let back = face_direction(f, st).normalize();
+        assert!(
+            (back - c.normalize()).length() < 1e-12,
+            "{c} → {f} {st} → {back}"
+        );
+    }
+    // World z up is the cube's +y face (index 2), world +y its −z (5).
+    assert_eq!(face_of(cube_from_world(DVec3::Z)).0, 2);
+    assert_eq!(face_of(cube_from_world(DVec3::Y)).0, 5);
+    // Along every face's edges, a step past the edge lands on the
+    // neighbour face at its own edge, the same direction both ways.
+    for f in 0..6 {
+        for k in 0..=20 {
+            let a = f64::from(k) / 20.0;
+            for st in [
+                DVec2::new(0.0, a),
+                DVec2::new(1.0, a),
+                DVec2::new(a, 0.0),
+                DVec2::new(a, 1.0),
+            ] {
+                let past = st + (st - DVec2::splat(0.5)) * 1e-9;
+                let d = face_direction(f, past);
+                let (g, q) = face_of(d);
+                let on_edge = q.min_element() < 1e-6 || q.max_element() > 1.0 - 1e-6;
+                assert!(on_edge, "face {f} at {st}: {g} {q}");
+                assert!((face_direction(g, q).normalize() - d.normalize()).length() < 1e-6);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_cross_splits_into_its_faces_and_the_atlas_borders_continue_them() {
+    use txtmp_core::mapping::cube::{Cube, border};
+    let n = 8u32;
+    // Each face's texels: (face·40, 4i, 4j), j from the top.
+    let face = |f: u32| {
+        let rows: Vec<[u8; 3]> = (0..n * n)
+            .map(|k| [(f * 40) as u8, (4 * (k % n)) as u8, (4 * (k / n)) as u8])
+            .collect();
+        Texture::from_top_rows(n, n, &rows).unwrap()
+    };
+    let faces: Vec<Texture> = (0..6).map(face).collect();
+    // The horizontal cross: +y over +z; −x, +z, +x, −z in the middle row.
+    let cells = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+    let mut rows = vec![[0u8; 3]; (4 * n * 3 * n) as usize];
+    for (f, &(c, r)) in cells.iter().enumerate() {
+        for j in 0..n {
+            for i in 0..n {
+                rows[((r * n + j) * 4 * n + c * n + i) as usize] = faces[f].texel(i, n - 1 - j);
+            }
+        }
+    }
+    let cross = Texture::from_top_rows(4 * n, 3 * n, &rows).unwrap();
+    let cube = Cube::from_cross(&cross).unwrap();
+    assert_eq!(cube.faces, faces);
+    let atlas = cube.atlas().unwrap();
+    let b = border(n);
+    assert_eq!(
+        (atlas.width(), atlas.height()),
+        (3 * (n + 2 * b), 2 * (n + 2 * b))
+    );
+    // Every atlas texel, face or border, is the cube's texel in its
+    // direction (checked here by the face's own texel inside).
+    let cell = n + 2 * b;
+    for f in 0..6u32 {
+        let (cx, cy) = (f % 3 * cell, f / 3 * cell);
+        for j in 0..n {
+            for i in 0..n {
+                let top = cy + b + j;
+                assert_eq!(
+                    atlas.texel(cx + b + i, atlas.height() - 1 - top),
+                    faces[f as usize].texel(i, n - 1 - j)
+                );
+            }
+        }
+    }
+    assert!(Cube::from_cross(&faces[0]).is_err(), "a square is no cross");
+}
+
+#[test]
+fn a_cube_map_is_for_environments_and_needs_all_six_faces() {
+    use std::path::Path;
+    use txtmp_core::{Renderer, Scene};
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cube_faces");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = |mapping: &str| {
+        format!(
+            "[output]\nsize = [16, 16]\n[camera]\neye = [3, -4, 2]\ntarget = [0, 0, 0]\n[[model]]\nkind = \"superellipsoid\"\n[[model.layer]]\ntexture = \"cube:cube_faces\"\nmapping = \"{mapping}\"\n"
+        )
+    };
+    let e = Scene::from_toml(&text("uv"), Path::new("t.toml"), &dir.join("..")).unwrap_err();
+    assert!(e.to_string().contains("cube map"), "{e}");
+    let scene =
+        Scene::from_toml(&text("environment"), Path::new("t.toml"), &dir.join("..")).unwrap();
+    // Five faces of six: the sixth, nz, is named.
+    for name in ["px", "nx", "py", "ny", "pz"] {
+        let path = dir.join(format!("{name}.png"));
+        image::save_buffer(&path, &[9u8; 48], 4, 4, image::ColorType::Rgb8).unwrap();
+    }
+    let e = Renderer::new(1).prepare(&scene).unwrap_err().to_string();
+    assert!(
+        e.contains("no face nz") && e.contains("model[0].layer[0].texture"),
+        "{e}"
+    );
+    // With the sixth, it prepares and draws.
+    image::save_buffer(dir.join("nz.png"), &[9u8; 48], 4, 4, image::ColorType::Rgb8).unwrap();
+    let p = Renderer::new(1).prepare(&scene).unwrap();
+    let mut t = p.new_target().unwrap();
+    Renderer::new(1)
+        .render(&p, &mut t, &txtmp_core::Control::default())
+        .unwrap();
+    assert!(t.color().contains(&[9, 9, 9]));
+}

@@ -356,11 +356,9 @@ fn templates_and_extrusions_move_with_their_model() {
     .check("extruded");
 }
 
-#[test]
-fn a_mirror_sphere_head_on_shows_the_environment_at_the_reflections() {
-    // Parallel projection along +y: every view ray is (0, 1, 0); it meets
-    // the unit sphere at n = (x, −√(1 − x² − z²), z), and reflects to
-    // v − 2(v·n)n.
+/// A finely tessellated unit sphere seen head-on along +y by a parallel
+/// camera 2.2 high, its one layer an environment, point-sampled.
+fn mirror_sphere() -> (Camera, Scene) {
     let cam = Camera::new(
         DVec3::new(0.0, -5.0, 0.0),
         DVec3::ZERO,
@@ -374,6 +372,15 @@ fn a_mirror_sphere_head_on_shows_the_environment_at_the_reflections() {
          [[model.layer]]\ntexture = \"checker:8:2\"\nmapping = \"environment\"\n",
         cam.toml()
     ));
+    (cam, s)
+}
+
+#[test]
+fn a_mirror_sphere_head_on_shows_the_environment_at_the_reflections() {
+    // Parallel projection along +y: every view ray is (0, 1, 0); it meets
+    // the unit sphere at n = (x, −√(1 − x² − z²), z), and reflects to
+    // v − 2(v·n)n.
+    let (cam, s) = mirror_sphere();
     let cast = |o: DVec3, d: DVec3| {
         let r2 = o.x * o.x + o.z * o.z;
         // Away from the rim, where the reflection turns fastest.
@@ -461,4 +468,61 @@ fn a_solid_texture_is_seamless_across_a_cubes_edges() {
         close as f64 >= 0.995 * both as f64,
         "{close} of {both} within 1"
     );
+}
+
+#[test]
+fn a_mirror_sphere_head_on_shows_a_cube_map_at_the_reflections() {
+    use txtmp_core::mapping::cube::{cube_from_world, face_of};
+    // The cube as a horizontal cross of 16² faces (5.6° a texel, as the
+    // lat-long test's): face f's texel (i, j), j from the face's top, is
+    // (4i, 4j, 20 + 30f).
+    let n = 16u32;
+    let cells = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+    let mut rows = vec![[0u8; 3]; (4 * n * 3 * n) as usize];
+    for (f, &(c, r)) in cells.iter().enumerate() {
+        for j in 0..n {
+            for i in 0..n {
+                rows[((r * n + j) * 4 * n + c * n + i) as usize] =
+                    [(4 * i) as u8, (4 * j) as u8, (20 + 30 * f) as u8];
+            }
+        }
+    }
+    let cross = Texture::from_top_rows(4 * n, 3 * n, &rows).unwrap();
+    let (cam, mut s) = mirror_sphere();
+    s.models[0].layers[0].texture = TextureSource::Memory {
+        name: "cross".into(),
+        texture: Arc::new(cross),
+    };
+    let (t, _) = render(&s, 2);
+    let (mut both, mut exact, mut worst) = (0, 0, 0i64);
+    for y in 0..160u32 {
+        for x in 0..160u32 {
+            let (o, d) = cam.ray(x, y);
+            let r2 = o.x * o.x + o.z * o.z;
+            let c = t.color()[(y * 160 + x) as usize];
+            if r2 > 0.97 || c == [0, 0, 0] {
+                continue;
+            }
+            let nrm = DVec3::new(o.x, -(1.0 - r2).sqrt(), o.z);
+            let (f, st) = face_of(cube_from_world(reflect(d, nrm)));
+            let want = (f as i64, (st.x * 16.0) as i64, (st.y * 16.0) as i64);
+            let got = (
+                (i64::from(c[2]) - 20) / 30,
+                i64::from(c[0] / 4),
+                i64::from(c[1] / 4),
+            );
+            both += 1;
+            if got == want {
+                exact += 1;
+            } else if got.0 == want.0 {
+                worst = worst.max((got.1 - want.1).abs().max((got.2 - want.2).abs()));
+            } else {
+                // Across a face edge: one texel on each side.
+                worst = worst.max(1);
+            }
+        }
+    }
+    assert!(both > 12_000, "{both}");
+    assert!(exact as f64 >= 0.995 * both as f64, "{exact} of {both}");
+    assert!(worst <= 1, "{worst}");
 }

@@ -154,6 +154,7 @@ fn mapping_examples() {
         "map_normal_sphere",
         "map_normal_box",
         "map_environment",
+        "map_environment_cube",
         "map_solid",
         "map_charts",
     ] {
