@@ -54,7 +54,28 @@ struct Layer {
     repeat: [Num; 2],
     wrap: u8,
     flip_v: bool,
+    /// Which mapping of §4 (with its options), by index into MAPPINGS.
+    mapping: u8,
+    /// A template's centre and size (each used when set).
+    centre: Option<[Num; 3]>,
+    size3: Option<[Num; 3]>,
 }
+
+/// Every mapping with its options, as layer keys (a texture key where the
+/// mapping names its own).
+const MAPPINGS: &[&str] = &[
+    "mapping = \"uv\"",
+    "mapping = \"normal-plane\"",
+    "mapping = \"normal-cylinder\"\nray = \"centroid\"",
+    "mapping = \"normal-sphere\"\nray = \"reflection\"",
+    "mapping = \"normal-box\"",
+    "mapping = \"environment\"",
+    "mapping = \"environment\"\nfinish = \"glossy\"\nroughness = 0.3",
+    "mapping = \"environment\"\nfinish = \"diffuse\"",
+    "mapping = \"solid\"",
+    "mapping = \"solid\"\ntexture = \"marble:3:1\"",
+    "mapping = \"solid\"\ntexture = \"checker3d:4\"",
+];
 
 #[derive(Arbitrary, Debug)]
 enum Step {
@@ -195,14 +216,33 @@ fn model_text(out: &mut String, m: &Model) {
             format!("checker:{size}:{}", u32::from(l.checks) % size + 1)
         };
         let wrap = ["repeat", "clamp", "mirror"][usize::from(l.wrap % 3)];
+        let mapping = MAPPINGS[usize::from(l.mapping) % MAPPINGS.len()];
+        // A mapping that names its texture replaces the layer's.
+        let texture = if mapping.contains("texture") {
+            String::new()
+        } else {
+            format!("texture = \"{texture}\"\n")
+        };
         let _ = writeln!(
             out,
-            "[[model.layer]]\ntexture = \"{texture}\"\ntransparency = {}\nrepeat = [{}, {}]\nwrap = \"{wrap}\"\nflip_v = {}",
+            "[[model.layer]]\n{texture}{mapping}\ntransparency = {}\nrepeat = [{}, {}]\nwrap = \"{wrap}\"\nflip_v = {}",
             num(l.transparency),
             num(l.repeat[0]),
             num(l.repeat[1]),
             l.flip_v
         );
+        if mapping.contains("normal-") || mapping.contains("solid") {
+            let mut parts = Vec::new();
+            if let Some(c) = l.centre {
+                parts.push(format!("centre = {}", vec3(c)));
+            }
+            if let Some(s) = l.size3 {
+                parts.push(format!("size = {}", vec3(s)));
+            }
+            if !parts.is_empty() {
+                let _ = writeln!(out, "template = {{ {} }}", parts.join(", "));
+            }
+        }
     }
 }
 

@@ -87,6 +87,7 @@ fn render_allocates_nothing_after_the_first_frame() {
                 "texture = \"sky:64\"\nmapping = \"environment\"",
                 "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"glossy\"\nroughness = 0.2\ntransparency = 0.5",
                 "texture = \"sky:64\"\nmapping = \"environment\"\nfinish = \"diffuse\"\ntransparency = 0.5",
+                "texture = \"cube:../../examples/textures/sky_cube\"\nmapping = \"environment\"\nfinish = \"glossy\"\nroughness = 0.1\ntransparency = 0.5",
             ])
         ),
         format!(

@@ -133,6 +133,33 @@ fn every_mapping_filters_as_well_as_its_uv_twin() {
             }),
         ),
         (
+            "normal-plane",
+            // Tilted: the vertical normals meet it at (x, y, −0.3·(y − y₀)),
+            // in its frame (x, y′) with y′ the distance along its tilt.
+            "mapping = \"normal-plane\"\ntemplate = { centre = [0, 38, 0], axis = [0, -0.6, 0.8], size = [80, 60, 1] }\nrepeat = [40, 40]",
+            Box::new(|p: DVec3| {
+                // Frame about (0, −0.6, 0.8): x is world x; y = z × x.
+                let z = DVec3::new(0.0, -0.6, 0.8);
+                let y = z.cross(DVec3::X);
+                // The vertical line through p meets the plane z·(q − c) = 0.
+                let c = DVec3::new(0.0, 38.0, 0.0);
+                let l = -z.dot(p - c) / z.z;
+                let q = p + DVec3::Z * l - c;
+                DVec2::new(q.x / 80.0 + 0.5, q.dot(y) / 60.0 + 0.5) * 40.0
+            }),
+        ),
+        (
+            "normal-box",
+            // The nearer face is the top, z = 0.5: the plane across z.
+            "mapping = \"normal-box\"\ntemplate = { centre = [0, 38, -0.5], axis = [0, 0, 1], size = [90, 90, 2] }\nrepeat = [40, 40]",
+            Box::new(|p: DVec3| DVec2::new(p.x / 90.0 + 0.5, (p.y - 38.0) / 90.0 + 0.5) * 40.0),
+        ),
+        (
+            "solid (extruded)",
+            "mapping = \"solid\"\ntemplate = { centre = [0, 38, 0], axis = [0, 0, 1], size = [80, 80, 1] }\nrepeat = [40, 40]",
+            Box::new(|p: DVec3| DVec2::new(p.x / 80.0 + 0.5, (p.y - 38.0) / 80.0 + 0.5) * 40.0),
+        ),
+        (
             "environment",
             "mapping = \"environment\"\nrepeat = [16, 8]",
             Box::new(|p: DVec3| {
