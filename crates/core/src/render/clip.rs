@@ -127,6 +127,11 @@ pub(crate) fn clip(v: &[ClipVert; 3], g: f32, out: &mut [ClipVert; MAX_CLIPPED])
         }
         a[..n].copy_from_slice(&b[..n]);
     }
+    // Far out of f32 range the interpolated corners overflow: such a
+    // polygon cannot be drawn, so it is dropped as if outside.
+    if a[..n].iter().any(|v| !v.pos.is_finite()) {
+        return 0;
+    }
     out[..n].copy_from_slice(&a[..n]);
     n
 }

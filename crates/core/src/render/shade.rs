@@ -13,7 +13,7 @@ use glam::Vec2;
 use super::raster::{Fragment, PixelOp};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
-use crate::mapping::surface::Surface;
+use crate::mapping::surface::{Eye, Surface};
 use crate::sample::{Footprint, Sampler};
 
 /// The colour of a surface without texture layers.
@@ -41,6 +41,10 @@ pub(super) struct Pending {
     /// Pixel index within the band.
     index: [usize; BATCH],
     frag: [Fragment; BATCH],
+    /// The surface at each, for the mappings of §4 (filled only for a
+    /// model whose layers read it; kept here so that a batch does not
+    /// clear it).
+    surface: [Surface; BATCH],
 }
 
 impl Pending {
@@ -50,6 +54,20 @@ impl Pending {
             model: 0,
             index: [0; BATCH],
             frag: [Fragment::default(); BATCH],
+            surface: [Surface::default(); BATCH],
+        }
+    }
+
+    /// Fills `surface[..n]` from the fragments of a band starting at row
+    /// `y0` of a `w`-pixel-wide frame seen by `eye`.
+    fn fill_surfaces(&mut self, n: usize, eye: &Eye, w: usize, y0: u32) {
+        for ((s, &i), f) in self.surface[..n]
+            .iter_mut()
+            .zip(&self.index)
+            .zip(&self.frag)
+        {
+            let (x, y) = (i % w, y0 as usize + i / w);
+            *s = eye.surface(x as f64 + 0.5, y as f64 + 0.5, f.z, f.dz, f.normal, f.dn);
         }
     }
 }
@@ -156,19 +174,6 @@ fn footprint(layer: &PreparedLayer, w: u32, h: u32, st: Vec2, d_dx: Vec2, d_dy: 
 }
 
 impl<S: Sampler> Shade<'_, '_, S> {
-    /// The surface at each waiting pixel, for the mappings that read it.
-    fn surfaces(&self, out: &mut [Surface]) {
-        let w = self.p.view.size[0] as usize;
-        let pending = &self.pending;
-        for ((s, &i), f) in out.iter_mut().zip(&pending.index).zip(&pending.frag) {
-            let (x, y) = (i % w, self.y0 as usize + i / w);
-            *s = self
-                .p
-                .eye
-                .surface(x as f64 + 0.5, y as f64 + 0.5, f.z, f.dz, f.normal, f.dn);
-        }
-    }
-
     /// Samples, blends, shades and writes the waiting pixels.
     pub(super) fn flush(&mut self) {
         let n = std::mem::take(&mut self.pending.n);
@@ -176,12 +181,12 @@ impl<S: Sampler> Shade<'_, '_, S> {
             return;
         }
         let layers = &self.p.models[self.pending.model as usize].layers;
-        let mut surfaces = [Surface::default(); BATCH];
         if layers.iter().any(PreparedLayer::needs_surface) {
-            self.surfaces(&mut surfaces[..n]);
+            let w = self.p.view.size[0] as usize;
+            self.pending.fill_surfaces(n, &self.p.eye, w, self.y0);
         }
-        let surfaces = &surfaces[..n];
         let pending = &self.pending;
+        let surfaces = &pending.surface[..n];
         let frags = &pending.frag[..n];
         let mut color = [BASE; BATCH];
         let mut texel = [[0u8; 3]; BATCH];

@@ -415,3 +415,29 @@ fn a_distant_model_does_not_blank_the_frame() {
     let view = Renderer::new(1).prepare(&with_far).unwrap().view().near;
     assert!(view < 0.05, "near plane at {view}");
 }
+
+/// A fuzzer's find: a Bézier patch whose control points lie near the f32
+/// limit (−6.3·10³⁷) beside ordinary ones. Its clipped corners overflowed
+/// and wrote NaN depths; now such polygons are dropped, and every buffer
+/// stays finite in every mode.
+#[test]
+fn control_points_near_the_f32_limit_leave_the_frame_finite() {
+    let big = "-6.321912601129199e37";
+    let model = format!(
+        "kind = \"bezier\"\nsegments = [5, 21]\ncontrol_points = [[[53.0, 53.0, 45.0], [62.0, -449.765625, -449.765625], [213.6875, 0.0, {big}]], \
+         [[{big}, {big}, {big}], [{big}, {big}, {big}], [{big}, {big}, 53.0]], \
+         [[-44.0, 445.703125, 0.0], [53.0, 53.0, 45.0], [62.0, -449.765625, -449.765625]]]\n\
+         [[model.layer]]\ntexture = \"checker:16:4\""
+    );
+    let camera = "fov_y_deg = 62.0\neye = [62.0, 0.0, 62.0]\ntarget = [53.0, 53.0, 53.0]\nup = [0.0, 53.0, 53.0]";
+    for opts in [
+        "mode = \"wireframe\"\nhidden = \"depth-sort\"\ninterpolation = \"affine\"\nshading = \"gouraud\"",
+        "hidden = \"zbuffer\"\nfilter = \"ewa\"",
+    ] {
+        let s = one_model([16, 16], camera, opts, &model);
+        let (t1, _) = render(&s, 1);
+        let (t2, _) = render(&s, 2);
+        assert_finite(&t1, opts);
+        assert_eq!(t1.color(), t2.color(), "{opts}");
+    }
+}
