@@ -84,6 +84,9 @@ fn components(triangles: &[[u32; 3]], faces: &[usize]) -> Vec<Vec<usize>> {
                 }
             }
         }
+        // In mesh order, whatever order the edge map visited them in: the
+        // charts, hence the solver's unknowns, are the same every run.
+        comp.sort_unstable();
         out.push(comp);
     }
     out
@@ -407,7 +410,8 @@ pub fn parameterize(p: &[DVec3], triangles: &[[u32; 3]]) -> Arc<Charts> {
 }
 
 /// [`parameterize`] without the cache.
-fn solve(p: &[DVec3], triangles: &[[u32; 3]]) -> Charts {
+#[must_use]
+pub fn solve(p: &[DVec3], triangles: &[[u32; 3]]) -> Charts {
     let mut source = Vec::new();
     let mut uv = Vec::new();
     let mut out = vec![[0u32; 3]; triangles.len()];

@@ -7,7 +7,7 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 
 use txtmp_core::glam::{DVec2, DVec3};
 use txtmp_core::mesh::TriangleMesh;
-use txtmp_core::mesh::charts::{distortion, parameterize};
+use txtmp_core::mesh::charts::{distortion, parameterize, solve};
 
 /// A hemisphere of `rings` rings of `around` vertices and its pole, the
 /// equator its boundary: a disc.
@@ -101,11 +101,9 @@ fn a_hemisphere_is_one_chart_nearly_conformal_and_unflipped() {
     assert!(d.area_ratio[1] / d.area_ratio[0] < 6.0, "{d:?}");
 }
 
-#[test]
-fn a_closed_mesh_is_cut_into_unflipped_discs() {
-    // A cube of 6 × 4 × 4 quads, vertices shared along its edges: closed,
-    // so no single disc.
-    let n = 4;
+/// A cube of 6 × `n` × `n` quads, vertices shared along its edges,
+/// wound outwards: closed, so no single disc.
+fn cube(n: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let mut positions: Vec<DVec3> = Vec::new();
     let mut index = std::collections::HashMap::new();
     let mut id = |q: DVec3, positions: &mut Vec<DVec3>| {
@@ -147,6 +145,12 @@ fn a_closed_mesh_is_cut_into_unflipped_discs() {
             }
         }
     }
+    (positions, triangles)
+}
+
+#[test]
+fn a_closed_mesh_is_cut_into_unflipped_discs() {
+    let (positions, triangles) = cube(4);
     let c = parameterize(&positions, &triangles);
     assert_eq!(c.charts, 6, "a face per chart");
     let p: Vec<DVec3> = c.source.iter().map(|&v| positions[v as usize]).collect();
@@ -183,4 +187,24 @@ fn a_closed_mesh_is_cut_into_unflipped_discs() {
         "{:?}",
         corner.normal
     );
+}
+
+#[test]
+fn charts_are_the_same_every_time() {
+    // The segmentation walks hash maps, each with its own seed: the
+    // charts (hence the solver's unknowns and every bit of the result)
+    // must not depend on their order.
+    let (p, t) = cube(6);
+    let first = solve(&p, &t);
+    for _ in 0..6 {
+        let again = solve(&p, &t);
+        assert_eq!(again.triangles, first.triangles);
+        assert!(
+            again
+                .uv
+                .iter()
+                .zip(&first.uv)
+                .all(|(a, b)| a.to_array().map(f64::to_bits) == b.to_array().map(f64::to_bits))
+        );
+    }
 }
