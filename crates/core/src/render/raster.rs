@@ -12,7 +12,8 @@
 //! operations that ask for it. The footprint — (u, v) and its derivatives
 //! along x and y — is computed here, in [`Setup::footprint`], and nowhere
 //! else; so are the screen derivatives of depth and of the unit normal
-//! that the mappings of §4 difference ([`Fragment::dz`], [`Fragment::dn`]).
+//! that the mappings of §4 difference ([`SurfaceDerivatives`], computed
+//! only for pixel operations that ask for the surface).
 
 use glam::{Vec2, Vec3};
 
@@ -173,10 +174,16 @@ pub(crate) struct Fragment {
     pub shade: f32,
     /// Unit normal (zero unless asked for).
     pub normal: Vec3,
-    /// ∂(z/w)/∂x and ∂(z/w)/∂y (zero unless the surface is asked for).
+}
+
+/// The screen derivatives of a fragment's depth and unit normal, for the
+/// mappings of §4 (apart from [`Fragment`], so that the uv path copies
+/// none of it).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct SurfaceDerivatives {
+    /// ∂(z/w)/∂x and ∂(z/w)/∂y.
     pub dz: Vec2,
-    /// ∂n/∂x and ∂n/∂y of the unit normal (zero unless the surface is
-    /// asked for).
+    /// ∂n/∂x and ∂n/∂y of the unit normal.
     pub dn: [Vec3; 2],
 }
 
@@ -197,6 +204,17 @@ pub(crate) trait PixelOp {
     /// derivatives and the derivatives of depth (for the mappings of §4).
     fn needs_surface(&self) -> bool {
         false
+    }
+    /// [`PixelOp::pixel`] with the surface's derivatives, when
+    /// [`PixelOp::needs_surface`].
+    fn pixel_on_surface(
+        &mut self,
+        x: usize,
+        model: u32,
+        frag: &Fragment,
+        _derivatives: &SurfaceDerivatives,
+    ) -> bool {
+        self.pixel(x, model, frag)
     }
 }
 
@@ -257,9 +275,10 @@ impl Setup {
         }
     }
 
-    /// The fragment at barycentrics `l`.
-    #[inline]
-    fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool, surface: bool) -> Fragment {
+    /// The fragment at barycentrics `l` (always inlined into the row
+    /// loop: the uv path must stay lean).
+    #[inline(always)]
+    fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool) -> Fragment {
         let z = dot(&self.z, &l);
         let qq = dot(&self.q, &l);
         let inv = 1.0 / qq;
@@ -272,34 +291,34 @@ impl Setup {
         } else {
             (Vec2::ZERO, Vec2::ZERO)
         };
-        let mut frag = Fragment {
+        let normal = if normal {
+            (self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2]).normalize_or_zero()
+        } else {
+            Vec3::ZERO
+        };
+        Fragment {
             z,
             uv,
             d_dx,
             d_dy,
             shade,
-            ..Fragment::default()
-        };
-        if surface {
-            self.surface(l, qq, &mut frag);
-        } else if normal {
-            frag.normal =
-                (self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2]).normalize_or_zero();
+            normal,
         }
-        frag
     }
 
-    /// The unit normal n̂ = n/|n| at barycentrics `l` (n = Σ nq·λ / Q) with
-    /// its screen derivatives — ∂n̂ = (∂n − n̂(n̂·∂n))/|n|, ∂n by the
-    /// quotient rule as in [`Setup::footprint`] — and those of depth.
-    #[inline]
-    fn surface(&self, l: [f32; 3], qq: f32, frag: &mut Fragment) {
+    /// The unit normal n̂ = n/|n| at barycentrics `l` (n = Σ nq·λ / Q) into
+    /// `frag`, with its screen derivatives — ∂n̂ = (∂n − n̂(n̂·∂n))/|n|, ∂n by
+    /// the quotient rule as in [`Setup::footprint`] — and those of depth.
+    /// Out of line, so that the uv path's loop stays small.
+    #[inline(never)]
+    fn surface(&self, l: [f32; 3], frag: &mut Fragment) -> SurfaceDerivatives {
+        let qq = dot(&self.q, &l);
         let inv = 1.0 / qq;
         let nsum = self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2];
         let n = nsum * inv;
         let len = n.length();
         if len <= 0.0 || !len.is_finite() {
-            return;
+            return SurfaceDerivatives::default();
         }
         let unit = n / len;
         let d = |dl: &[f32; 3]| {
@@ -309,8 +328,10 @@ impl Setup {
             (dn - unit * unit.dot(dn)) / len
         };
         frag.normal = unit;
-        frag.dn = [d(&self.dl_dx), d(&self.dl_dy)];
-        frag.dz = Vec2::new(dot(&self.z, &self.dl_dx), dot(&self.z, &self.dl_dy));
+        SurfaceDerivatives {
+            dn: [d(&self.dl_dx), d(&self.dl_dy)],
+            dz: Vec2::new(dot(&self.z, &self.dl_dx), dot(&self.z, &self.dl_dy)),
+        }
     }
 
     /// The footprint's derivatives (thesis §5.4): with u = N/Q for planes
@@ -333,6 +354,17 @@ impl Setup {
     /// returns how many it shaded.
     #[inline]
     pub(crate) fn row<P: PixelOp>(&self, y: i64, model: u32, op: &mut P) -> u64 {
+        // Two loops, so that the uv path's is the one it always was.
+        if op.needs_surface() {
+            self.row_of::<P, true>(y, model, op)
+        } else {
+            self.row_of::<P, false>(y, model, op)
+        }
+    }
+
+    /// [`Setup::row`], with the surface's derivatives if `SURFACE`.
+    #[inline(always)]
+    fn row_of<P: PixelOp, const SURFACE: bool>(&self, y: i64, model: u32, op: &mut P) -> u64 {
         let [x0, x1] = self.x_range;
         if x0 > x1 {
             return 0;
@@ -342,12 +374,16 @@ impl Setup {
         let step = self.e.map(|e| e.a * ONE);
         let bias = self.e.map(|e| e.bias);
         let mut shaded = 0;
-        let surface = op.needs_surface();
         for x in x0..=x1 {
             if (ev[0] + bias[0]) | (ev[1] + bias[1]) | (ev[2] + bias[2]) >= 0 {
                 let l = ev.map(|e| e as f32 * self.inv_area);
-                let frag = self.fragment(l, P::NEEDS_DERIVATIVES, P::NEEDS_NORMAL, surface);
-                shaded += u64::from(op.pixel(x as usize, model, &frag));
+                let mut frag = self.fragment(l, P::NEEDS_DERIVATIVES, P::NEEDS_NORMAL);
+                shaded += u64::from(if SURFACE {
+                    let derivatives = self.surface(l, &mut frag);
+                    op.pixel_on_surface(x as usize, model, &frag, &derivatives)
+                } else {
+                    op.pixel(x as usize, model, &frag)
+                });
             }
             for k in 0..3 {
                 ev[k] += step[k];
@@ -372,10 +408,11 @@ mod tests {
     use super::*;
     use glam::Vec4;
 
-    /// Records the fragments a triangle produces.
+    /// Records the fragments a triangle produces, with their surface
+    /// derivatives.
     struct Record {
         row: usize,
-        seen: Vec<(usize, Fragment)>,
+        seen: Vec<(usize, (Fragment, SurfaceDerivatives))>,
     }
 
     impl PixelOp for Record {
@@ -384,11 +421,20 @@ mod tests {
         fn set_row(&mut self, offset: usize) {
             self.row = offset;
         }
-        fn pixel(&mut self, x: usize, _model: u32, frag: &Fragment) -> bool {
-            self.seen.push((self.row + x, *frag));
-            true
+        fn pixel(&mut self, _x: usize, _model: u32, _frag: &Fragment) -> bool {
+            unreachable!("the surface is asked for")
         }
         fn needs_surface(&self) -> bool {
+            true
+        }
+        fn pixel_on_surface(
+            &mut self,
+            x: usize,
+            _model: u32,
+            frag: &Fragment,
+            d: &SurfaceDerivatives,
+        ) -> bool {
+            self.seen.push((self.row + x, (*frag, *d)));
             true
         }
     }
@@ -427,14 +473,16 @@ mod tests {
             rec.set_row(y as usize * w as usize);
             setup.row(i64::from(y), 0, &mut rec);
         }
-        let at: std::collections::HashMap<usize, Fragment> = rec.seen.iter().copied().collect();
+        let at: std::collections::HashMap<usize, (Fragment, SurfaceDerivatives)> =
+            rec.seen.iter().copied().collect();
         let mut checked = 0;
-        for (&i, f) in &at {
+        for (&i, (f, sd)) in &at {
+            let get = |k: usize| at.get(&k).map(|e| e.0);
             let (l, r, u, d) = (
-                at.get(&(i - 1)),
-                at.get(&(i + 1)),
-                at.get(&(i - w as usize)),
-                at.get(&(i + w as usize)),
+                get(i - 1),
+                get(i + 1),
+                get(i - w as usize),
+                get(i + w as usize),
             );
             if let (Some(l), Some(r), Some(u), Some(d)) = (l, r, u, d) {
                 let dx = (r.uv - l.uv) / 2.0;
@@ -454,11 +502,11 @@ mod tests {
                 );
                 // Depth is affine on screen: its differences are exact.
                 let dz = Vec2::new((r.z - l.z) / 2.0, (d.z - u.z) / 2.0);
-                assert!((dz - f.dz).length() < 1e-4 * f.dz.length().max(1e-6));
+                assert!((dz - sd.dz).length() < 1e-4 * sd.dz.length().max(1e-6));
                 // The unit normal's derivatives.
                 let dn = [(r.normal - l.normal) / 2.0, (d.normal - u.normal) / 2.0];
-                for (want, got) in dn.iter().zip(f.dn) {
-                    let scale = f.dn[0].length().max(f.dn[1].length());
+                for (want, got) in dn.iter().zip(sd.dn) {
+                    let scale = sd.dn[0].length().max(sd.dn[1].length());
                     assert!((*want - got).length() < 0.03 * scale, "{want:?} vs {got:?}");
                 }
                 checked += 1;
@@ -467,7 +515,7 @@ mod tests {
         assert!(checked > 300, "{checked}");
         // The normal is the perspective-correct blend of the vertex normals
         // with the same weights as (u, v): (1 − u − v, u, v), normalised.
-        for f in at.values() {
+        for (f, _) in at.values() {
             let want =
                 (normals[0] * (1.0 - f.uv.x - f.uv.y) + normals[1] * f.uv.x + normals[2] * f.uv.y)
                     .normalize();

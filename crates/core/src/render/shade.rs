@@ -10,7 +10,7 @@
 
 use glam::Vec2;
 
-use super::raster::{Fragment, PixelOp};
+use super::raster::{Fragment, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
 use crate::mapping::surface::{Eye, Surface};
@@ -41,6 +41,9 @@ pub(super) struct Pending {
     /// Pixel index within the band.
     index: [usize; BATCH],
     frag: [Fragment; BATCH],
+    /// Their surface derivatives (written only when the scene's layers
+    /// read the surface).
+    deriv: [SurfaceDerivatives; BATCH],
     /// The surface at each, for the mappings of §4 (filled only for a
     /// model whose layers read it; kept here so that a batch does not
     /// clear it).
@@ -54,6 +57,7 @@ impl Pending {
             model: 0,
             index: [0; BATCH],
             frag: [Fragment::default(); BATCH],
+            deriv: [SurfaceDerivatives::default(); BATCH],
             surface: [Surface::default(); BATCH],
         }
     }
@@ -61,13 +65,14 @@ impl Pending {
     /// Fills `surface[..n]` from the fragments of a band starting at row
     /// `y0` of a `w`-pixel-wide frame seen by `eye`.
     fn fill_surfaces(&mut self, n: usize, eye: &Eye, w: usize, y0: u32) {
-        for ((s, &i), f) in self.surface[..n]
+        for (((s, &i), f), d) in self.surface[..n]
             .iter_mut()
             .zip(&self.index)
             .zip(&self.frag)
+            .zip(&self.deriv)
         {
             let (x, y) = (i % w, y0 as usize + i / w);
-            *s = eye.surface(x as f64 + 0.5, y as f64 + 0.5, f.z, f.dz, f.normal, f.dn);
+            *s = eye.surface(x as f64 + 0.5, y as f64 + 0.5, f.z, d.dz, f.normal, d.dn);
         }
     }
 }
@@ -193,6 +198,9 @@ impl<S: Sampler> Shade<'_, '_, S> {
         let mut fps = [Footprint::default(); BATCH];
         let mut covered = [true; BATCH];
         for layer in layers {
+            // Whether a pixel of the batch misses this layer (a template
+            // the line does not meet).
+            let mut missed = false;
             match &layer.source {
                 Source::Texture { texture, map } => {
                     let tex = &self.p.textures[*texture];
@@ -208,6 +216,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
                             for ((fp, s), hit) in fps.iter_mut().zip(surfaces).zip(&mut covered) {
                                 let c = map.coords(s, S::NEEDS_DERIVATIVES, &mut counts.lookups);
                                 *hit = c.is_some();
+                                missed |= c.is_none();
                                 let c = c.unwrap_or_default();
                                 *fp = footprint(
                                     layer,
@@ -242,15 +251,18 @@ impl<S: Sampler> Shade<'_, '_, S> {
             if layer.keep != 0 {
                 self.counts.blends += n as u64;
             }
-            for ((c, &t), hit) in color.iter_mut().zip(&texel[..n]).zip(&mut covered) {
-                if !std::mem::replace(hit, true) {
-                    continue; // the layer misses here: what lies below shows
+            if missed {
+                for ((c, &t), hit) in color.iter_mut().zip(&texel[..n]).zip(&mut covered) {
+                    if std::mem::replace(hit, true) {
+                        *c = blend(*c, t, layer.keep);
+                    } // else the layer misses here: what lies below shows
                 }
-                *c = if layer.keep == 0 {
-                    t
-                } else {
-                    blend(*c, t, layer.keep)
-                };
+            } else if layer.keep == 0 {
+                color[..n].copy_from_slice(&texel[..n]);
+            } else {
+                for (c, &t) in color.iter_mut().zip(&texel[..n]) {
+                    *c = blend(*c, t, layer.keep);
+                }
             }
         }
         let gouraud = self.p.shading == crate::scene::Shading::Gouraud;
@@ -273,6 +285,22 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
 
     fn needs_surface(&self) -> bool {
         self.p.surface && !self.depth_only
+    }
+
+    #[inline]
+    fn pixel_on_surface(
+        &mut self,
+        x: usize,
+        model: u32,
+        frag: &Fragment,
+        derivatives: &SurfaceDerivatives,
+    ) -> bool {
+        let shaded = self.pixel(x, model, frag);
+        // The fragment just queued (if it was) takes its derivatives.
+        if shaded && !self.depth_only {
+            self.pending.deriv[self.pending.n - 1] = *derivatives;
+        }
+        shaded
     }
 
     #[inline]
