@@ -276,7 +276,7 @@ fn model(app: &mut App, ui: &mut Ui) {
         app.run(Command::Shading);
     }
     ui.add_enabled_ui(false, |ui| {
-        let reason = "bump mapping: coming with the mapping issue";
+        let reason = "bump mapping: coming with the bump-mapping issue (24)";
         let mut v = 1.0;
         ui.add(egui::Slider::new(&mut v, 1.0..=16.0).text("BUMP-HEIGHT"))
             .on_disabled_hover_text(reason);
