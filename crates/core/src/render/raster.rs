@@ -9,9 +9,10 @@
 //! Attributes are interpolated with barycentrics from the edge functions:
 //! depth (z/w) linearly, (u, v), intensity and normal either
 //! perspective-correct (through 1/w) or affinely; the normal only for pixel
-//! operations that ask for it. The footprint — (u, v) and its derivatives
-//! along x and y — is computed here, in [`Setup::footprint`], and nowhere
-//! else; so are the screen derivatives of depth and of the unit normal
+//! operations that ask for it. The uv footprint — (u, v) and its
+//! derivatives along x and y — is computed here, in [`Setup::footprint`],
+//! and nowhere else (a mapped layer's comes from its mapping); so are the
+//! screen derivatives of depth and of the unit normal
 //! that the mappings of §4 difference ([`SurfaceDerivatives`], computed
 //! only for pixel operations that ask for the surface).
 
