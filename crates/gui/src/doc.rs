@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use txtmp_core::glam::DVec3;
 use txtmp_core::io::model_file::{read_model_file, write_model_file};
 use txtmp_core::mesh::{Geometry, Model, Shape, Transform, TriangleMesh};
-use txtmp_core::scene::{Layer, Mapping, SceneModel, TextureSource};
+use txtmp_core::scene::{Layer, SceneModel, TextureSource};
 use txtmp_core::{Error, ParamError, Scene};
 
 use crate::params::SurfaceParams;
@@ -639,8 +639,8 @@ fn put_texture(s: &mut State, source: TextureSource) {
         let layers = &mut s.scene.models[k].layers;
         match layers.last_mut() {
             Some(top) => {
-                if matches!(source, TextureSource::Solid(_)) {
-                    top.mapping = Mapping::Solid;
+                if let Some(needed) = source.required_mapping() {
+                    top.mapping = needed;
                 }
                 top.texture = source.clone();
             }

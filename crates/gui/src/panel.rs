@@ -7,8 +7,8 @@
 use eframe::egui::{self, Ui};
 use txtmp_core::glam::DVec3;
 use txtmp_core::scene::{
-    Colormap, Dither, Filter, FilterSpace, Finish, Layer, Level, Mapping, Placement, Projection,
-    Ray, Shading, TextureSource, Wrap,
+    Colormap, Dither, Filter, FilterSpace, Finish, Layer, Level, Mapping, Projection, Ray, Shading,
+    Wrap,
 };
 
 use crate::app::App;
@@ -458,20 +458,20 @@ fn layers(app: &mut App, ui: &mut Ui) {
 /// A layer's mapping (thesis §4) and the options of the one chosen: the
 /// template's ray, an environment's finish and roughness.
 fn mapping(app: &mut App, ui: &mut Ui, k: usize, i: usize, l: &Layer) {
-    let solid_texture = matches!(l.texture, TextureSource::Solid(_));
+    let needed = l.texture.required_mapping();
     let mut picked = None;
     egui::ComboBox::from_label(format!("mapping {i}"))
         .selected_text(l.mapping.name())
         .show_ui(ui, |ui| {
             for &n in Mapping::NAMES {
-                let ready = !solid_texture || n == Mapping::Solid.name();
+                let ready = needed.is_none_or(|m| m.name() == n);
                 let r = ui
                     .add_enabled(ready, egui::Button::selectable(n == l.mapping.name(), n))
                     .on_hover_text(mapping_hint(n))
                     .on_disabled_hover_text(format!(
-                        "{}: a solid texture is evaluated at the object-space point; \
-                         it needs the solid mapping",
-                        l.texture
+                        "{}: this texture needs the {} mapping",
+                        l.texture,
+                        needed.map_or("", Mapping::name)
                     ));
                 if r.clicked() {
                     picked = Mapping::from_name(n);
@@ -479,29 +479,16 @@ fn mapping(app: &mut App, ui: &mut Ui, k: usize, i: usize, l: &Layer) {
             }
         });
     if let Some(v) = picked.filter(|&v| v != l.mapping) {
-        app.doc.edit("Mapping", |s| {
-            let layer = &mut s.scene.models[k].layers[i];
-            layer.mapping = v;
-            // Options of another mapping would not read back.
-            if v.template_shape().is_none() {
-                layer.ray = Ray::Normal;
-                if v != Mapping::Solid {
-                    layer.template = Placement::default();
-                }
-            }
-            if v != Mapping::Environment {
-                layer.finish = Finish::Mirror;
-                layer.roughness = 0.0;
-            }
-        });
+        app.doc
+            .edit("Mapping", |s| s.scene.models[k].layers[i].set_mapping(v));
     }
-    if l.mapping.template_shape().is_some()
+    if l.mapping.reads_ray()
         && let Some(n) = choice(ui, &format!("ray {i}"), l.ray.name(), Ray::NAMES)
         && let Some(v) = Ray::from_name(n)
     {
         app.doc.edit("Ray", |s| s.scene.models[k].layers[i].ray = v);
     }
-    if l.mapping == Mapping::Environment {
+    if l.mapping.reads_finish() {
         if let Some(n) = choice(ui, &format!("finish {i}"), l.finish.name(), Finish::NAMES)
             && let Some(v) = Finish::from_name(n)
         {

@@ -17,9 +17,15 @@ use crate::texture::Texture;
 pub fn lat_long(d: DVec3) -> DVec2 {
     let len = d.length().max(f64::MIN_POSITIVE);
     DVec2::new(
-        (d.y.atan2(d.x) + PI) / TAU,
+        longitude(d),
         ((d.z / len).clamp(-1.0, 1.0).asin() + FRAC_PI_2) / PI,
     )
+}
+
+/// The s of [`lat_long`] alone: (atan2(d.y, d.x) + π)/2π.
+#[must_use]
+pub fn longitude(d: DVec3) -> f64 {
+    (d.y.atan2(d.x) + PI) / TAU
 }
 
 /// Rows a lat-long image of `height` rows gains past each pole when it is

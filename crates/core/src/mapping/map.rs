@@ -68,6 +68,43 @@ pub enum Layout {
     },
 }
 
+impl Layout {
+    /// Moves a direction's coordinates `c` (lat-long, or a cube face's in
+    /// `face`) into this layout's texture, their footprint first widened
+    /// by a lobe of `roughness` radians.
+    fn place(&self, c: &mut Coords, face: usize, roughness: f64) {
+        use std::f64::consts::{FRAC_PI_2, PI, TAU};
+        match *self {
+            Self::LatLong { rows } => {
+                if roughness > 0.0 {
+                    // s spans 2π of longitude, shrinking by cos φ with
+                    // latitude φ; t spans π.
+                    let lat = c.st.y * PI - FRAC_PI_2;
+                    let ws = roughness / (TAU * lat.cos().max(1e-3));
+                    widen(c, ws, roughness / PI);
+                }
+                let (t, k) = environment::padded_t(c.st.y, rows);
+                c.st.y = t;
+                c.d_dx.y *= k;
+                c.d_dy.y *= k;
+            }
+            Self::Cube { size } => {
+                if roughness > 0.0 {
+                    // A face spans 2 in the tangent plane, where an angle δ
+                    // at face coordinates (a, b) moves about δ·(1 + a² + b²).
+                    let ab = c.st * 2.0 - 1.0;
+                    let w = roughness * (1.0 + ab.length_squared()) / 2.0;
+                    widen(c, w, w);
+                }
+                let (st, k) = cube::atlas_st(face, c.st, size);
+                c.st = st;
+                c.d_dx *= k;
+                c.d_dy *= k;
+            }
+        }
+    }
+}
+
 /// Texture coordinates at a pixel, with their derivatives per pixel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Coords {
@@ -122,12 +159,7 @@ impl Map {
                         template.hit_ahead(o, vector_to(object.as_ref(), reflect(q.v, q.n)))
                     }
                 }?;
-                let face = if template.shape == TemplateShape::Box {
-                    template.face(template.local(hit))
-                } else {
-                    0
-                };
-                Some((template.param(hit), face))
+                Some(template.param_and_chart(hit))
             }
             Self::Environment { layout, .. } => {
                 counts.reflections += 1;
@@ -141,7 +173,7 @@ impl Map {
                 })
             }
             Self::Extruded { template, object } => {
-                Some((template.param(point_to(object.as_ref(), q.p)), 0))
+                Some(template.param_and_chart(point_to(object.as_ref(), q.p)))
             }
         }
     }
@@ -160,36 +192,7 @@ impl Map {
             (out.d_dx, out.d_dy) = self.differences(s, st, chart, counts);
         }
         if let Self::Environment { roughness, layout } = self {
-            let r = if derivatives { *roughness } else { 0.0 };
-            match *layout {
-                Layout::LatLong { rows } => {
-                    if r > 0.0 {
-                        // s spans 2π of longitude, shrinking by cos φ with
-                        // latitude φ; t spans π.
-                        let lat = out.st.y * std::f64::consts::PI - std::f64::consts::FRAC_PI_2;
-                        let ws = r / (std::f64::consts::TAU * lat.cos().max(1e-3));
-                        widen(&mut out, ws, r / std::f64::consts::PI);
-                    }
-                    let (t, k) = environment::padded_t(out.st.y, rows);
-                    out.st.y = t;
-                    out.d_dx.y *= k;
-                    out.d_dy.y *= k;
-                }
-                Layout::Cube { size } => {
-                    if r > 0.0 {
-                        // A face spans 2 in the tangent plane, where an
-                        // angle δ at face coordinates (a, b) moves about
-                        // δ·(1 + a² + b²).
-                        let ab = out.st * 2.0 - 1.0;
-                        let w = r * (1.0 + ab.length_squared()) / 2.0;
-                        widen(&mut out, w, w);
-                    }
-                    let (st, k) = cube::atlas_st(chart, out.st, size);
-                    out.st = st;
-                    out.d_dx *= k;
-                    out.d_dy *= k;
-                }
-            }
+            layout.place(&mut out, chart, if derivatives { *roughness } else { 0.0 });
         }
         Some(out)
     }
@@ -275,10 +278,8 @@ impl Procedural {
         if !filtered {
             return self.texture.color(p, 0.0, octaves);
         }
-        let step = |d: DVec3| {
-            let d = self.template.frame.transpose() * vector_to(self.object.as_ref(), d);
-            d.length() / self.scale()
-        };
+        // The template's frame is orthonormal: lengths are the object's.
+        let step = |d: DVec3| vector_to(self.object.as_ref(), d).length() / self.scale();
         let w = step(s.dx.p).max(step(s.dy.p));
         let w = if w.is_finite() { w } else { 0.0 };
         self.texture.color(p, w, octaves)

@@ -15,6 +15,8 @@
 
 use glam::{DMat3, DVec2, DVec3};
 
+use super::environment::{lat_long, longitude};
+
 /// The template's kind, from the layer's mapping name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TemplateShape {
@@ -261,25 +263,32 @@ impl Template {
     /// The template's (s, t) of `p`, a point on it (world).
     #[must_use]
     pub fn param(&self, p: DVec3) -> DVec2 {
-        use std::f64::consts::{FRAC_PI_2, PI, TAU};
+        self.param_and_chart(p).0
+    }
+
+    /// [`Template::param`] with the chart `p` lies in: a box's face (see
+    /// [`Template::face`]), 0 for the other shapes.
+    #[must_use]
+    pub fn param_and_chart(&self, p: DVec3) -> (DVec2, usize) {
         let q = self.local(p);
         let h = self.size * 0.5;
-        let around = (q.y.atan2(q.x) + PI) / TAU;
         let plane = |a: f64, ha: f64, b: f64, hb: f64| {
             DVec2::new(a / (2.0 * ha) + 0.5, b / (2.0 * hb) + 0.5)
         };
         match self.shape {
-            TemplateShape::Sphere => {
-                let r = q.length().max(f64::MIN_POSITIVE);
-                DVec2::new(around, ((q.z / r).clamp(-1.0, 1.0).asin() + FRAC_PI_2) / PI)
+            // The sphere's (u, v) are the lat-long rule in its frame.
+            TemplateShape::Sphere => (lat_long(q), 0),
+            TemplateShape::Cylinder => (DVec2::new(longitude(q), q.z / (2.0 * h.z) + 0.5), 0),
+            TemplateShape::Plane => (plane(q.x, h.x, q.y, h.y), 0),
+            TemplateShape::Box => {
+                let face = self.face(q);
+                let st = match face {
+                    0 => plane(q.y, h.y, q.z, h.z),
+                    1 => plane(q.x, h.x, q.z, h.z),
+                    _ => plane(q.x, h.x, q.y, h.y),
+                };
+                (st, face)
             }
-            TemplateShape::Cylinder => DVec2::new(around, q.z / (2.0 * h.z) + 0.5),
-            TemplateShape::Plane => plane(q.x, h.x, q.y, h.y),
-            TemplateShape::Box => match self.face(q) {
-                0 => plane(q.y, h.y, q.z, h.z),
-                1 => plane(q.x, h.x, q.z, h.z),
-                _ => plane(q.x, h.x, q.y, h.y),
-            },
         }
     }
 }

@@ -416,8 +416,8 @@ pub fn solve(p: &[DVec3], triangles: &[[u32; 3]]) -> Charts {
     let mut uv = Vec::new();
     let mut out = vec![[0u32; 3]; triangles.len()];
     let charts = segment(p, triangles);
-    // Each chart flattened, scaled so that its uv area is its 3-D area.
-    let mut flat: Vec<(Vec<u32>, Vec<DVec2>, DVec2, DVec2)> = Vec::new();
+    // Each chart's vertices as a run of `uv`, and the run's extent.
+    let mut runs: Vec<(std::ops::Range<usize>, DVec2)> = Vec::with_capacity(charts.len());
     for chart in &charts {
         let mut local: HashMap<u32, usize> = HashMap::new();
         let mut verts: Vec<u32> = Vec::new();
@@ -433,70 +433,82 @@ pub fn solve(p: &[DVec3], triangles: &[[u32; 3]]) -> Charts {
             })
             .collect();
         let pos: Vec<DVec3> = verts.iter().map(|&v| p[v as usize]).collect();
-        let mut q = lscm(&pos, &tris).unwrap_or_else(|| projected(&pos, &tris));
-        let area = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
-        let (mut a3, mut a2) = (0.0, 0.0);
-        for t in &tris {
-            a3 += (pos[t[1]] - pos[t[0]])
-                .cross(pos[t[2]] - pos[t[0]])
-                .length();
-            a2 += area(q[t[0]], q[t[1]], q[t[2]]);
-        }
-        if a2 < 0.0 {
-            // Laid face down: turn it over.
-            for v in &mut q {
-                v.y = -v.y;
-            }
-            a2 = -a2;
-        }
-        let k = if a2 > 0.0 { (a3 / a2).sqrt() } else { 1.0 };
-        upright(&mut q);
-        let lo = q.iter().fold(DVec2::INFINITY, |a, &v| a.min(v));
-        for v in &mut q {
-            *v = (*v - lo) * k;
-        }
-        let size = q.iter().fold(DVec2::ZERO, |a, &v| a.max(v));
+        let q = flatten(&pos, &tris);
+        let first = source.len();
         for (t, &f) in tris.iter().zip(chart) {
-            out[f] = t.map(|i| (source.len() + i) as u32);
+            out[f] = t.map(|i| (first + i) as u32);
         }
         source.extend(&verts);
-        uv.extend(q.iter().copied());
-        flat.push((verts, q, size, DVec2::ZERO));
+        let size = q.iter().fold(DVec2::ZERO, |a, &v| a.max(v));
+        uv.extend(q);
+        runs.push((first..source.len(), size));
     }
-    // Shelves, tallest chart first, in rows about as wide as the whole is
-    // tall; a gap of 1 % of the largest side between charts.
-    let total: f64 = flat.iter().map(|c| c.2.x * c.2.y).sum();
-    let widest = flat.iter().fold(0.0f64, |a, c| a.max(c.2.x).max(c.2.y));
-    let gap = widest * 0.01;
-    let row_width = total.sqrt().max(widest) * 1.1;
-    let mut order: Vec<usize> = (0..flat.len()).collect();
-    order.sort_by(|&a, &b| flat[b].2.y.total_cmp(&flat[a].2.y));
-    let (mut x, mut y, mut row_height, mut extent) = (0.0, 0.0, 0.0f64, DVec2::ZERO);
-    for &c in &order {
-        let size = flat[c].2;
-        if x > 0.0 && x + size.x > row_width {
-            x = 0.0;
-            y += row_height + gap;
-            row_height = 0.0;
-        }
-        flat[c].3 = DVec2::new(x, y);
-        x += size.x + gap;
-        row_height = row_height.max(size.y);
-        extent = extent.max(DVec2::new(x - gap, y + size.y));
-    }
-    let fit = extent.max_element().max(f64::MIN_POSITIVE);
-    let mut k = 0;
-    for (_, q, _, at) in &flat {
-        for v in q {
-            uv[k] = (*v + *at) / fit;
-            k += 1;
-        }
-    }
+    pack(&mut uv, &runs);
     Charts {
         source,
         uv,
         triangles: out,
         charts: charts.len(),
+    }
+}
+
+/// One chart laid flat (its conformal map, else its projection), face
+/// up, turned upright and scaled so that its (u, v) area is its 3-D area,
+/// its lower-left corner at the origin.
+fn flatten(pos: &[DVec3], tris: &[[usize; 3]]) -> Vec<DVec2> {
+    let mut q = lscm(pos, tris).unwrap_or_else(|| projected(pos, tris));
+    let (mut a3, mut a2) = (0.0, 0.0);
+    for t in tris {
+        a3 += (pos[t[1]] - pos[t[0]])
+            .cross(pos[t[2]] - pos[t[0]])
+            .length();
+        a2 += (q[t[1]] - q[t[0]]).perp_dot(q[t[2]] - q[t[0]]);
+    }
+    if a2 < 0.0 {
+        // Laid face down: turn it over.
+        for v in &mut q {
+            v.y = -v.y;
+        }
+        a2 = -a2;
+    }
+    let k = if a2 > 0.0 { (a3 / a2).sqrt() } else { 1.0 };
+    upright(&mut q);
+    let lo = q.iter().fold(DVec2::INFINITY, |a, &v| a.min(v));
+    for v in &mut q {
+        *v = (*v - lo) * k;
+    }
+    q
+}
+
+/// Packs the charts — `runs` of `uv`, each with its extent — into
+/// [0, 1]² at one scale: shelves, tallest chart first, in rows about as
+/// wide as the whole is tall, a gap of 1 % of the largest side between.
+fn pack(uv: &mut [DVec2], runs: &[(std::ops::Range<usize>, DVec2)]) {
+    let total: f64 = runs.iter().map(|(_, e)| e.x * e.y).sum();
+    let widest = runs.iter().fold(0.0f64, |a, (_, e)| a.max(e.x).max(e.y));
+    let gap = widest * 0.01;
+    let row_width = total.sqrt().max(widest) * 1.1;
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    order.sort_by(|&a, &b| runs[b].1.y.total_cmp(&runs[a].1.y));
+    let mut at = vec![DVec2::ZERO; runs.len()];
+    let (mut x, mut y, mut row_height, mut extent) = (0.0, 0.0, 0.0f64, DVec2::ZERO);
+    for &c in &order {
+        let size = runs[c].1;
+        if x > 0.0 && x + size.x > row_width {
+            x = 0.0;
+            y += row_height + gap;
+            row_height = 0.0;
+        }
+        at[c] = DVec2::new(x, y);
+        x += size.x + gap;
+        row_height = row_height.max(size.y);
+        extent = extent.max(DVec2::new(x - gap, y + size.y));
+    }
+    let fit = extent.max_element().max(f64::MIN_POSITIVE);
+    for ((range, _), at) in runs.iter().zip(at) {
+        for v in &mut uv[range.clone()] {
+            *v = (*v + at) / fit;
+        }
     }
 }
 

@@ -118,6 +118,9 @@ pub struct Control {
 pub(crate) struct PreparedModel {
     pub mesh: Mesh,
     pub layers: Vec<PreparedLayer>,
+    /// Whether a layer reads the surface at each pixel (any mapping but
+    /// `uv`).
+    pub surface: bool,
 }
 
 /// A scene ready to render at one size.
@@ -267,13 +270,18 @@ impl Renderer {
                 object: (!m.model.transform.is_empty())
                     .then(|| DAffine3::from_mat4(m.model.world_from_object().inverse())),
             };
-            let layers = m
+            let layers: Vec<PreparedLayer> = m
                 .layers
                 .iter()
                 .zip(&texture_of[k])
                 .map(|(layer, &t)| layers::prepare_layer(layer, t, &environments, &place))
                 .collect();
-            models.push(PreparedModel { mesh, layers });
+            let surface = layers.iter().any(PreparedLayer::needs_surface);
+            models.push(PreparedModel {
+                mesh,
+                layers,
+                surface,
+            });
         }
         let bounds = bounding_sphere(&models);
         let nearest = nearest_gap(&models, scene.camera.eye);
@@ -287,9 +295,7 @@ impl Renderer {
         }
         let light = &scene.light;
         let camera = &scene.camera;
-        let surface = models
-            .iter()
-            .any(|m| m.layers.iter().any(PreparedLayer::needs_surface));
+        let surface = models.iter().any(|m| m.surface);
         Ok(Prepared {
             eye: Eye::new(&view, camera.eye, camera.target - camera.eye),
             surface,

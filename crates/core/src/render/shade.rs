@@ -185,8 +185,9 @@ impl<S: Sampler> Shade<'_, '_, S> {
         if n == 0 {
             return;
         }
-        let layers = &self.p.models[self.pending.model as usize].layers;
-        if layers.iter().any(PreparedLayer::needs_surface) {
+        let model = &self.p.models[self.pending.model as usize];
+        let layers = &model.layers;
+        if model.surface {
             let w = self.p.view.size[0] as usize;
             self.pending.fill_surfaces(n, &self.p.eye, w, self.y0);
         }

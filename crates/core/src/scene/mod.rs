@@ -166,16 +166,12 @@ pub struct Layer {
 }
 
 impl Layer {
-    /// An opaque `uv` layer of `texture` (a `solid` one for a solid
-    /// texture, which needs it), repeated once, with wrap `repeat`: the
-    /// defaults of a scene's `[[model.layer]]`.
+    /// An opaque `uv` layer of `texture` (of the mapping it requires, if
+    /// any), repeated once, with wrap `repeat`: the defaults of a scene's
+    /// `[[model.layer]]`.
     #[must_use]
     pub fn new(texture: TextureSource) -> Self {
-        let mapping = if matches!(texture, TextureSource::Solid(_)) {
-            Mapping::Solid
-        } else {
-            Mapping::Uv
-        };
+        let mapping = texture.required_mapping().unwrap_or(Mapping::Uv);
         Self {
             texture,
             mapping,
@@ -187,6 +183,22 @@ impl Layer {
             ray: Ray::Normal,
             finish: Finish::Mirror,
             roughness: 0.0,
+        }
+    }
+
+    /// Changes the mapping to `mapping`, resetting the options it does not
+    /// read (a scene holding them would not read back).
+    pub fn set_mapping(&mut self, mapping: Mapping) {
+        self.mapping = mapping;
+        if !mapping.reads_template() {
+            self.template = Placement::default();
+        }
+        if !mapping.reads_ray() {
+            self.ray = Ray::Normal;
+        }
+        if !mapping.reads_finish() {
+            self.finish = Finish::Mirror;
+            self.roughness = 0.0;
         }
     }
 

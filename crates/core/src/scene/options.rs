@@ -92,6 +92,25 @@ named_enum! {
 }
 
 impl Mapping {
+    /// Whether a layer's `template` means something to this mapping (the
+    /// `normal-*` ones and `solid`).
+    #[must_use]
+    pub fn reads_template(self) -> bool {
+        self.template_shape().is_some() || self == Self::Solid
+    }
+
+    /// Whether a layer's `ray` does (the `normal-*` mappings).
+    #[must_use]
+    pub fn reads_ray(self) -> bool {
+        self.template_shape().is_some()
+    }
+
+    /// Whether a layer's `finish` and `roughness` do (`environment`).
+    #[must_use]
+    pub fn reads_finish(self) -> bool {
+        self == Self::Environment
+    }
+
     /// The template a `normal-*` mapping intersects.
     #[must_use]
     pub fn template_shape(self) -> Option<crate::mapping::TemplateShape> {

@@ -66,10 +66,8 @@ fn camera_vec3(v: &Value<'_>) -> Result<DVec3> {
         Ok(p)
     } else {
         Err(v.error(format!(
-            "coordinates must be within ±{MAX_CAMERA_COORDINATE:e}, got [{}, {}, {}]",
-            shown(p.x),
-            shown(p.y),
-            shown(p.z)
+            "coordinates must be within ±{MAX_CAMERA_COORDINATE:e}, got {}",
+            shown3(p)
         )))
     }
 }
@@ -81,6 +79,11 @@ fn shown(x: f64) -> String {
     } else {
         format!("{x:e}")
     }
+}
+
+/// A vector as [`shown`] writes each part: `[x, y, z]`.
+fn shown3(v: DVec3) -> String {
+    format!("[{}, {}, {}]", shown(v.x), shown(v.y), shown(v.z))
 }
 
 /// A number in [lo, hi], inclusive, or the default.
@@ -293,29 +296,33 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
             }
         })?
         .unwrap_or(0.0);
-    let templated = mapping.template_shape().is_some();
-    let environment = mapping == Mapping::Environment;
+    let templates =
+        "the template mappings (normal-plane, normal-cylinder, normal-sphere, normal-box)";
     for (key, set, applies, to) in [
         (
             "template",
             !template.is_default(),
-            templated || mapping == Mapping::Solid,
-            "the template mappings (normal-plane, normal-cylinder, normal-sphere, normal-box) \
-             and solid",
+            mapping.reads_template(),
+            format!("{templates} and solid"),
         ),
         (
             "ray",
             ray != Ray::Normal,
-            templated,
-            "the template mappings (normal-plane, normal-cylinder, normal-sphere, normal-box)",
+            mapping.reads_ray(),
+            templates.to_string(),
         ),
         (
             "finish",
             finish != Finish::Mirror,
-            environment,
-            "environment",
+            mapping.reads_finish(),
+            "environment".into(),
         ),
-        ("roughness", roughness != 0.0, environment, "environment"),
+        (
+            "roughness",
+            roughness != 0.0,
+            mapping.reads_finish(),
+            "environment".into(),
+        ),
     ] {
         if set && !applies {
             return Err(t.error(key, format!("applies to {to} only, not to \"{mapping}\"")));
@@ -327,20 +334,16 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
             format!("applies to finish = \"glossy\" only, not to \"{finish}\""),
         ));
     }
-    if matches!(texture, TextureSource::Cube(_)) && mapping != Mapping::Environment {
+    if let Some(needed) = texture.required_mapping()
+        && needed != mapping
+    {
+        let what = match texture {
+            TextureSource::Cube(_) => "a cube map",
+            _ => "a solid texture",
+        };
         return Err(t.error(
             "texture",
-            format!(
-                "{texture} is a cube map: it needs mapping = \"environment\", not \"{mapping}\""
-            ),
-        ));
-    }
-    if matches!(texture, TextureSource::Solid(_)) && mapping != Mapping::Solid {
-        return Err(t.error(
-            "texture",
-            format!(
-                "{texture} is a solid texture: it needs mapping = \"solid\", not \"{mapping}\""
-            ),
+            format!("{texture} is {what}: it needs mapping = \"{needed}\", not \"{mapping}\""),
         ));
     }
     t.finish()?;
@@ -374,12 +377,7 @@ fn placement(t: &mut Table<'_>) -> Result<Placement> {
         if s.min_element() > 0.0 {
             Ok(s)
         } else {
-            Err(v.error(format!(
-                "every extent must be positive, got [{}, {}, {}]",
-                shown(s.x),
-                shown(s.y),
-                shown(s.z)
-            )))
+            Err(v.error(format!("every extent must be positive, got {}", shown3(s))))
         }
     })?;
     t.finish()?;

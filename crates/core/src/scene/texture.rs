@@ -146,6 +146,19 @@ impl TextureSource {
 }
 
 impl TextureSource {
+    /// The one mapping this texture can be used with, if it is bound to
+    /// one: a cube map is an environment, a solid texture needs `solid`.
+    #[must_use]
+    pub fn required_mapping(&self) -> Option<super::Mapping> {
+        match self {
+            Self::Cube(_) => Some(super::Mapping::Environment),
+            Self::Solid(_) => Some(super::Mapping::Solid),
+            _ => None,
+        }
+    }
+}
+
+impl TextureSource {
     /// The texture's size in texels without making it: a file's header,
     /// a procedural texture's size (0 × 0 for a solid texture).
     ///
