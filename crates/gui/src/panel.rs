@@ -511,6 +511,13 @@ fn mapping(app: &mut App, ui: &mut Ui, k: usize, i: usize, l: &Layer) {
                 app.doc
                     .edit_live("Roughness", |s| s.scene.models[k].layers[i].roughness = r);
             }
+            let filter = app.doc.scene().render.filter;
+            if !filter.reads_footprint() {
+                ui.label(format!(
+                    "{filter} reads no footprint: glossy shows as a mirror (pick trilinear, sat or ewa)"
+                ))
+                .on_hover_text("the lobe widens the pixel's footprint, which this filter does not read");
+            }
         }
     }
 }

@@ -675,6 +675,20 @@ fn a_layer_takes_every_mapping_with_its_options() {
             .next()
             .is_some()
     );
+    // Under a filter that reads no footprint (the default scene's
+    // bilinear) the lobe cannot widen: the panel says so, and not under ewa.
+    let said = |h: &Harness<'_, App>| {
+        h.query_all_by_label_contains("reads no footprint")
+            .next()
+            .is_some()
+    };
+    assert!(!h.state().doc.scene().render.filter.reads_footprint());
+    assert!(said(&h));
+    h.state_mut().doc.edit("Filter", |s| {
+        s.scene.render.filter = txtmp_core::scene::Filter::Ewa
+    });
+    h.run_steps(3);
+    assert!(!said(&h));
     // The frame renders with it (prepare accepts every mapping).
     let scene = h.state().doc.scene().clone();
     let r = txtmp_core::Renderer::new(1);

@@ -180,6 +180,21 @@ impl Filter {
         }
         self.with_sampler(Of)
     }
+
+    /// Whether this filter reads each pixel's footprint (its sampler's
+    /// `NEEDS_DERIVATIVES`): what a glossy environment widens and a solid
+    /// texture's frequency clamp reads. `point` and `bilinear` do not.
+    #[must_use]
+    pub fn reads_footprint(self) -> bool {
+        struct Of;
+        impl WithSampler for Of {
+            type Output = bool;
+            fn with<S: Sampler>(self, _sampler: S) -> bool {
+                S::NEEDS_DERIVATIVES
+            }
+        }
+        self.with_sampler(Of)
+    }
 }
 
 impl Tables {

@@ -926,3 +926,17 @@ fn auto_batches_route_each_footprint_to_its_filter() {
         }
     }
 }
+
+#[test]
+fn only_the_magnification_filters_read_no_footprint() {
+    use txtmp_core::scene::Filter;
+    for name in Filter::EACH_KIND
+        .iter()
+        .chain(&["auto:0", "auto:0.5", "super:4"])
+    {
+        let f = Filter::parse(name).unwrap();
+        let magnifying = matches!(f, Filter::Point | Filter::Bilinear | Filter::Auto(_))
+            && !matches!(*name, "auto:0.5");
+        assert_eq!(f.reads_footprint(), !magnifying, "{name}");
+    }
+}
