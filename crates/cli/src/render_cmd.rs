@@ -165,6 +165,12 @@ pub fn run(args: &RenderArgs) -> txtmp_core::Result<()> {
                 stats.template_hits, stats.reflections, stats.noise_octaves, stats.irradiance
             );
         }
+        if stats.pixel_normals + stats.bump_lookups > 0 {
+            eprintln!(
+                "per pixel: {} normals interpolated, {} bump lookups",
+                stats.pixel_normals, stats.bump_lookups
+            );
+        }
     }
     Ok(())
 }

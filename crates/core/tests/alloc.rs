@@ -98,6 +98,26 @@ fn render_allocates_nothing_after_the_first_frame() {
                 "texture = \"checker3d:4\"\nmapping = \"solid\"\ntransparency = 0.5",
             ])
         ),
+        // Phong's light with highlights, bump layers of a texture (uv and
+        // mapped) and of a solid, and the thesis's bumps.
+        format!(
+            "{base}[render]\nfilter = \"ewa\"\nshading = \"phong\"\nbump_height = 4\nbump_width = 8\n{}",
+            mapped(&[
+                "texture = \"checker:64:8\"",
+                "bump = 0.05",
+                "mapping = \"normal-sphere\"\nbump = 0.02",
+                "texture = \"noise:4\"\nmapping = \"solid\"\nbump = 0.01",
+            ])
+            .replacen(
+                "]\n[[model.layer]]",
+                "]\nspecular = 0.5\n[[model.layer]]",
+                1
+            )
+        ),
+        format!(
+            "{base}[render]\nfilter = \"point\"\nbump_height = 3\nbump_width = 4\n{}",
+            mapped(&["texture = \"checker:64:8\"", "bump = 0.05"])
+        ),
     ];
     for threads in [1, 2, 3] {
         let renderer = Renderer::new(threads);

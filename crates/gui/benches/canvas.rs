@@ -36,6 +36,7 @@ fn bezier_doc() -> Document {
             control,
             segments: [64, 64],
         })),
+        material: txtmp_core::scene::Material::default(),
         layers: vec![Layer::new(TextureSource::Checker {
             size: 256,
             checks: 8,

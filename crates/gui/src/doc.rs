@@ -295,6 +295,7 @@ impl Document {
         state.scene.models.push(SceneModel {
             name: None,
             model,
+            material: txtmp_core::scene::Material::default(),
             layers: vec![Layer::new(state.texture.clone())],
         });
         state.selected = Some(state.scene.models.len() - 1);

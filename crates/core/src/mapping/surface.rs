@@ -82,6 +82,31 @@ impl Eye {
         }
     }
 
+    /// The eye point, or `None` for an axonometric view.
+    #[must_use]
+    pub fn position(&self) -> Option<DVec3> {
+        self.eye
+    }
+
+    /// The view rays: the ray through pixel position (x, y) runs along
+    /// `origin + x·dx + y·dy` (unnormalised; for an axonometric view the
+    /// line of sight, `dx` and `dy` zero). A pinhole's rays are affine in
+    /// the pixel position: unprojected at one depth, the points of a
+    /// pixel grid are.
+    #[must_use]
+    pub fn rays(&self) -> (DVec3, DVec3, DVec3) {
+        let Some(eye) = self.eye else {
+            return (self.forward, DVec3::ZERO, DVec3::ZERO);
+        };
+        let at = |x: f64, y: f64| {
+            let ndc = DVec4::new(x * self.scale[0] - 1.0, 1.0 + y * self.scale[1], 0.5, 1.0);
+            let h = self.world_from_ndc * ndc;
+            h.truncate() / h.w
+        };
+        let o = at(0.0, 0.0);
+        (o - eye, at(1.0, 0.0) - o, at(0.0, 1.0) - o)
+    }
+
     /// The surface seen at pixel position (`x`, `y`) (the centre of pixel
     /// (i, j) is (i + ½, j + ½)) at depth `z` changing by `dz` per pixel,
     /// with unit normal `n` changing by `dn`: the point is the pixel

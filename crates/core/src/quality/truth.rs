@@ -155,7 +155,13 @@ pub fn exact(prepared: &Prepared) -> Result<Reference> {
         return Err(not_exact("shading must be none"));
     }
     let plane = Plane::of(prepared)?;
+    if prepared.models[0].periodic.is_some() {
+        return Err(not_exact("the thesis's bumps must be off"));
+    }
     let layer = &prepared.models[0].layers[0];
+    if layer.bump.is_some() {
+        return Err(not_exact("the layer must colour the model, not bump it"));
+    }
     let crate::render::Source::Texture {
         texture, map: None, ..
     } = layer.source
@@ -273,8 +279,7 @@ pub fn dense(renderer: &Renderer, prepared: &Prepared, n: u32, seed: u64) -> Res
                 DVec4::new(-2.0 * ox / f64::from(w), 2.0 * oy / f64::from(h), 0.0, 1.0),
             );
             // NDC x' = x − 2·ox/W, y' = y + 2·oy/H (clip x' = x + dx·w).
-            p.view.clip_from_world = shift * base;
-            p.eye = prepared.eye.for_view(&p.view);
+            p.reproject(shift * base);
             renderer.render(&p, &mut target, &Control::default())?;
             for (k, (&d, rgb)) in target.depth.iter().zip(&target.color).enumerate() {
                 if d > 0.0 {

@@ -7,7 +7,7 @@ use super::layers::LayerTexture;
 use crate::error::{Error, Location, Result};
 use crate::memory::{default_limit, format_bytes};
 use crate::sample::Tables;
-use crate::scene::{Filter, Mapping, Scene, TextureSource, Wrap};
+use crate::scene::{Filter, FilterSpace, Mapping, Scene, TextureSource, Wrap};
 
 /// Heap bytes a vertex takes while a model is prepared and drawn: the
 /// object- and world-space copies, the weld map of the normals and the
@@ -71,9 +71,24 @@ pub(crate) struct Distinct<'a> {
     pub environment: bool,
     /// Whether a diffuse environment layer uses it (its irradiance).
     pub diffuse: bool,
+    /// Whether bump layers use it: built as its gradient (see
+    /// [`gradient_texture`](super::bump::gradient_texture)), distinct from
+    /// the same image used for colour, and filtered in RGB whatever the
+    /// scene's filter space (the gradient's codes are linear).
+    pub bump: bool,
 }
 
 impl Distinct<'_> {
+    /// The colour space its tables average in: the scene's, or RGB for a
+    /// bump layer's gradient.
+    pub fn space(&self, scene_space: FilterSpace) -> FilterSpace {
+        if self.bump {
+            FilterSpace::Rgb
+        } else {
+            scene_space
+        }
+    }
+
     /// The filter its tables serve: the scene's, or point sampling (no
     /// tables) when no layer filters it.
     pub fn filter(&self, scene_filter: Filter) -> Filter {
@@ -105,8 +120,9 @@ pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<La
                     let diffuse = layer.is_diffuse_environment();
                     let filtered = !diffuse;
                     let environment = layer.mapping == Mapping::Environment;
+                    let bump = layer.bump.is_some();
                     let same = |d: &Distinct<'_>| {
-                        *d.source == layer.texture && d.environment == environment
+                        *d.source == layer.texture && d.environment == environment && d.bump == bump
                     };
                     LayerTexture::Texels(match seen.iter().position(same) {
                         Some(i) => {
@@ -125,6 +141,7 @@ pub(crate) fn distinct_textures(scene: &Scene) -> (Vec<Distinct<'_>>, Vec<Vec<La
                                 filtered,
                                 environment,
                                 diffuse,
+                                bump,
                             });
                             seen.len() - 1
                         }
@@ -167,7 +184,7 @@ fn estimate_of(scene: &Scene, seen: &[Distinct<'_>]) -> Result<Estimate> {
             h += 2 * crate::mapping::environment::pole_rows(h);
         }
         let filter = d.filter(opts.filter);
-        let bytes = Tables::estimate_bytes(w, h, filter, opts.filter_space, d.wraps.len());
+        let bytes = Tables::estimate_bytes(w, h, filter, d.space(opts.filter_space), d.wraps.len());
         est.textures = est.textures.saturating_add(bytes);
         est.add(
             || format!("{field} ({source}, {w}×{h}, with {filter})"),

@@ -16,8 +16,8 @@ pub(crate) struct ClipVert {
     pub pos: Vec4,
     /// Surface parameters (u, v).
     pub uv: Vec2,
-    /// Gouraud intensity.
-    pub shade: f32,
+    /// Gouraud's light: diffuse and specular intensity.
+    pub shade: Vec2,
     /// World-space normal.
     pub normal: Vec3,
 }

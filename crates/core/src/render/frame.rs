@@ -6,12 +6,15 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use glam::Vec2;
+
 use super::Target;
 use super::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use super::pool::{Cut, Pool};
 use super::raster::{PixelOp, RasterTri, ScreenVert, Setup};
 use super::shade::{BandRows, Counts, Coverage, Pending, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
+
 use crate::error::{Error, Location, Result};
 use crate::sample::{Sampler, WithSampler};
 use crate::scene::{Hidden, Mode, Shading};
@@ -93,17 +96,18 @@ pub(super) fn render(
     stats.reflections = counts.lookups.reflections;
     stats.noise_octaves = counts.lookups.octaves;
     stats.irradiance = counts.lookups.irradiance;
+    stats.pixel_normals = counts.normals;
+    stats.bump_lookups = counts.bumps;
     stats.cancelled = control.cancel.load(Ordering::Relaxed);
     Ok(stats)
 }
 
-/// Phase 1: every vertex to clip space, with its Gouraud intensity when
-/// the frame shows it; returns the vertices lit.
+/// Phase 1: every vertex to clip space, with its Gouraud light when the
+/// frame shows it; returns the vertices lit.
 fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) -> u64 {
     let total = *p.vertex_start.last().unwrap_or(&0);
     verts.resize(total, ClipVert::default());
     let clip_from_world = p.view.clip_from_world.as_mat4();
-    let (light, diffuse, ambient) = p.light;
     // A wireframe shows no shading.
     let lit = p.shading == Shading::Gouraud && p.mode != Mode::Wireframe;
     let chunks = Cut::new(verts, VERTEX_CHUNK);
@@ -115,9 +119,14 @@ fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) -> u
             advance(&p.vertex_start, &mut m, g);
             let v = &p.models[m].mesh.vertices[g - p.vertex_start[m]];
             let shade = if lit {
-                ambient + diffuse * v.normal.dot(light).max(0.0)
+                let l = &p.lighting;
+                l.at(
+                    v.normal,
+                    || l.eye_from_vertex(v.position),
+                    &p.models[m].material,
+                )
             } else {
-                1.0
+                Vec2::ONE
             };
             *o = ClipVert {
                 pos: clip_from_world * v.position.extend(1.0),

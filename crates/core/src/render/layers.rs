@@ -39,13 +39,25 @@ pub(crate) struct PreparedLayer {
     pub flip_v: bool,
     /// Weight of what lies below, in 1/256 (transparency · 256).
     pub keep: u32,
+    /// A bump layer's heights (its texture is then their gradient).
+    pub bump: Option<Bump>,
+}
+
+/// A bump layer's heights.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Bump {
+    /// World units of height per unit luminance.
+    pub strength: f32,
+    /// Luminance per texel that one gradient code stands for (0 for a
+    /// solid texture, whose heights are differenced where they are read).
+    pub step: f32,
 }
 
 impl PreparedLayer {
     /// Whether the layer reads the surface at each pixel (everything but
-    /// `uv`).
+    /// a `uv` colour layer: a bump layer tilts the surface's normal).
     pub(crate) fn needs_surface(&self) -> bool {
-        !matches!(self.source, Source::Texture { map: None, .. })
+        self.bump.is_some() || !matches!(self.source, Source::Texture { map: None, .. })
     }
 }
 
@@ -125,12 +137,19 @@ fn cube_face(dir: &Path, name: &str) -> Result<Texture> {
     Texture::load(&path)
 }
 
-/// `layer` ready to draw, with its `texture` (an environment's
-/// `environments[i]` for texture i).
+/// What `prepare` built of each distinct texture besides its tables: an
+/// environment's layout and irradiance, a bump texture's code step.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Built {
+    pub environment: Option<Environment>,
+    pub bump_step: f32,
+}
+
+/// `layer` ready to draw, with its `texture` (`built[i]` for texture i).
 pub(crate) fn prepare_layer(
     layer: &Layer,
     texture: LayerTexture,
-    environments: &[Option<Environment>],
+    built: &[Built],
     place: &Placing,
 ) -> PreparedLayer {
     let Placing { lo, hi, object } = *place;
@@ -149,7 +168,8 @@ pub(crate) fn prepare_layer(
                 0.0
             },
             layout: match texture {
-                LayerTexture::Texels(t) => environments[t]
+                LayerTexture::Texels(t) => built[t]
+                    .environment
                     .as_ref()
                     .map_or(Layout::LatLong { rows: 1 }, |e| e.layout),
                 LayerTexture::Solid(_) => Layout::LatLong { rows: 1 },
@@ -169,10 +189,14 @@ pub(crate) fn prepare_layer(
         })),
         LayerTexture::Texels(t)
             if layer.is_diffuse_environment()
-                && let Some(Some(Environment {
-                    irradiance: Some(irradiance),
+                && let Some(Built {
+                    environment:
+                        Some(Environment {
+                            irradiance: Some(irradiance),
+                            ..
+                        }),
                     ..
-                })) = environments.get(t) =>
+                }) = built.get(t) =>
         {
             Source::Irradiance(irradiance.clone())
         }
@@ -187,5 +211,12 @@ pub(crate) fn prepare_layer(
         repeat: [layer.repeat.x as f32, layer.repeat.y as f32],
         flip_v: layer.flip_v,
         keep: (layer.transparency * 256.0).round() as u32,
+        bump: layer.bump.map(|strength| Bump {
+            strength: strength as f32,
+            step: match texture {
+                LayerTexture::Texels(t) => built[t].bump_step,
+                LayerTexture::Solid(_) => 0.0,
+            },
+        }),
     }
 }

@@ -17,9 +17,11 @@
 //! frame and its scratch) and `write` (PNG and EXR files of a target).
 
 pub mod budget;
+mod bump;
 mod clip;
 mod frame;
 mod layers;
+mod light;
 mod pool;
 mod raster;
 mod shade;
@@ -32,7 +34,7 @@ pub(crate) use layers::{PreparedLayer, Source};
 
 use std::sync::atomic::{AtomicBool, AtomicUsize};
 
-use glam::{DAffine3, DVec3, Vec3};
+use glam::{DAffine3, DVec3};
 
 use crate::error::{Error, Location, Result};
 use crate::mapping::surface::Eye;
@@ -41,6 +43,7 @@ use crate::sample::Tables;
 use crate::scene::{Filter, Hidden, Mode, Scene, Shading};
 use crate::view::View;
 use pool::Pool;
+use raster::Needs;
 
 /// Rows per band: the unit of parallel work and of progress.
 pub const BAND_ROWS: u32 = 16;
@@ -85,6 +88,13 @@ pub struct RenderStats {
     pub noise_octaves: u64,
     /// Irradiance evaluations of diffuse environment layers.
     pub irradiance: u64,
+    /// Pixels whose normal was interpolated: for Phong's light, bump
+    /// layers or the mappings of §4 (0 for Gouraud or no shading with
+    /// `uv` colour layers alone).
+    pub pixel_normals: u64,
+    /// Heights read by bump layers (a texture's gradient once a pixel, a
+    /// solid texture's height four times).
+    pub bump_lookups: u64,
     /// Whether the frame was cancelled (bands not drawn keep the background).
     pub cancelled: bool,
 }
@@ -113,14 +123,20 @@ pub struct Control {
     pub bands_done: AtomicUsize,
 }
 
-/// A model ready to draw: its world-space mesh and layers.
+/// A model ready to draw: its world-space mesh, layers and material.
 #[derive(Clone, Debug)]
 pub(crate) struct PreparedModel {
     pub mesh: Mesh,
     pub layers: Vec<PreparedLayer>,
     /// Whether a layer reads the surface at each pixel (any mapping but
-    /// `uv`).
+    /// `uv`, any bump layer).
     pub surface: bool,
+    /// Whether it has a bump layer.
+    pub bumps: bool,
+    /// The thesis's bumps, if on and the model has a colour layer with a
+    /// texture: that bottom layer's index and the pattern.
+    pub periodic: Option<(usize, bump::Periodic)>,
+    pub material: light::PreparedMaterial,
 }
 
 /// A scene ready to render at one size.
@@ -129,8 +145,11 @@ pub struct Prepared {
     pub(crate) view: View,
     /// What recovers the surface at a pixel, for the mappings of §4.
     pub(crate) eye: Eye,
-    /// Whether any layer reads the surface (any mapping but `uv`).
-    pub(crate) surface: bool,
+    /// What the frame's fragments need: the normal for per-pixel light,
+    /// the surface for mappings and bumps.
+    pub(crate) needs: Needs,
+    /// The light, and the eye as lighting sees it.
+    pub(crate) lighting: light::Lighting,
     pub(crate) models: Vec<PreparedModel>,
     pub(crate) textures: Vec<Tables>,
     pub(crate) background: [u8; 3],
@@ -140,8 +159,6 @@ pub struct Prepared {
     pub(crate) hidden: Hidden,
     pub(crate) mode: Mode,
     pub(crate) perspective: bool,
-    /// Unit direction towards the light, diffuse and ambient intensity.
-    pub(crate) light: (Vec3, f32, f32),
     /// First vertex of each model in the frame's vertex list, plus the end.
     pub(crate) vertex_start: Vec<usize>,
     /// First triangle of each model, plus the end.
@@ -161,6 +178,14 @@ impl Prepared {
     /// Never for a prepared scene (its size was checked).
     pub fn new_target(&self) -> Result<Target> {
         Target::new(self.view.size[0], self.view.size[1])
+    }
+
+    /// This scene seen through `clip_from_world` instead (the same camera,
+    /// its projection moved: the quality harness's sub-pixel shifts).
+    pub(crate) fn reproject(&mut self, clip_from_world: glam::DMat4) {
+        self.view.clip_from_world = clip_from_world;
+        self.eye = self.eye.for_view(&self.view);
+        self.lighting = self.lighting.for_eye(&self.eye);
     }
 
     /// Number of bands a frame is drawn in.
@@ -239,20 +264,29 @@ impl Renderer {
         budget::check(scene, &distinct)?;
         let opts = &scene.render;
         // Each texture's tables, and for an environment its layout and
-        // (for diffuse layers) its irradiance.
-        let (textures, environments): (Vec<_>, Vec<_>) = distinct
+        // (for diffuse layers) its irradiance, for a bump texture its
+        // gradient's code step.
+        let (textures, built): (Vec<_>, Vec<_>) = distinct
             .iter()
             .map(|d| {
-                let (texture, env) = if d.environment {
-                    let (t, env) = layers::environment_texture(d.source, d.diffuse)
-                        .map_err(|e| at_layer(e, &d.field))?;
-                    (t, Some(env))
+                let at = |e| at_layer(e, &d.field);
+                let mut built = layers::Built::default();
+                let texture = if d.environment {
+                    let (t, env) = layers::environment_texture(d.source, d.diffuse).map_err(at)?;
+                    built.environment = Some(env);
+                    t
+                } else if d.bump {
+                    let height = d.source.texture().map_err(at)?;
+                    let (gradient, step) =
+                        bump::gradient_texture(&height, d.wraps[0]).map_err(at)?;
+                    built.bump_step = step;
+                    gradient
                 } else {
-                    (d.source.texture().map_err(|e| at_layer(e, &d.field))?, None)
+                    d.source.texture().map_err(at)?
                 };
-                let tables =
-                    Tables::for_layers(texture, d.filter(opts.filter), opts.filter_space, &d.wraps);
-                Ok((tables, env))
+                let space = d.space(opts.filter_space);
+                let tables = Tables::for_layers(texture, d.filter(opts.filter), space, &d.wraps);
+                Ok((tables, built))
             })
             .collect::<Result<Vec<_>>>()?
             .into_iter()
@@ -274,13 +308,22 @@ impl Renderer {
                 .layers
                 .iter()
                 .zip(&texture_of[k])
-                .map(|(layer, &t)| layers::prepare_layer(layer, t, &environments, &place))
+                .map(|(layer, &t)| layers::prepare_layer(layer, t, &built, &place))
                 .collect();
             let surface = layers.iter().any(PreparedLayer::needs_surface);
+            let bumps = layers.iter().any(|l| l.bump.is_some());
+            // The thesis's bumps follow the bottom colour layer's texels.
+            let periodic = layers
+                .iter()
+                .position(|l| l.bump.is_none() && matches!(l.source, Source::Texture { .. }))
+                .and_then(|bottom| Some((bottom, bump::Periodic::of(opts.bumps)?)));
             models.push(PreparedModel {
                 mesh,
                 layers,
                 surface,
+                bumps,
+                periodic,
+                material: light::PreparedMaterial::of(&m.material),
             });
         }
         let bounds = bounding_sphere(&models);
@@ -293,12 +336,22 @@ impl Renderer {
             triangle_start
                 .push(triangle_start.last().copied().unwrap_or(0) + m.mesh.triangles.len());
         }
-        let light = &scene.light;
         let camera = &scene.camera;
-        let surface = models.iter().any(|m| m.surface);
+        let eye = Eye::new(&view, camera.eye, camera.target - camera.eye);
+        let textured = opts.mode == Mode::Textured;
+        let needs = if models.iter().any(|m| m.bumps) {
+            Needs::SurfaceAndFootprint
+        } else if models.iter().any(|m| m.surface) {
+            Needs::Surface
+        } else if opts.shading == Shading::Phong && textured {
+            Needs::Normal
+        } else {
+            Needs::Plain
+        };
         Ok(Prepared {
-            eye: Eye::new(&view, camera.eye, camera.target - camera.eye),
-            surface,
+            lighting: light::Lighting::new(&scene.light, &eye),
+            eye,
+            needs,
             view,
             models,
             textures,
@@ -309,11 +362,6 @@ impl Renderer {
             hidden: opts.hidden,
             mode: opts.mode,
             perspective: opts.interpolation == crate::scene::Interpolation::Perspective,
-            light: (
-                light.direction.normalize_or(DVec3::Z).as_vec3(),
-                light.intensity as f32,
-                light.ambient as f32,
-            ),
             vertex_start,
             triangle_start,
         })

@@ -38,8 +38,8 @@ pub(crate) struct ScreenVert {
     pub iw: f32,
     /// (u, v).
     pub uv: Vec2,
-    /// Gouraud intensity.
-    pub shade: f32,
+    /// Gouraud's light: diffuse and specular intensity.
+    pub shade: Vec2,
     /// World-space normal.
     pub normal: Vec3,
 }
@@ -171,8 +171,8 @@ pub(crate) struct Fragment {
     pub d_dx: Vec2,
     /// See `d_dx`.
     pub d_dy: Vec2,
-    /// Gouraud intensity.
-    pub shade: f32,
+    /// Gouraud's light: diffuse and specular intensity.
+    pub shade: Vec2,
     /// Unit normal (zero unless asked for).
     pub normal: Vec3,
 }
@@ -188,26 +188,46 @@ pub(crate) struct SurfaceDerivatives {
     pub dn: [Vec3; 2],
 }
 
+/// What a pixel operation needs of each fragment beyond depth, (u, v)
+/// and Gouraud's light: chosen once per frame, each a loop of its own.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Needs {
+    /// Nothing more (the (u, v) derivatives if the op reads them).
+    Plain,
+    /// The unit normal (per-pixel light).
+    Normal,
+    /// The surface: the unit normal with its derivatives and those of
+    /// depth (for the mappings of §4).
+    Surface,
+    /// The surface and the (u, v) derivatives whatever the op's filter
+    /// (bump layers read the footprint's Jacobian).
+    SurfaceAndFootprint,
+}
+
+impl Needs {
+    const PLAIN: u8 = 0;
+    const NORMAL: u8 = 1;
+    const SURFACE: u8 = 2;
+    const SURFACE_AND_FOOTPRINT: u8 = 3;
+}
+
 /// Per-pixel work: decides (by depth) whether to take a fragment and
 /// what to write.
 pub(crate) trait PixelOp {
     /// Whether fragments need the (u, v) derivatives.
     const NEEDS_DERIVATIVES: bool;
-    /// Whether fragments need the interpolated normal.
-    const NEEDS_NORMAL: bool = false;
     /// Moves to the row whose first pixel is at `offset` in the op's
     /// buffers.
     fn set_row(&mut self, offset: usize);
     /// Handles the fragment at column `x` of the current row; returns
     /// whether the pixel was shaded.
     fn pixel(&mut self, x: usize, model: u32, frag: &Fragment) -> bool;
-    /// Whether fragments need the surface: the unit normal with its
-    /// derivatives and the derivatives of depth (for the mappings of §4).
-    fn needs_surface(&self) -> bool {
-        false
+    /// What fragments need besides.
+    fn needs(&self) -> Needs {
+        Needs::Plain
     }
     /// [`PixelOp::pixel`] with the surface's derivatives, when
-    /// [`PixelOp::needs_surface`].
+    /// [`PixelOp::needs`] the surface.
     fn pixel_on_surface(
         &mut self,
         x: usize,
@@ -235,7 +255,7 @@ pub(crate) struct Setup {
     q: [f32; 3],
     uq: [f32; 3],
     vq: [f32; 3],
-    sq: [f32; 3],
+    sq: [Vec2; 3],
     nq: [Vec3; 3],
     /// Derivatives of the barycentrics per pixel step in x and y.
     dl_dx: [f32; 3],
@@ -286,14 +306,14 @@ impl Setup {
         let nu = dot(&self.uq, &l);
         let nv = dot(&self.vq, &l);
         let uv = Vec2::new(nu * inv, nv * inv);
-        let shade = dot(&self.sq, &l) * inv;
+        let shade = (self.sq[0] * l[0] + self.sq[1] * l[1] + self.sq[2] * l[2]) * inv;
         let (d_dx, d_dy) = if derivatives {
             self.footprint(nu, nv, qq)
         } else {
             (Vec2::ZERO, Vec2::ZERO)
         };
         let normal = if normal {
-            (self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2]).normalize_or_zero()
+            self.unit_normal(inv, &l).0
         } else {
             Vec3::ZERO
         };
@@ -315,13 +335,10 @@ impl Setup {
     fn surface(&self, l: [f32; 3], frag: &mut Fragment) -> SurfaceDerivatives {
         let qq = dot(&self.q, &l);
         let inv = 1.0 / qq;
-        let nsum = self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2];
-        let n = nsum * inv;
-        let len = n.length();
+        let (unit, nsum, len) = self.unit_normal(inv, &l);
         if len <= 0.0 || !len.is_finite() {
             return SurfaceDerivatives::default();
         }
-        let unit = n / len;
         let d = |dl: &[f32; 3]| {
             let qx = dot(&self.q, dl);
             let nx = self.nq[0] * dl[0] + self.nq[1] * dl[1] + self.nq[2] * dl[2];
@@ -332,6 +349,22 @@ impl Setup {
         SurfaceDerivatives {
             dn: [d(&self.dl_dx), d(&self.dl_dy)],
             dz: Vec2::new(dot(&self.z, &self.dl_dx), dot(&self.z, &self.dl_dy)),
+        }
+    }
+
+    /// The unit normal at barycentrics `l` with 1/Q = `inv` (zero where
+    /// it vanishes), with Σ nq·λ and the length it was divided by: one
+    /// formula for per-pixel light and the surface alike, so that their
+    /// normals agree to the bit.
+    #[inline]
+    fn unit_normal(&self, inv: f32, l: &[f32; 3]) -> (Vec3, Vec3, f32) {
+        let nsum = self.nq[0] * l[0] + self.nq[1] * l[1] + self.nq[2] * l[2];
+        let n = nsum * inv;
+        let len = n.length();
+        if len > 0.0 && len.is_finite() {
+            (n / len, nsum, len)
+        } else {
+            (Vec3::ZERO, nsum, len)
         }
     }
 
@@ -355,17 +388,23 @@ impl Setup {
     /// returns how many it shaded.
     #[inline]
     pub(crate) fn row<P: PixelOp>(&self, y: i64, model: u32, op: &mut P) -> u64 {
-        // Two loops, so that the uv path's is the one it always was.
-        if op.needs_surface() {
-            self.row_of::<P, true>(y, model, op)
-        } else {
-            self.row_of::<P, false>(y, model, op)
+        // A loop for each, so that the uv path's is the one it always was.
+        match op.needs() {
+            Needs::Plain => self.row_of::<P, { Needs::PLAIN }>(y, model, op),
+            Needs::Normal => self.row_of::<P, { Needs::NORMAL }>(y, model, op),
+            Needs::Surface => self.row_of::<P, { Needs::SURFACE }>(y, model, op),
+            Needs::SurfaceAndFootprint => {
+                self.row_of::<P, { Needs::SURFACE_AND_FOOTPRINT }>(y, model, op)
+            }
         }
     }
 
-    /// [`Setup::row`], with the surface's derivatives if `SURFACE`.
+    /// [`Setup::row`] for the needs `NEEDS` (a [`Needs`] constant).
     #[inline(always)]
-    fn row_of<P: PixelOp, const SURFACE: bool>(&self, y: i64, model: u32, op: &mut P) -> u64 {
+    fn row_of<P: PixelOp, const NEEDS: u8>(&self, y: i64, model: u32, op: &mut P) -> u64 {
+        let surface = NEEDS >= Needs::SURFACE;
+        let derivatives = P::NEEDS_DERIVATIVES || NEEDS == Needs::SURFACE_AND_FOOTPRINT;
+        let normal = NEEDS == Needs::NORMAL;
         let [x0, x1] = self.x_range;
         if x0 > x1 {
             return 0;
@@ -378,8 +417,8 @@ impl Setup {
         for x in x0..=x1 {
             if (ev[0] + bias[0]) | (ev[1] + bias[1]) | (ev[2] + bias[2]) >= 0 {
                 let l = ev.map(|e| e as f32 * self.inv_area);
-                let mut frag = self.fragment(l, P::NEEDS_DERIVATIVES, P::NEEDS_NORMAL);
-                shaded += u64::from(if SURFACE {
+                let mut frag = self.fragment(l, derivatives, normal);
+                shaded += u64::from(if surface {
                     let derivatives = self.surface(l, &mut frag);
                     op.pixel_on_surface(x as usize, model, &frag, &derivatives)
                 } else {
@@ -418,15 +457,14 @@ mod tests {
 
     impl PixelOp for Record {
         const NEEDS_DERIVATIVES: bool = true;
-        const NEEDS_NORMAL: bool = true;
         fn set_row(&mut self, offset: usize) {
             self.row = offset;
         }
         fn pixel(&mut self, _x: usize, _model: u32, _frag: &Fragment) -> bool {
             unreachable!("the surface is asked for")
         }
-        fn needs_surface(&self) -> bool {
-            true
+        fn needs(&self) -> Needs {
+            Needs::Surface
         }
         fn pixel_on_surface(
             &mut self,
@@ -457,7 +495,7 @@ mod tests {
                 &ClipVert {
                     pos,
                     uv,
-                    shade: 1.0,
+                    shade: Vec2::ONE,
                     normal,
                 },
                 w,

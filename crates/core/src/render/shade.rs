@@ -1,26 +1,24 @@
 //! What happens at a covered pixel: the depth test, the texture layers
-//! (sampled through the filter, blended by transparency), Gouraud
-//! intensity — all in fixed point: blend weights and intensities are
-//! 8-bit fractions (x/256), rounded once per step.
+//! (sampled through the filter, blended by transparency; bump layers
+//! tilting the normal), the light (Gouraud's or Phong's) — blends and
+//! light in fixed point: weights and intensities are 8-bit fractions
+//! (x/256), rounded once per step.
 //!
 //! The depth test runs at once; colours wait in a fixed batch of up to
 //! [`BATCH`] pixels of one model, so that filters sample many footprints
 //! per call (vector code), and are written in arrival order when the batch
 //! fills, the model changes or the band ends ([`Shade::flush`]).
 
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 
-use super::raster::{Fragment, PixelOp, SurfaceDerivatives};
+use super::bump::{height_change, perturb};
+use super::light::lit;
+use super::raster::{Fragment, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
 use crate::mapping::surface::{Eye, Surface};
 use crate::sample::{Footprint, Sampler};
-
-/// The colour of a surface without texture layers.
-const BASE: [u8; 3] = [255, 255, 255];
-
-/// Intensities above this are clamped (4 = four times the texture colour).
-const MAX_INTENSITY: f32 = 4.0;
+use crate::scene::Shading;
 
 /// The rows of one band: colour, depth and the offset of the current row.
 pub(super) struct BandRows<'a> {
@@ -101,12 +99,16 @@ pub(super) struct Counts {
     pub samples: u64,
     pub magnified: u64,
     pub blends: u64,
+    /// Pixels whose normal was interpolated.
+    pub normals: u64,
+    /// Heights read by bump layers.
+    pub bumps: u64,
     pub lookups: Lookups,
 }
 
 impl Counts {
     /// How many numbers a `Counts` holds.
-    pub const LEN: usize = 8;
+    pub const LEN: usize = 10;
 
     /// Its numbers in a fixed order (for summing across bands).
     pub fn to_array(self) -> [u64; Self::LEN] {
@@ -116,6 +118,8 @@ impl Counts {
             self.samples,
             self.magnified,
             self.blends,
+            self.normals,
+            self.bumps,
             l.template_hits,
             l.reflections,
             l.octaves,
@@ -130,6 +134,8 @@ impl Counts {
             samples,
             magnified,
             blends,
+            normals,
+            bumps,
             template_hits,
             reflections,
             octaves,
@@ -140,6 +146,8 @@ impl Counts {
             samples,
             magnified,
             blends,
+            normals,
+            bumps,
             lookups: Lookups {
                 template_hits,
                 reflections,
@@ -179,7 +187,7 @@ fn footprint(layer: &PreparedLayer, w: u32, h: u32, st: Vec2, d_dx: Vec2, d_dy: 
 }
 
 impl<S: Sampler> Shade<'_, '_, S> {
-    /// Samples, blends, shades and writes the waiting pixels.
+    /// Samples, blends, lights and writes the waiting pixels.
     pub(super) fn flush(&mut self) {
         let n = std::mem::take(&mut self.pending.n);
         if n == 0 {
@@ -194,14 +202,21 @@ impl<S: Sampler> Shade<'_, '_, S> {
         let pending = &self.pending;
         let surfaces = &pending.surface[..n];
         let frags = &pending.frag[..n];
-        let mut color = [BASE; BATCH];
+        let mut color = [model.material.color; BATCH];
         let mut texel = [[0u8; 3]; BATCH];
         let mut fps = [Footprint::default(); BATCH];
         let mut covered = [true; BATCH];
-        for layer in layers {
+        // The bump layers' change of height per pixel along x and y.
+        let mut db = [Vec2::ZERO; BATCH];
+        // The thesis's bumps: a factor on the diffuse light.
+        let mut periodic = [1.0f32; BATCH];
+        for (index, layer) in layers.iter().enumerate() {
             // Whether a pixel of the batch misses this layer (a template
             // the line does not meet).
             let mut missed = false;
+            // A bump layer reads the footprint's Jacobian whatever the
+            // filter.
+            let derivatives = S::NEEDS_DERIVATIVES || layer.bump.is_some();
             match &layer.source {
                 Source::Texture { texture, map } => {
                     let tex = &self.p.textures[*texture];
@@ -215,7 +230,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
                         Some(map) => {
                             let counts = &mut self.counts;
                             for ((fp, s), hit) in fps.iter_mut().zip(surfaces).zip(&mut covered) {
-                                let c = map.coords(s, S::NEEDS_DERIVATIVES, &mut counts.lookups);
+                                let c = map.coords(s, derivatives, &mut counts.lookups);
                                 *hit = c.is_some();
                                 missed |= c.is_none();
                                 let c = c.unwrap_or_default();
@@ -244,8 +259,49 @@ impl<S: Sampler> Shade<'_, '_, S> {
                     self.counts.lookups.irradiance += n as u64;
                 }
                 Source::Solid(solid) => {
+                    if let Some(bump) = layer.bump {
+                        // Heights differenced half a pixel either way.
+                        let octaves = &mut self.counts.lookups.octaves;
+                        let mut height = |s: &Surface, ex, ey| {
+                            let at = Surface {
+                                at: s.offset(ex, ey),
+                                ..*s
+                            };
+                            let c = solid.color(&at, S::NEEDS_DERIVATIVES, octaves);
+                            super::bump::height_of(c, bump.strength)
+                        };
+                        for (d, s) in db.iter_mut().zip(surfaces) {
+                            *d += Vec2::new(
+                                height(s, 0.5, 0.0) - height(s, -0.5, 0.0),
+                                height(s, 0.0, 0.5) - height(s, 0.0, -0.5),
+                            );
+                        }
+                        self.counts.bumps += 4 * n as u64;
+                        continue;
+                    }
                     for (t, s) in texel.iter_mut().zip(surfaces) {
                         *t = solid.color(s, S::NEEDS_DERIVATIVES, &mut self.counts.lookups.octaves);
+                    }
+                }
+            }
+            if let Some(bump) = layer.bump {
+                let (strength, step) = (bump.strength, bump.step);
+                for (((d, &g), fp), hit) in
+                    db.iter_mut().zip(&texel[..n]).zip(&fps).zip(&mut covered)
+                {
+                    if std::mem::replace(hit, true) {
+                        *d += height_change(g, fp, strength, step);
+                    }
+                }
+                self.counts.bumps += n as u64;
+                continue;
+            }
+            if let Some((bottom, pattern)) = &model.periodic
+                && *bottom == index
+            {
+                for ((f, fp), hit) in periodic.iter_mut().zip(&fps[..n]).zip(&covered) {
+                    if *hit {
+                        *f = pattern.factor(fp, S::NEEDS_DERIVATIVES);
                     }
                 }
             }
@@ -266,13 +322,65 @@ impl<S: Sampler> Shade<'_, '_, S> {
                 }
             }
         }
-        let gouraud = self.p.shading == crate::scene::Shading::Gouraud;
-        for ((&i, frag), mut c) in pending.index[..n].iter().zip(frags).zip(color) {
-            if gouraud {
-                let k = (frag.shade.clamp(0.0, MAX_INTENSITY) * 256.0) as u32;
-                c = c.map(|v| ((u32::from(v) * k + 128) >> 8).min(255) as u8);
-            }
-            self.rows.color[i] = c;
+        if self.p.needs != Needs::Plain {
+            self.counts.normals += n as u64;
+        }
+        self.light(n, &color, &db, &periodic);
+    }
+
+    /// Lights the `n` waiting pixels of colours `color` (their bump
+    /// layers' height changes `db`, the thesis's bump factors `periodic`)
+    /// and writes them.
+    fn light(
+        &mut self,
+        n: usize,
+        color: &[[u8; 3]; BATCH],
+        db: &[Vec2; BATCH],
+        periodic: &[f32; BATCH],
+    ) {
+        let p = self.p;
+        let pending = &self.pending;
+        let model = &p.models[pending.model as usize];
+        let (lighting, material) = (&p.lighting, &model.material);
+        let (bumps, pattern) = (model.bumps, model.periodic.is_some());
+        let w = p.view.size[0] as usize;
+        let y0 = self.y0 as usize;
+        // The direction to the eye from the pixel at band index i.
+        let to_eye = |i: usize| {
+            move || lighting.eye_from_pixel((i % w) as f32 + 0.5, (y0 + i / w) as f32 + 0.5)
+        };
+        for k in 0..n {
+            let (i, frag) = (pending.index[k], &pending.frag[k]);
+            // The normal as the bump layers leave it, if they change it.
+            let bumped = || -> Option<Vec3> {
+                if bumps {
+                    perturb(&pending.surface[k], db[k])
+                } else {
+                    None
+                }
+            };
+            let mut light = match p.shading {
+                Shading::None if !pattern => {
+                    self.rows.color[i] = color[k];
+                    continue;
+                }
+                Shading::None => Vec2::X,
+                Shading::Gouraud => {
+                    let mut light = frag.shade;
+                    if let Some(normal) = bumped() {
+                        // The change the tilt makes to the light here.
+                        light += lighting.at(normal, to_eye(i), material)
+                            - lighting.at(frag.normal, to_eye(i), material);
+                    }
+                    light
+                }
+                Shading::Phong => {
+                    let normal = bumped().unwrap_or(frag.normal);
+                    lighting.at(normal, to_eye(i), material)
+                }
+            };
+            light.x *= periodic[k];
+            self.rows.color[i] = lit(color[k], light);
         }
     }
 }
@@ -284,8 +392,12 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
         self.rows.row = offset;
     }
 
-    fn needs_surface(&self) -> bool {
-        self.p.surface && !self.depth_only
+    fn needs(&self) -> Needs {
+        if self.depth_only {
+            Needs::Plain
+        } else {
+            self.p.needs
+        }
     }
 
     #[inline]

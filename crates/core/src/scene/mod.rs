@@ -101,7 +101,7 @@ pub struct RenderOptions {
     pub filter: Filter,
     /// The colour space the filter averages in.
     pub filter_space: FilterSpace,
-    /// Shading on or off.
+    /// How surfaces are lit.
     pub shading: Shading,
     /// Back-face culling.
     pub culling: bool,
@@ -118,6 +118,39 @@ pub struct RenderOptions {
     /// The memory budget of `prepare` in bytes; `None` is
     /// [`crate::memory::default_limit`] (half of physical memory).
     pub memory_limit: Option<u64>,
+    /// The thesis's periodic bumps (A.1 BUMP-HEIGHT, BUMP-WIDTH).
+    pub bumps: Bumps,
+}
+
+/// The thesis's bumps (§5.4, A.1): the intensity altered periodically,
+/// in cells of `width` texels of each model's bottom texture, by an
+/// amount that grows with `height`. 1 and 1 map no bumps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Bumps {
+    /// BUMP-HEIGHT, 1 (none) to [`MAX_BUMP`].
+    pub height: u32,
+    /// BUMP-WIDTH: the period in texels, 1 (none) to [`MAX_BUMP`].
+    pub width: u32,
+}
+
+/// The largest BUMP-HEIGHT and BUMP-WIDTH.
+pub const MAX_BUMP: u32 = 256;
+
+impl Default for Bumps {
+    fn default() -> Self {
+        Self {
+            height: 1,
+            width: 1,
+        }
+    }
+}
+
+impl Bumps {
+    /// Whether bumps are mapped (both numbers above 1).
+    #[must_use]
+    pub fn are_on(self) -> bool {
+        self.height > 1 && self.width > 1
+    }
 }
 
 impl Default for RenderOptions {
@@ -133,6 +166,7 @@ impl Default for RenderOptions {
             colormap: Colormap::None,
             dither: Dither::None,
             memory_limit: None,
+            bumps: Bumps::default(),
         }
     }
 }
@@ -163,6 +197,11 @@ pub struct Layer {
     pub finish: Finish,
     /// A `glossy` environment's lobe width in radians (0 to π/2).
     pub roughness: f64,
+    /// `Some(strength)` makes this a bump layer: its texture's luminance
+    /// (0 to 1) times `strength` is a height in world units, and the
+    /// layer tilts the normal by that height's slope (Blinn) instead of
+    /// colouring the surface.
+    pub bump: Option<f64>,
 }
 
 impl Layer {
@@ -183,6 +222,7 @@ impl Layer {
             ray: Ray::Normal,
             finish: Finish::Mirror,
             roughness: 0.0,
+            bump: None,
         }
     }
 
@@ -209,6 +249,46 @@ impl Layer {
     }
 }
 
+/// What a model's surface is made of (thesis §3.1: "colour, glossiness
+/// can belong to an entire subobject").
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct Material {
+    /// The colour under the layers (all a model without layers shows).
+    pub color: [u8; 3],
+    /// Weight of the Blinn–Phong highlight, 0 (none) to 1.
+    pub specular: f64,
+    /// The highlight's exponent: larger is smaller and sharper, 1 to
+    /// [`MAX_GLOSSINESS`].
+    pub glossiness: f64,
+}
+
+/// The largest glossiness.
+pub const MAX_GLOSSINESS: f64 = 10_000.0;
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            color: [255, 255, 255],
+            specular: 0.0,
+            glossiness: 32.0,
+        }
+    }
+}
+
+impl Material {
+    /// A material of `color` with a highlight of weight `specular` and
+    /// exponent `glossiness` (not checked: the scene reader checks).
+    #[must_use]
+    pub fn new(color: [u8; 3], specular: f64, glossiness: f64) -> Self {
+        Self {
+            color,
+            specular,
+            glossiness,
+        }
+    }
+}
+
 /// A model placed in the scene with its layers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneModel {
@@ -216,6 +296,8 @@ pub struct SceneModel {
     pub name: Option<String>,
     /// Geometry and transformation.
     pub model: Model,
+    /// Its surface's colour and highlight.
+    pub material: Material,
     /// Texture layers, bottom first.
     pub layers: Vec<Layer>,
 }

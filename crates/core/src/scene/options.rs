@@ -6,12 +6,14 @@
 use crate::named::named_enum;
 
 named_enum! {
-    /// Gouraud shading on or off (thesis A.1 SHADING).
+    /// How surfaces are lit (thesis A.1 SHADING, with Phong beside it).
     Shading {
-        /// Per-vertex diffuse intensity, interpolated (§3.1).
+        /// Light computed at each vertex and interpolated (§3.1).
         Gouraud = "gouraud",
         /// Texture colour as is.
         None = "none",
+        /// The normal interpolated and lit at each pixel (Phong shading).
+        Phong = "phong",
     }
 }
 

@@ -6,9 +6,9 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{
-    Camera, Colormap, Dither, Filter, FilterSpace, Finish, Hidden, Interpolation, Layer, Level,
-    Light, Mapping, Mode, Output, Placement, Projection, Ray, RenderOptions, Scene, SceneModel,
-    Shading, TextureSource, Wrap,
+    Bumps, Camera, Colormap, Dither, Filter, FilterSpace, Finish, Hidden, Interpolation, Layer,
+    Level, Light, MAX_BUMP, MAX_GLOSSINESS, Mapping, Material, Mode, Output, Placement, Projection,
+    Ray, RenderOptions, Scene, SceneModel, Shading, TextureSource, Wrap,
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
@@ -217,6 +217,14 @@ fn render(t: &mut Table<'_>) -> Result<RenderOptions> {
         memory_limit: t.with("memory_limit", |v| {
             crate::memory::parse_size(v.str()?).map_err(|m| v.error(m))
         })?,
+        bumps: Bumps {
+            height: t
+                .with("bump_height", |v| v.u32_in(1, MAX_BUMP))?
+                .unwrap_or(d.bumps.height),
+            width: t
+                .with("bump_width", |v| v.u32_in(1, MAX_BUMP))?
+                .unwrap_or(d.bumps.width),
+        },
     };
     t.finish()?;
     Ok(options)
@@ -235,6 +243,7 @@ fn model(v: &Value<'_>, base_dir: &Path) -> Result<SceneModel> {
     let mut t = v.table()?;
     let name = t.with("name", |v| v.str().map(str::to_owned))?;
     let model = read_model(&mut t, base_dir, 0)?;
+    let material = material(&mut t)?;
     let layers = t
         .with("layer", |v| v.map_array(|l| layer(&l, base_dir)))?
         .unwrap_or_default();
@@ -248,8 +257,20 @@ fn model(v: &Value<'_>, base_dir: &Path) -> Result<SceneModel> {
     Ok(SceneModel {
         name,
         model,
+        material,
         layers,
     })
+}
+
+/// A model's `color`, `specular` and `glossiness`.
+fn material(t: &mut Table<'_>) -> Result<Material> {
+    let d = Material::default();
+    let color = t
+        .with("color", |v| v.u32s::<3>(0, 255))?
+        .map_or(d.color, |c| c.map(|c| c as u8));
+    let specular = number_within(t, "specular", 0.0, 1.0)?.unwrap_or(d.specular);
+    let glossiness = number_within(t, "glossiness", 1.0, MAX_GLOSSINESS)?.unwrap_or(d.glossiness);
+    Ok(Material::new(color, specular, glossiness))
 }
 
 fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
@@ -296,6 +317,22 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
             }
         })?
         .unwrap_or(0.0);
+    let bump = t.with("bump", |v| {
+        let b = v.f64()?;
+        if b.is_finite() && b.abs() <= MAX_BUMP_STRENGTH {
+            Ok(b)
+        } else {
+            Err(v.error(format!(
+                "must be from {} to {} (world units), got {}",
+                shown(-MAX_BUMP_STRENGTH),
+                shown(MAX_BUMP_STRENGTH),
+                shown(b)
+            )))
+        }
+    })?;
+    if bump.is_some() {
+        bump_layer_keys(&t, mapping, &texture, transparency)?;
+    }
     let templates =
         "the template mappings (normal-plane, normal-cylinder, normal-sphere, normal-box)";
     for (key, set, applies, to) in [
@@ -358,7 +395,35 @@ fn layer(v: &Value<'_>, base_dir: &Path) -> Result<Layer> {
         ray,
         finish,
         roughness,
+        bump,
     })
+}
+
+/// The largest `bump` strength, in world units.
+const MAX_BUMP_STRENGTH: f64 = MAX_CAMERA_COORDINATE;
+
+/// Refuses the keys a bump layer (one with `bump`) does not read: it
+/// colours nothing (no `transparency`) and needs a point of the surface
+/// (no `environment` mapping, hence no cube map).
+fn bump_layer_keys(
+    t: &Table<'_>,
+    mapping: Mapping,
+    texture: &TextureSource,
+    transparency: f64,
+) -> Result<()> {
+    if mapping == Mapping::Environment || matches!(texture, TextureSource::Cube(_)) {
+        return Err(t.error(
+            "bump",
+            "a bump layer needs a height on the surface: not mapping = \"environment\" or a cube map",
+        ));
+    }
+    if transparency != 0.0 {
+        return Err(t.error(
+            "transparency",
+            "a bump layer colours nothing: it takes no transparency",
+        ));
+    }
+    Ok(())
 }
 
 /// A layer's `template = { centre, axis, size }`.

@@ -89,6 +89,9 @@ fn layer(out: &mut String, l: &Layer, base_dir: &Path, field: &str) -> Result<()
     if l.roughness != 0.0 {
         let _ = writeln!(out, "roughness = {}", num(l.roughness));
     }
+    if let Some(b) = l.bump {
+        let _ = writeln!(out, "bump = {}", num(b));
+    }
     Ok(())
 }
 
@@ -153,6 +156,13 @@ pub(super) fn scene(scene: &Scene, base_dir: &Path) -> Result<String> {
     if let Some(limit) = r.memory_limit {
         let _ = writeln!(out, "memory_limit = \"{limit}\"");
     }
+    if r.bumps != super::Bumps::default() {
+        let _ = writeln!(
+            out,
+            "bump_height = {}\nbump_width = {}",
+            r.bumps.height, r.bumps.width
+        );
+    }
     for (k, m) in scene.models.iter().enumerate() {
         out.push_str("\n[[model]]\n");
         if let Some(name) = &m.name {
@@ -163,6 +173,19 @@ pub(super) fn scene(scene: &Scene, base_dir: &Path) -> Result<String> {
             e.at(Location::field(field))
         })?;
         write_model_keys(&mut out, &m.model);
+        let (mat, d) = (&m.material, super::Material::default());
+        if mat.color != d.color {
+            let [r, g, b] = mat.color;
+            let _ = writeln!(out, "color = [{r}, {g}, {b}]");
+        }
+        if mat.specular != d.specular || mat.glossiness != d.glossiness {
+            let _ = writeln!(
+                out,
+                "specular = {}\nglossiness = {}",
+                num(mat.specular),
+                num(mat.glossiness)
+            );
+        }
         for (i, l) in m.layers.iter().enumerate() {
             layer(
                 &mut out,

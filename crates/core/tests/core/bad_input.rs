@@ -381,3 +381,72 @@ fn a_missing_mesh_file_is_reported_where_the_scene_names_it() {
         .to_string();
     assert!(shown.contains("broken.obj:2"), "{shown}");
 }
+
+#[test]
+fn scene_light_material_and_bumps() {
+    let model = "[[model]]\nkind = \"superellipsoid\"\n";
+    check(
+        "s.toml",
+        &format!("{HEAD}[render]\nshading = \"flat\"\n{model}"),
+        "s.toml:6",
+        "render.shading",
+        "expected one of: gouraud, none, phong",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}[render]\nbump_height = 0\n{model}"),
+        "s.toml:6",
+        "render.bump_height",
+        "must be from 1 to 256, got 0",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}[render]\nbump_width = 300\n{model}"),
+        "s.toml:6",
+        "render.bump_width",
+        "must be from 1 to 256, got 300",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}{model}color = [300, 0, 0]\n"),
+        "s.toml:7",
+        "model[0].color[0]",
+        "must be from 0 to 255",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}{model}specular = 1.5\n"),
+        "s.toml:7",
+        "model[0].specular",
+        "must be from 0 to 1, got 1.5",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}{model}glossiness = 0.5\n"),
+        "s.toml:7",
+        "model[0].glossiness",
+        "must be from 1 to 10000",
+    );
+    let layer = "[[model.layer]]\ntexture = \"sky:64\"\n";
+    check(
+        "s.toml",
+        &format!("{HEAD}{model}{layer}mapping = \"environment\"\nbump = 0.1\n"),
+        "s.toml:10",
+        "model[0].layer[0].bump",
+        "a bump layer needs a height on the surface",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}{model}{layer}transparency = 0.5\nbump = 0.1\n"),
+        "s.toml:9",
+        "model[0].layer[0].transparency",
+        "a bump layer colours nothing",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}{model}{layer}bump = 1e300\n"),
+        "s.toml:9",
+        "model[0].layer[0].bump",
+        "must be from",
+    );
+}

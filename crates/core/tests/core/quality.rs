@@ -260,6 +260,21 @@ fn exact_reference_refuses_curved_and_shaded_scenes() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("not flat"), "{e}");
+    // Flat and unlit, but bumped either way.
+    let mut bumped = top_down("ewa", "zoneplate:64");
+    assert!(exact(&renderer.prepare(&bumped).unwrap()).is_ok());
+    bumped.render.bumps.height = 4;
+    bumped.render.bumps.width = 4;
+    let e = exact(&renderer.prepare(&bumped).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bumps"), "{e}");
+    let mut bumped = top_down("ewa", "zoneplate:64");
+    bumped.models[0].layers[0].bump = Some(0.1);
+    let e = exact(&renderer.prepare(&bumped).unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bump it"), "{e}");
 }
 
 #[test]

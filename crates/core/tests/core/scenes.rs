@@ -90,6 +90,8 @@ mode = "wireframe"
 interpolation = "affine"
 colormap = "adaptive"
 dither = "fs"
+bump_height = 4
+bump_width = 12
 
 [[model]]
 name = "first"
@@ -100,6 +102,9 @@ a = [1, 2, 3]
 v_max = 0.75
 segments = [8, 4]
 transform = [{ translate = [1, 0, 0] }, { scale = 2 }]
+color = [9, 8, 7]
+specular = 0.75
+glossiness = 64
 
 [[model.layer]]
 texture = "pictures/brick.png"
@@ -110,6 +115,10 @@ transparency = 0.5
 repeat = [2, 3]
 wrap = "mirror"
 flip_v = true
+
+[[model.layer]]
+texture = "pictures/height.png"
+bump = 0.05
 "#;
     let scene = Scene::from_toml(text, Path::new("s.toml"), Path::new("/base")).unwrap();
     assert_eq!(scene.output.size, [320, 200]);
@@ -150,6 +159,16 @@ flip_v = true
     assert_eq!(
         (l.transparency, l.repeat, l.wrap, l.flip_v),
         (0.5, DVec2::new(2.0, 3.0), Wrap::Mirror, true)
+    );
+    assert_eq!(l.bump, None);
+    assert_eq!(m.layers[1].bump, Some(0.05));
+    assert_eq!(
+        (scene.render.bumps.height, scene.render.bumps.width),
+        (4, 12)
+    );
+    assert_eq!(
+        m.material,
+        txtmp_core::scene::Material::new([9, 8, 7], 0.75, 64.0)
     );
 }
 
@@ -330,10 +349,15 @@ interpolation = "affine"
 colormap = "adaptive"
 dither = "fs"
 memory_limit = "1.5GiB"
+bump_height = 3
+bump_width = 17
 [[model]]
 name = "a \"quoted\" \\ name\twith a tab"
 kind = "supertoroid"
 k = 3
+color = [10, 20, 30]
+specular = 0.25
+glossiness = 7.5
 [[model.layer]]
 texture = "pictures/brick.png"
 mapping = "normal-sphere"
@@ -347,6 +371,10 @@ flip_v = true
 texture = "/elsewhere/wood.jpg"
 [[model.layer]]
 texture = "zoneplate:64"
+[[model.layer]]
+texture = "noise:3"
+mapping = "solid"
+bump = -0.125
 "#;
     let base = PathBuf::from("/base");
     let mut rich = Scene::from_toml(text, Path::new("rich.toml"), &base).unwrap();
@@ -354,6 +382,7 @@ texture = "zoneplate:64"
         rich.models.push(txtmp_core::scene::SceneModel {
             name: None,
             model,
+            material: txtmp_core::scene::Material::default(),
             layers: Vec::new(),
         });
     }

@@ -3,10 +3,12 @@
 //! --test render` rewrites them, and a mismatch writes the actual image to
 //! `tests/output/` (ignored by git).
 
+mod bumps;
 mod frames;
 mod mapped_filtering;
 mod mappings;
 mod pixels;
 mod references;
+mod shading;
 mod stress;
 mod support;

@@ -14,7 +14,7 @@ use txtmp_core::glam::{DVec2, DVec3};
 use txtmp_core::scene::TextureSource;
 use txtmp_core::texture::Texture;
 
-use super::support::{render, scene};
+use super::support::{Camera, render, scene};
 
 /// Side of the index texture in texels.
 const N: u32 = 64;
@@ -40,73 +40,6 @@ fn texel_of(st: DVec2) -> (i64, i64) {
     let i = (st.x.rem_euclid(1.0) * n).floor() as i64 % i64::from(N);
     let k = (st.y.rem_euclid(1.0) * n).floor() as i64 % i64::from(N);
     (i, i64::from(N) - 1 - k)
-}
-
-/// A pinhole camera as the scene file describes it: eye, target, world
-/// z up, vertical field of view; or a parallel one of a world height.
-struct Camera {
-    eye: DVec3,
-    forward: DVec3,
-    right: DVec3,
-    up: DVec3,
-    /// tan(fov/2) for a pinhole; `None` with the parallel height.
-    tan_half: Option<f64>,
-    height: f64,
-    size: [u32; 2],
-}
-
-impl Camera {
-    fn new(eye: DVec3, target: DVec3, fov_deg: Option<f64>, height: f64, size: [u32; 2]) -> Self {
-        let forward = (target - eye).normalize();
-        let right = forward.cross(DVec3::Z).normalize();
-        Self {
-            eye,
-            forward,
-            right,
-            up: right.cross(forward),
-            tan_half: fov_deg.map(|f| (f.to_radians() / 2.0).tan()),
-            height,
-            size,
-        }
-    }
-
-    fn toml(&self) -> String {
-        let v = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
-        let target = self.eye + self.forward;
-        match self.tan_half {
-            Some(t) => format!(
-                "eye = {}\ntarget = {}\nfov_y_deg = {}",
-                v(self.eye),
-                v(target),
-                (t.atan() * 2.0).to_degrees()
-            ),
-            None => format!(
-                "projection = \"axonometric\"\nheight = {}\neye = {}\ntarget = {}",
-                self.height,
-                v(self.eye),
-                v(target)
-            ),
-        }
-    }
-
-    /// The ray through the centre of pixel (x, y): origin and unit direction.
-    fn ray(&self, x: u32, y: u32) -> (DVec3, DVec3) {
-        let [w, h] = self.size.map(f64::from);
-        let nx = (f64::from(x) + 0.5) / w * 2.0 - 1.0;
-        let ny = 1.0 - (f64::from(y) + 0.5) / h * 2.0;
-        let aspect = w / h;
-        match self.tan_half {
-            Some(t) => {
-                let d = self.forward + self.right * (nx * t * aspect) + self.up * (ny * t);
-                (self.eye, d.normalize())
-            }
-            None => {
-                let half = self.height / 2.0;
-                let o = self.eye + self.right * (nx * half * aspect) + self.up * (ny * half);
-                (o, self.forward)
-            }
-        }
-    }
 }
 
 /// The sphere's (s, t) of `q` relative to its centre (DESIGN.md).

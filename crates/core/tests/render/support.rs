@@ -5,6 +5,7 @@ pub const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 use std::path::{Path, PathBuf};
 
+use txtmp_core::glam::DVec3;
 use txtmp_core::{Control, RenderStats, Renderer, Scene, Target};
 
 /// A scene from TOML text (paths relative to the workspace).
@@ -64,3 +65,76 @@ pub fn assert_finite(t: &Target, what: &str) {
 pub const PERSPECTIVE: &str = "eye = [3.0, -4.0, 2.5]\ntarget = [0, 0, 0]\nfov_y_deg = 40";
 pub const AXONOMETRIC: &str =
     "projection = \"axonometric\"\nheight = 3.2\neye = [3.0, -4.0, 2.5]\ntarget = [0, 0, 0]";
+
+/// A pinhole camera as the scene file describes it: eye, target, world
+/// z up, vertical field of view; or a parallel one of a world height.
+pub struct Camera {
+    pub eye: DVec3,
+    pub forward: DVec3,
+    pub right: DVec3,
+    pub up: DVec3,
+    /// tan(fov/2) for a pinhole; `None` with the parallel height.
+    pub tan_half: Option<f64>,
+    pub height: f64,
+    pub size: [u32; 2],
+}
+
+impl Camera {
+    pub fn new(
+        eye: DVec3,
+        target: DVec3,
+        fov_deg: Option<f64>,
+        height: f64,
+        size: [u32; 2],
+    ) -> Self {
+        let forward = (target - eye).normalize();
+        let right = forward.cross(DVec3::Z).normalize();
+        Self {
+            eye,
+            forward,
+            right,
+            up: right.cross(forward),
+            tan_half: fov_deg.map(|f| (f.to_radians() / 2.0).tan()),
+            height,
+            size,
+        }
+    }
+
+    pub fn toml(&self) -> String {
+        let v = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
+        let target = self.eye + self.forward;
+        match self.tan_half {
+            Some(t) => format!(
+                "eye = {}\ntarget = {}\nfov_y_deg = {}",
+                v(self.eye),
+                v(target),
+                (t.atan() * 2.0).to_degrees()
+            ),
+            None => format!(
+                "projection = \"axonometric\"\nheight = {}\neye = {}\ntarget = {}",
+                self.height,
+                v(self.eye),
+                v(target)
+            ),
+        }
+    }
+
+    /// The ray through the centre of pixel (x, y): origin and unit direction.
+    pub fn ray(&self, x: u32, y: u32) -> (DVec3, DVec3) {
+        let [w, h] = self.size.map(f64::from);
+        let nx = (f64::from(x) + 0.5) / w * 2.0 - 1.0;
+        let ny = 1.0 - (f64::from(y) + 0.5) / h * 2.0;
+        let aspect = w / h;
+        match self.tan_half {
+            Some(t) => {
+                let d = self.forward + self.right * (nx * t * aspect) + self.up * (ny * t);
+                (self.eye, d.normalize())
+            }
+            None => {
+                let half = self.height / 2.0;
+                let o = self.eye + self.right * (nx * half * aspect) + self.up * (ny * half);
+                (o, self.forward)
+            }
+        }
+    }
+}
