@@ -209,10 +209,23 @@ impl App {
             }),
             Command::Shading => self.doc.edit("Shading", |s| {
                 s.scene.render.shading = match s.scene.render.shading {
-                    Shading::Gouraud => Shading::None,
-                    _ => Shading::Gouraud,
+                    Shading::None => Shading::Gouraud,
+                    _ => Shading::None,
                 };
             }),
+            Command::Phong => self.doc.edit("Phong", |s| {
+                s.scene.render.shading = match s.scene.render.shading {
+                    Shading::Phong => Shading::Gouraud,
+                    _ => Shading::Phong,
+                };
+            }),
+            Command::AddBumpLayer => {
+                let text = self.panel.texture_file.clone();
+                self.status = match self.doc.add_bump_layer(&text) {
+                    Ok(()) => "Bump layer added: its strength is under Models and layers".into(),
+                    Err(e) => e,
+                };
+            }
             Command::Quit => self.discard_then(Discard::Quit),
         }
     }

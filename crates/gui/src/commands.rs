@@ -43,8 +43,12 @@ pub enum Command {
     Redo,
     /// Perspective or axonometric.
     Projection,
-    /// Gouraud shading on or off.
+    /// Shading on or off.
     Shading,
+    /// Phong's per-pixel light on or off (Gouraud's vertices otherwise).
+    Phong,
+    /// A bump layer of the named texture on the selected model.
+    AddBumpLayer,
     /// Leave the app.
     Quit,
 }
@@ -62,7 +66,7 @@ const fn ctrl_shift(key: Key) -> Option<KeyboardShortcut> {
 
 impl Command {
     /// Every command, in menu order.
-    pub const ALL: [Command; 20] = [
+    pub const ALL: [Command; 22] = [
         Command::Redisplay,
         Command::Save,
         Command::SaveAs,
@@ -82,6 +86,8 @@ impl Command {
         Command::Redo,
         Command::Projection,
         Command::Shading,
+        Command::Phong,
+        Command::AddBumpLayer,
         Command::Quit,
     ];
 
@@ -108,6 +114,8 @@ impl Command {
             Command::Redo => "REDO",
             Command::Projection => "PROJECTION",
             Command::Shading => "SHADING",
+            Command::Phong => "PHONG",
+            Command::AddBumpLayer => "ADD BUMP LAYER",
             Command::Quit => "QUIT",
         }
     }
@@ -135,6 +143,8 @@ impl Command {
             Command::Redo => ctrl_shift(Key::Z),
             Command::Projection => ctrl_shift(Key::P),
             Command::Shading => ctrl_shift(Key::H),
+            Command::Phong => ctrl_shift(Key::L),
+            Command::AddBumpLayer => ctrl_shift(Key::B),
             Command::Quit => ctrl(Key::Q),
         }
     }
@@ -177,7 +187,13 @@ impl Command {
             Command::Undo => "Take back the last edit",
             Command::Redo => "Make the last undone edit again",
             Command::Projection => "Switch between perspective and axonometric projection",
-            Command::Shading => "Turn Gouraud shading on or off",
+            Command::Shading => "Turn shading (the light) on or off",
+            Command::Phong => {
+                "Light every pixel from the interpolated normal (Phong, sharp highlights); off, light the vertices and interpolate (Gouraud)"
+            }
+            Command::AddBumpLayer => {
+                "Add a bump layer of the texture named above to the selected model: its brightness becomes a height that tilts the normal"
+            }
             Command::Quit => "Leave txtmp (asks first if there are unsaved changes)",
         }
     }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use txtmp_core::glam::DVec3;
 use txtmp_core::io::model_file::{read_model_file, write_model_file};
 use txtmp_core::mesh::{Geometry, Model, Shape, Transform, TriangleMesh};
-use txtmp_core::scene::{Layer, SceneModel, TextureSource};
+use txtmp_core::scene::{Layer, Mapping, SceneModel, TextureSource};
 use txtmp_core::{Error, ParamError, Scene};
 
 use crate::params::SurfaceParams;
@@ -525,11 +525,7 @@ impl Document {
     /// A name that does not parse or a file that does not load; nothing
     /// changes.
     pub fn set_texture(&mut self, text: &str) -> Result<(), String> {
-        let source =
-            TextureSource::parse(text.trim(), Path::new(".")).map_err(|e| e.to_string())?;
-        if !matches!(source, TextureSource::Solid(_)) {
-            source.texture().map_err(|e| e.to_string())?;
-        }
+        let source = texture_named(text)?;
         self.edit("Texture", |s| put_texture(s, source));
         Ok(())
     }
@@ -564,6 +560,33 @@ impl Document {
                 false
             }
         })
+    }
+
+    /// ADD BUMP LAYER: a bump layer of the texture named `text` (as the
+    /// TEXTURE FILE NAME field says it) over the selected model's layers,
+    /// [`DEFAULT_BUMP`] high.
+    ///
+    /// # Errors
+    /// No model is selected, it has the most layers, the texture cannot
+    /// be loaded or is a cube map (an environment has no heights); nothing
+    /// changes.
+    pub fn add_bump_layer(&mut self, text: &str) -> Result<(), String> {
+        let k = self.state.selected.ok_or("no model is selected")?;
+        let source = texture_named(text)?;
+        if source.required_mapping() == Some(Mapping::Environment) {
+            return Err(format!(
+                "{source} is an environment: a bump layer needs heights on the surface"
+            ));
+        }
+        if self.state.scene.models[k].layers.len() >= txtmp_core::limits::MAX_LAYERS {
+            return Err("the model has the most layers".into());
+        }
+        self.edit("Bump layer", |s| {
+            let mut layer = Layer::new(source);
+            layer.bump = Some(DEFAULT_BUMP);
+            s.scene.models[k].layers.push(layer);
+        });
+        Ok(())
     }
 
     /// The Z slider: moves the viewer and its target (and with them the
@@ -635,13 +658,30 @@ impl Document {
 
 /// `source` on the selected model's top layer (a layer if it has none)
 /// and for the models made next.
+/// The texture the TEXTURE FILE NAME field's `text` names, loaded once to
+/// check it (a solid texture has nothing to load).
+fn texture_named(text: &str) -> Result<TextureSource, String> {
+    let source = TextureSource::parse(text.trim(), Path::new(".")).map_err(|e| e.to_string())?;
+    if !matches!(source, TextureSource::Solid(_)) {
+        source.texture().map_err(|e| e.to_string())?;
+    }
+    Ok(source)
+}
+
+/// The height of a new bump layer's white over its black, world units.
+pub const DEFAULT_BUMP: f64 = 0.02;
+
 fn put_texture(s: &mut State, source: TextureSource) {
     if let Some(k) = s.selected {
         let layers = &mut s.scene.models[k].layers;
         match layers.last_mut() {
             Some(top) => {
                 if let Some(needed) = source.required_mapping() {
-                    top.mapping = needed;
+                    top.set_mapping(needed);
+                    if needed == Mapping::Environment {
+                        // An environment has no heights to bump with.
+                        top.bump = None;
+                    }
                 }
                 top.texture = source.clone();
             }

@@ -1,8 +1,9 @@
 //! The panel (thesis A.1): the command buttons, MODEL and TEXTURE FILE
 //! NAME, GEOMETRIC MODEL, the Z slider, TRANSPARENCY, PROJECTION, SHADING,
-//! BUMP-HEIGHT and BUMP-WIDTH; then what a user expects today — filter and
-//! quality, colour space, colormap emulation, the light, the output size,
-//! and the selected model's layers — and the status line.
+//! BUMP-HEIGHT and BUMP-WIDTH; then what a user expects today — Phong's
+//! light, filter and quality, colour space, colormap emulation, the light,
+//! the output size, the selected model's colour and highlight and its
+//! layers (bump layers among them) — and the status line.
 
 use eframe::egui::{self, Ui};
 use txtmp_core::glam::DVec3;
@@ -49,11 +50,12 @@ pub fn menu_bar(app: &mut App, ui: &mut Ui) {
                 C::ViewRefPnt,
                 C::Projection,
                 C::Shading,
+                C::Phong,
                 C::GridToggle,
                 C::GridSize,
             ],
         ),
-        ("Texture", &[C::Paint]),
+        ("Texture", &[C::Paint, C::AddBumpLayer]),
     ];
     egui::MenuBar::new().ui(ui, |ui| {
         for (title, cmds) in menus {
@@ -172,9 +174,15 @@ fn files(app: &mut App, ui: &mut Ui) {
         "PNG, JPEG, EXR or .txi; or checker:SIZE:CHECKS, zoneplate:SIZE. Enter applies it",
     );
     let apply = ui
-        .button("Apply texture")
-        .on_hover_text("Load the texture and put it on the selected model's top layer")
-        .clicked();
+        .horizontal(|ui| {
+            let apply = ui
+                .button("Apply texture")
+                .on_hover_text("Load the texture and put it on the selected model's top layer")
+                .clicked();
+            command_button(app, ui, Command::AddBumpLayer);
+            apply
+        })
+        .inner;
     if apply || (r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter))) {
         let text = app.panel.texture_file.clone();
         app.panel.texture_error = app.doc.set_texture(&text).err();
@@ -267,23 +275,64 @@ fn model(app: &mut App, ui: &mut Ui) {
             app.run(Command::Projection);
         }
     });
-    let mut shading = app.doc.scene().render.shading == Shading::Gouraud;
-    if ui
-        .checkbox(&mut shading, "SHADING")
-        .on_hover_text(Command::Shading.hint(ui.ctx()))
-        .changed()
-    {
-        app.run(Command::Shading);
-    }
-    ui.add_enabled_ui(false, |ui| {
-        let reason = "bump mapping: coming with the bump-mapping issue (24)";
-        let mut v = 1.0;
-        ui.add(egui::Slider::new(&mut v, 1.0..=16.0).text("BUMP-HEIGHT"))
-            .on_disabled_hover_text(reason);
-        let mut v = 1.0;
-        ui.add(egui::Slider::new(&mut v, 1.0..=16.0).text("BUMP-WIDTH"))
-            .on_disabled_hover_text(reason);
+    let shading = app.doc.scene().render.shading;
+    ui.horizontal(|ui| {
+        let mut on = shading != Shading::None;
+        if ui
+            .checkbox(&mut on, "SHADING")
+            .on_hover_text(Command::Shading.hint(ui.ctx()))
+            .changed()
+        {
+            app.run(Command::Shading);
+        }
+        let mut phong = shading == Shading::Phong;
+        if ui
+            .checkbox(&mut phong, "PHONG")
+            .on_hover_text(Command::Phong.hint(ui.ctx()))
+            .changed()
+        {
+            app.run(Command::Phong);
+        }
     });
+    bumps(app, ui);
+}
+
+/// BUMP-HEIGHT and BUMP-WIDTH (thesis A.1): 1 maps no bumps.
+fn bumps(app: &mut App, ui: &mut Ui) {
+    let b = app.doc.scene().render.bumps;
+    let sliders = [
+        (
+            b.height,
+            "BUMP-HEIGHT",
+            "How strongly the thesis's bumps alter the intensity: 1 maps none",
+        ),
+        (
+            b.width,
+            "BUMP-WIDTH",
+            "The bumps' period in texels of the bottom texture: 1 maps none",
+        ),
+    ];
+    for (k, (mut v, label, hint)) in sliders.into_iter().enumerate() {
+        let r = ui
+            .add(egui::Slider::new(&mut v, 1..=64).text(label))
+            .on_hover_text(hint);
+        if r.changed() {
+            app.doc.edit_live(label, |s| {
+                let bumps = &mut s.scene.render.bumps;
+                if k == 0 {
+                    bumps.height = v;
+                } else {
+                    bumps.width = v;
+                }
+            });
+        }
+        if r.drag_stopped() {
+            app.doc.end_live();
+        }
+    }
+    if (b.height > 1) != (b.width > 1) {
+        ui.label("Bumps need both above 1");
+    }
 }
 
 fn render(app: &mut App, ui: &mut Ui) {
@@ -413,11 +462,13 @@ fn layers(app: &mut App, ui: &mut Ui) {
     let Some(k) = app.doc.state().selected else {
         return;
     };
+    material(app, ui, k);
     let layers = app.doc.scene().models[k].layers.clone();
     for (i, l) in layers.iter().enumerate() {
         ui.separator();
         ui.label(format!("Layer {i}: {}", l.texture));
         mapping(app, ui, k, i, l);
+        bump(app, ui, k, i, l);
         if let Some(n) = choice(ui, &format!("wrap {i}"), l.wrap.name(), Wrap::NAMES)
             && let Some(v) = Wrap::from_name(n)
         {
@@ -452,6 +503,93 @@ fn layers(app: &mut App, ui: &mut Ui) {
                 s.scene.models[k].layers[i].repeat = txtmp_core::glam::DVec2::new(r[0], r[1]);
             });
         }
+    }
+}
+
+/// Model `k`'s colour and highlight.
+fn material(app: &mut App, ui: &mut Ui, k: usize) {
+    let m = app.doc.scene().models[k].material;
+    let mut c = m.color;
+    ui.horizontal(|ui| {
+        let l = ui.label("colour");
+        let r = ui
+            .color_edit_button_srgb(&mut c)
+            .labelled_by(l.id)
+            .on_hover_text(
+                "the surface's colour under its layers (all a model without layers shows)",
+            );
+        if r.changed() {
+            app.doc
+                .edit_live("Colour", |s| s.scene.models[k].material.color = c);
+        }
+    });
+    for (mut v, range, label, hint, log) in [
+        (
+            m.specular,
+            0.0..=1.0,
+            "specular",
+            "the highlight's weight (Blinn–Phong): 0 is matte",
+            false,
+        ),
+        (
+            m.glossiness,
+            1.0..=1000.0,
+            "glossiness",
+            "the highlight's exponent: larger is smaller and sharper",
+            true,
+        ),
+    ] {
+        let r = ui
+            .add(
+                egui::Slider::new(&mut v, range)
+                    .logarithmic(log)
+                    .text(label),
+            )
+            .on_hover_text(hint);
+        if r.changed() {
+            app.doc.edit_live(label, |s| {
+                let m = &mut s.scene.models[k].material;
+                if label == "specular" {
+                    m.specular = v;
+                } else {
+                    m.glossiness = v;
+                }
+            });
+        }
+        if r.drag_stopped() {
+            app.doc.end_live();
+        }
+    }
+}
+
+/// Whether layer `i` bumps rather than colours, and how high.
+fn bump(app: &mut App, ui: &mut Ui, k: usize, i: usize, l: &Layer) {
+    let can = l.mapping != Mapping::Environment;
+    ui.horizontal(|ui| {
+        let mut on = l.bump.is_some();
+        let r = ui
+            .add_enabled(can, egui::Checkbox::new(&mut on, format!("bump {i}")))
+            .on_hover_text("the texture's brightness is a height that tilts the normal (Blinn), instead of a colour")
+            .on_disabled_hover_text("an environment has no heights on the surface");
+        if r.changed() {
+            app.doc.edit("Bump layer", |s| {
+                let layer = &mut s.scene.models[k].layers[i];
+                layer.bump = on.then_some(crate::doc::DEFAULT_BUMP);
+                layer.transparency = 0.0;
+            });
+        }
+        if let Some(mut b) = l.bump {
+            let r = ui
+                .add(egui::DragValue::new(&mut b).speed(0.001).range(-10.0..=10.0))
+                .on_hover_text(format!("layer {i}: the height of white over black, world units"));
+            if r.changed() {
+                app.doc
+                    .edit_live("Bump height", |s| s.scene.models[k].layers[i].bump = Some(b));
+            }
+        }
+    });
+    if l.bump.is_some() && app.doc.scene().render.shading == Shading::None {
+        ui.label("Bumps show only in the light: turn SHADING on");
     }
 }
 

@@ -91,13 +91,17 @@ fn finish_render(h: &mut Harness<'_, App>) {
 }
 
 #[test]
-fn every_command_but_four_is_a_panel_button() {
+fn every_command_but_five_is_a_panel_button() {
     let h = default_app();
     use txtmp_gui::commands::Command;
     for cmd in Command::ALL {
         let on_panel = !matches!(
             cmd,
-            Command::Quit | Command::CancelRender | Command::Projection | Command::Shading
+            Command::Quit
+                | Command::CancelRender
+                | Command::Projection
+                | Command::Shading
+                | Command::Phong
         );
         if on_panel {
             let node = h.get_by_label(cmd.label());
@@ -700,9 +704,109 @@ fn a_layer_takes_every_mapping_with_its_options() {
     assert_eq!(layer(&h).mapping, Mapping::Solid);
     assert_eq!(
         layer(&h).finish,
-        Finish::Glossy,
-        "set_texture keeps the rest"
+        Finish::Mirror,
+        "the finish only an environment reads is reset, so the scene reads back"
     );
+    let scene = h.state().doc.scene().clone();
+    let text = scene.to_toml(std::path::Path::new(".")).unwrap();
+    let back = Scene::from_toml(
+        &text,
+        std::path::Path::new("s.toml"),
+        std::path::Path::new("."),
+    );
+    assert_eq!(back.unwrap(), scene);
     press(&mut h, "mapping 0");
     assert!(h.get_by_label("uv").accesskit_node().is_disabled());
+}
+
+#[test]
+fn bumps_phong_and_a_highlight_from_the_panel() {
+    use txtmp_core::scene::Shading;
+    let mut h = Harness::builder()
+        .with_size([1280.0, 2000.0])
+        .build_ui_state(
+            |ui, app: &mut App| app.ui(ui),
+            App::new(Scene::default_scene(), None),
+        );
+    h.run_steps(3);
+    h.state_mut()
+        .doc
+        .edit("Select model", |s| s.selected = Some(0));
+    h.run_steps(3);
+    let scene = |h: &Harness<'_, App>| h.state().doc.scene().clone();
+    // BUMP-HEIGHT and BUMP-WIDTH: both above 1 map bumps.
+    h.get_by_role_and_label(Role::Slider, "BUMP-HEIGHT")
+        .set_value_accesskit(5.0);
+    h.run_steps(3);
+    assert_eq!(scene(&h).render.bumps.height, 5);
+    assert!(h.query_by_label("Bumps need both above 1").is_some());
+    h.get_by_role_and_label(Role::Slider, "BUMP-WIDTH")
+        .set_value_accesskit(8.0);
+    h.run_steps(3);
+    assert!(scene(&h).render.bumps.are_on());
+    assert!(h.query_by_label("Bumps need both above 1").is_none());
+    // PHONG and SHADING.
+    press(&mut h, "PHONG");
+    assert_eq!(scene(&h).render.shading, Shading::Phong);
+    press(&mut h, "SHADING");
+    assert_eq!(scene(&h).render.shading, Shading::None);
+    press(&mut h, "SHADING");
+    assert_eq!(scene(&h).render.shading, Shading::Gouraud);
+    press(&mut h, "PHONG");
+    assert_eq!(scene(&h).render.shading, Shading::Phong);
+    // ADD BUMP LAYER takes the texture the field names; a cube map is
+    // refused with a reason, and nothing changes.
+    let layers = |h: &Harness<'_, App>| scene(h).models[0].layers.clone();
+    let cube = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/textures/sky_cube"
+    );
+    h.get_by_role_and_label(Role::TextInput, "TEXTURE FILE NAME")
+        .set_text_value_accesskit(&format!("cube:{cube}"));
+    h.run_steps(2);
+    press(&mut h, "ADD BUMP LAYER");
+    assert_eq!(layers(&h).len(), 1);
+    assert!(
+        h.state().status.contains("environment"),
+        "{}",
+        h.state().status
+    );
+    h.get_by_role_and_label(Role::TextInput, "TEXTURE FILE NAME")
+        .set_text_value_accesskit("checker:64:8");
+    h.run_steps(2);
+    press(&mut h, "ADD BUMP LAYER");
+    assert_eq!(layers(&h).len(), 2, "{}", h.state().status);
+    assert_eq!(layers(&h)[1].bump, Some(txtmp_gui::doc::DEFAULT_BUMP));
+    // The model's highlight and the layer's bump under Models and layers.
+    press(&mut h, "Models and layers");
+    h.get_by_role_and_label(Role::Slider, "specular")
+        .set_value_accesskit(0.5);
+    h.run_steps(3);
+    assert_eq!(scene(&h).models[0].material.specular, 0.5);
+    press(&mut h, "bump 1");
+    assert_eq!(layers(&h)[1].bump, None, "unticked, the layer colours");
+    press(&mut h, "bump 1");
+    assert!(layers(&h)[1].bump.is_some());
+    // What the panel made renders, reads back, and is one UNDO away.
+    let made = scene(&h);
+    let r = txtmp_core::Renderer::new(1);
+    let stats = {
+        let p = r.prepare(&made).unwrap();
+        let mut t = p.new_target().unwrap();
+        r.render(&p, &mut t, &txtmp_core::Control::default())
+            .unwrap()
+    };
+    assert!(
+        stats.bump_lookups > 0 && stats.pixel_normals > 0,
+        "{stats:?}"
+    );
+    let text = made.to_toml(std::path::Path::new(".")).unwrap();
+    let back = Scene::from_toml(
+        &text,
+        std::path::Path::new("s.toml"),
+        std::path::Path::new("."),
+    );
+    assert_eq!(back.unwrap(), made);
+    press(&mut h, "UNDO");
+    assert_eq!(layers(&h)[1].bump, None);
 }

@@ -255,7 +255,10 @@ pub(crate) struct Setup {
     q: [f32; 3],
     uq: [f32; 3],
     vq: [f32; 3],
-    sq: [Vec2; 3],
+    sq: [f32; 3],
+    /// The specular part of Gouraud's light, times q, if any vertex has
+    /// one (else the fragments' is 0 without interpolating it).
+    spq: Option<[f32; 3]>,
     nq: [Vec3; 3],
     /// Derivatives of the barycentrics per pixel step in x and y.
     dl_dx: [f32; 3],
@@ -284,7 +287,12 @@ impl Setup {
             q,
             uq: [0, 1, 2].map(|k| t.v[k].uv.x * q[k]),
             vq: [0, 1, 2].map(|k| t.v[k].uv.y * q[k]),
-            sq: [0, 1, 2].map(|k| t.v[k].shade * q[k]),
+            sq: [0, 1, 2].map(|k| t.v[k].shade.x * q[k]),
+            spq: t
+                .v
+                .iter()
+                .any(|v| v.shade.y != 0.0)
+                .then(|| [0, 1, 2].map(|k| t.v[k].shade.y * q[k])),
             nq: [0, 1, 2].map(|k| t.v[k].normal * q[k]),
             dl_dx: e.map(|e| (e.a * ONE) as f32 * inv_area),
             dl_dy: e.map(|e| (e.b * ONE) as f32 * inv_area),
@@ -306,7 +314,10 @@ impl Setup {
         let nu = dot(&self.uq, &l);
         let nv = dot(&self.vq, &l);
         let uv = Vec2::new(nu * inv, nv * inv);
-        let shade = (self.sq[0] * l[0] + self.sq[1] * l[1] + self.sq[2] * l[2]) * inv;
+        let shade = Vec2::new(
+            dot(&self.sq, &l) * inv,
+            self.spq.map_or(0.0, |spq| dot(&spq, &l) * inv),
+        );
         let (d_dx, d_dy) = if derivatives {
             self.footprint(nu, nv, qq)
         } else {

@@ -12,7 +12,7 @@
 use glam::{Vec2, Vec3};
 
 use super::bump::{height_change, perturb};
-use super::light::lit;
+use super::light::{lit, lit_diffuse};
 use super::raster::{Fragment, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
@@ -343,6 +343,26 @@ impl<S: Sampler> Shade<'_, '_, S> {
         let model = &p.models[pending.model as usize];
         let (lighting, material) = (&p.lighting, &model.material);
         let (bumps, pattern) = (model.bumps, model.periodic.is_some());
+        let frags = &pending.frag[..n];
+        let pixels = pending.index[..n].iter().zip(frags).zip(color);
+        // The common cases in loops of their own.
+        if !bumps && !pattern {
+            match p.shading {
+                Shading::None => {
+                    for ((&i, _), &c) in pixels {
+                        self.rows.color[i] = c;
+                    }
+                    return;
+                }
+                Shading::Gouraud if material.specular <= 0.0 => {
+                    for ((&i, frag), &c) in pixels {
+                        self.rows.color[i] = lit_diffuse(c, frag.shade.x);
+                    }
+                    return;
+                }
+                _ => {}
+            }
+        }
         let w = p.view.size[0] as usize;
         let y0 = self.y0 as usize;
         // The direction to the eye from the pixel at band index i.
