@@ -638,11 +638,10 @@ fn a_cancelled_t_map_shows_nothing_new_and_quitting_dirty_asks() {
     assert!(!h.state().quitting);
 }
 
-#[test]
-fn a_layer_takes_every_mapping_with_its_options() {
-    use txtmp_core::scene::{Finish, Mapping, Ray};
-    // Tall enough that the layers, at the panel's foot, are on screen
-    // (clicks land where a node is drawn).
+/// The default scene's app, tall enough that the layers at the panel's
+/// foot are on screen (clicks land where a node is drawn), its model
+/// selected.
+fn tall_app_with_its_model_selected() -> Harness<'static, App> {
     let mut h = Harness::builder()
         .with_size([1280.0, 2000.0])
         .build_ui_state(
@@ -654,6 +653,13 @@ fn a_layer_takes_every_mapping_with_its_options() {
         .doc
         .edit("Select model", |s| s.selected = Some(0));
     h.run_steps(3);
+    h
+}
+
+#[test]
+fn a_layer_takes_every_mapping_with_its_options() {
+    use txtmp_core::scene::{Finish, Mapping, Ray};
+    let mut h = tall_app_with_its_model_selected();
     press(&mut h, "Models and layers");
     let layer = |h: &Harness<'_, App>| h.state().doc.scene().models[0].layers[0].clone();
     press(&mut h, "mapping 0");
@@ -722,17 +728,7 @@ fn a_layer_takes_every_mapping_with_its_options() {
 #[test]
 fn bumps_phong_and_a_highlight_from_the_panel() {
     use txtmp_core::scene::Shading;
-    let mut h = Harness::builder()
-        .with_size([1280.0, 2000.0])
-        .build_ui_state(
-            |ui, app: &mut App| app.ui(ui),
-            App::new(Scene::default_scene(), None),
-        );
-    h.run_steps(3);
-    h.state_mut()
-        .doc
-        .edit("Select model", |s| s.selected = Some(0));
-    h.run_steps(3);
+    let mut h = tall_app_with_its_model_selected();
     let scene = |h: &Harness<'_, App>| h.state().doc.scene().clone();
     // BUMP-HEIGHT and BUMP-WIDTH: both above 1 map bumps.
     h.get_by_role_and_label(Role::Slider, "BUMP-HEIGHT")
