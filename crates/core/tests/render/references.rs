@@ -167,6 +167,21 @@ fn mapping_examples() {
     }
 }
 
+/// The example scenes of light and bumps, at half size: Phong's
+/// highlights, a bump layer, the thesis's periodic bumps.
+#[test]
+fn shading_examples() {
+    let dir = Path::new(crate::support::WORKSPACE).join("examples/scenes");
+    for name in ["highlights", "bump_bricks", "fig5_7_bumpy_supertoroid"] {
+        let mut scene = Scene::from_file(&dir.join(format!("{name}.toml"))).unwrap();
+        scene.output.size = scene.output.size.map(|s| s / 2);
+        let (t, stats) = render(&scene, 2);
+        let per_pixel = stats.pixel_normals > 0 || scene.render.bumps.are_on();
+        assert!(per_pixel, "{name}: {stats:?}");
+        check(name, &t);
+    }
+}
+
 /// The grazing checker plane (thesis fig. 5.5 in spirit) with `filter`,
 /// averaging in `space`.
 fn grazing_checker(filter: &str, space: &str) -> Target {
