@@ -59,6 +59,8 @@ struct Layer {
     /// A template's centre and size (each used when set).
     centre: Option<[Num; 3]>,
     size3: Option<[Num; 3]>,
+    /// A bump layer's height (it then takes no transparency).
+    bump: Option<Num>,
 }
 
 /// Every mapping with its options, as layer keys (a texture key where the
@@ -101,6 +103,8 @@ struct Model {
     uvs: Option<Vec<[Num; 2]>>,
     steps: Vec<Step>,
     layers: Vec<Layer>,
+    /// Specular weight and glossiness.
+    highlight: Option<(Num, Num)>,
 }
 
 #[derive(Arbitrary, Debug)]
@@ -111,7 +115,9 @@ struct Input {
     target: [Num; 3],
     up: [Num; 3],
     space: u8,
-    shading: bool,
+    shading: u8,
+    /// BUMP-HEIGHT and BUMP-WIDTH.
+    bumps: Option<(u8, u8)>,
     culling: bool,
     depth_sort: bool,
     wireframe: bool,
@@ -208,6 +214,14 @@ fn model_text(out: &mut String, m: &Model) {
             .collect();
         let _ = writeln!(out, "transform = [{}]", steps.join(", "));
     }
+    if let Some((specular, glossiness)) = m.highlight {
+        let _ = writeln!(
+            out,
+            "specular = {}\nglossiness = {}",
+            num(specular),
+            num(glossiness)
+        );
+    }
     for l in m.layers.iter().take(4) {
         let size = u32::from(l.size % 64) + 1;
         let texture = if l.procedural {
@@ -223,10 +237,13 @@ fn model_text(out: &mut String, m: &Model) {
         } else {
             format!("texture = \"{texture}\"\n")
         };
+        let blend = match l.bump {
+            Some(b) => format!("bump = {}", num(b)),
+            None => format!("transparency = {}", num(l.transparency)),
+        };
         let _ = writeln!(
             out,
-            "[[model.layer]]\n{texture}{mapping}\ntransparency = {}\nrepeat = [{}, {}]\nwrap = \"{wrap}\"\nflip_v = {}",
-            num(l.transparency),
+            "[[model.layer]]\n{texture}{mapping}\n{blend}\nrepeat = [{}, {}]\nwrap = \"{wrap}\"\nflip_v = {}",
             num(l.repeat[0]),
             num(l.repeat[1]),
             l.flip_v
@@ -269,7 +286,7 @@ fn scene_text(input: &Input) -> String {
         out,
         "[render]\nfilter_space = \"{}\"\nshading = \"{}\"\nculling = {}\nhidden = \"{}\"\nmode = \"{}\"\ninterpolation = \"{}\"\ncolormap = \"{}\"\ndither = \"{}\"\nmemory_limit = \"256MiB\"",
         pick(&["rgb", "linear", "uvw"], input.space),
-        if input.shading { "gouraud" } else { "none" },
+        pick(&["gouraud", "none", "phong"], input.shading),
         input.culling,
         if input.depth_sort {
             "depth-sort"
@@ -289,6 +306,9 @@ fn scene_text(input: &Input) -> String {
         pick(&["none", "fill", "uniform", "adaptive"], input.colormap),
         pick(&["none", "ordered", "fs"], input.dither),
     );
+    if let Some((h, w)) = input.bumps {
+        let _ = writeln!(out, "bump_height = {}\nbump_width = {}", h % 20, w % 40);
+    }
     for m in input.models.iter().take(3) {
         model_text(&mut out, m);
     }
