@@ -1,4 +1,4 @@
-//! Light at a point: ambient plus one directional light, diffuse
+//! Light at a point: ambient plus directional lights, each diffuse
 //! (Lambert) and specular (Blinn–Phong: (n·h)^glossiness, h the unit
 //! vector half way between the light and the eye), for a model's
 //! material. [`Lighting::at`] serves Gouraud's vertices and Phong's pixels
@@ -7,7 +7,7 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::mapping::surface::Eye;
-use crate::scene::{Light, Material};
+use crate::scene::{Light, MAX_EXTRA_LIGHTS, Material};
 
 /// A model's material as the frame uses it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,15 +30,15 @@ impl PreparedMaterial {
     }
 }
 
-/// The scene's light and where the eye is, ready for the frame.
+/// The scene's lights and where the eye is, ready for the frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Lighting {
-    /// Unit direction towards the light.
-    pub to_light: Vec3,
-    /// Diffuse (and specular) intensity of the light.
-    pub diffuse: f32,
+    /// Unit directions towards the lights and their intensities; the
+    /// first `count` are the scene's.
+    lights: [(Vec3, f32); 1 + MAX_EXTRA_LIGHTS],
+    count: usize,
     /// Ambient intensity.
-    pub ambient: f32,
+    ambient: f32,
     /// The eye point (perspective) or `None` (axonometric).
     eye: Option<Vec3>,
     /// The view ray through pixel position (x, y), unnormalised, is
@@ -50,9 +50,18 @@ impl Lighting {
     /// `light` as seen through `eye`.
     pub(crate) fn new(light: &Light, eye: &Eye) -> Self {
         let (origin, dx, dy) = eye.rays();
+        let mut lights = [(Vec3::Z, 0.0); 1 + MAX_EXTRA_LIGHTS];
+        let all = std::iter::once((light.direction, light.intensity))
+            .chain(light.extra.iter().map(|e| (e.direction, e.intensity)))
+            .take(lights.len());
+        let mut count = 0;
+        for (slot, (d, i)) in lights.iter_mut().zip(all) {
+            *slot = (d.normalize_or(DVec3::Z).as_vec3(), i as f32);
+            count += 1;
+        }
         Self {
-            to_light: light.direction.normalize_or(DVec3::Z).as_vec3(),
-            diffuse: light.intensity as f32,
+            lights,
+            count,
             ambient: light.ambient as f32,
             eye: eye.position().map(DVec3::as_vec3),
             ray: [origin, dx, dy].map(DVec3::as_vec3),
@@ -89,8 +98,8 @@ impl Lighting {
     /// The light at a point with unit normal `n` seen from unit direction
     /// `to_eye` (asked for only if the material has a highlight):
     /// (diffuse intensity, which scales the surface's colour; specular
-    /// intensity, which adds white). Facing away from the light, ambient
-    /// alone.
+    /// intensity, which adds white), summed over the lights; from a light
+    /// the point faces away from, nothing.
     #[inline]
     pub(crate) fn at(
         &self,
@@ -98,20 +107,31 @@ impl Lighting {
         to_eye: impl FnOnce() -> Vec3,
         material: &PreparedMaterial,
     ) -> Vec2 {
-        let nl = n.dot(self.to_light);
-        if nl <= 0.0 {
-            return Vec2::new(self.ambient, 0.0);
+        let (l, intensity) = self.lights[0];
+        let nl = n.dot(l);
+        // One light without a highlight: the thesis's formula as written.
+        if self.count == 1 && (nl <= 0.0 || material.specular <= 0.0) {
+            return Vec2::new(self.ambient + intensity * nl.max(0.0), 0.0);
         }
-        let diffuse = self.ambient + self.diffuse * nl;
-        if material.specular <= 0.0 {
-            return Vec2::new(diffuse, 0.0);
+        let mut to_eye = Some(to_eye);
+        let mut eye = Vec3::ZERO;
+        let mut light = Vec2::new(self.ambient, 0.0);
+        for &(l, intensity) in &self.lights[..self.count] {
+            let nl = n.dot(l);
+            if nl <= 0.0 {
+                continue;
+            }
+            light.x += intensity * nl;
+            if material.specular > 0.0 {
+                if let Some(f) = to_eye.take() {
+                    eye = f();
+                }
+                let h = (l + eye).normalize_or_zero();
+                light.y +=
+                    material.specular * intensity * n.dot(h).max(0.0).powf(material.glossiness);
+            }
         }
-        let h = (self.to_light + to_eye()).normalize_or_zero();
-        let nh = n.dot(h).max(0.0);
-        Vec2::new(
-            diffuse,
-            material.specular * self.diffuse * nh.powf(material.glossiness),
-        )
+        light
     }
 }
 

@@ -71,7 +71,7 @@ pub struct Camera {
     pub up: DVec3,
 }
 
-/// A directional light plus ambient.
+/// A directional light plus ambient, and further directional lights.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct Light {
@@ -81,6 +81,21 @@ pub struct Light {
     pub intensity: f64,
     /// Ambient intensity, in [0, 1].
     pub ambient: f64,
+    /// More directional lights (at most [`MAX_EXTRA_LIGHTS`]), added to
+    /// the first.
+    pub extra: Vec<Directional>,
+}
+
+/// The most lights beside the first.
+pub const MAX_EXTRA_LIGHTS: usize = 7;
+
+/// A directional light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Directional {
+    /// Direction towards the light (not zero).
+    pub direction: DVec3,
+    /// Diffuse (and specular) intensity, ≥ 0.
+    pub intensity: f64,
 }
 
 impl Default for Light {
@@ -89,6 +104,7 @@ impl Default for Light {
             direction: DVec3::new(1.0, -1.0, 2.0),
             intensity: 1.0,
             ambient: 0.2,
+            extra: Vec::new(),
         }
     }
 }

@@ -6,9 +6,10 @@ use std::path::Path;
 use glam::{DVec2, DVec3};
 
 use super::{
-    Bumps, Camera, Colormap, Dither, Filter, FilterSpace, Finish, Hidden, Interpolation, Layer,
-    Level, Light, MAX_BUMP, MAX_GLOSSINESS, Mapping, Material, Mode, Output, Placement, Projection,
-    Ray, RenderOptions, Scene, SceneModel, Shading, TextureSource, Wrap,
+    Bumps, Camera, Colormap, Directional, Dither, Filter, FilterSpace, Finish, Hidden,
+    Interpolation, Layer, Level, Light, MAX_BUMP, MAX_EXTRA_LIGHTS, MAX_GLOSSINESS, Mapping,
+    Material, Mode, Output, Placement, Projection, Ray, RenderOptions, Scene, SceneModel, Shading,
+    TextureSource, Wrap,
 };
 use crate::error::Result;
 use crate::io::model_file::read_model;
@@ -140,6 +141,40 @@ fn camera(t: &mut Table<'_>) -> Result<Camera> {
 
 fn light(t: &mut Table<'_>) -> Result<Light> {
     let d = Light::default();
+    let Directional {
+        direction,
+        intensity,
+    } = directional(t, d.direction, d.intensity)?;
+    let ambient = t
+        .with("ambient", |v| unit_or_more(&v, 1.0))?
+        .unwrap_or(d.ambient);
+    let extra = t
+        .with("extra", |v| {
+            v.map_array(|l| {
+                let mut t = l.table()?;
+                let light = directional(&mut t, d.direction, d.intensity)?;
+                t.finish()?;
+                Ok(light)
+            })
+        })?
+        .unwrap_or_default();
+    if extra.len() > MAX_EXTRA_LIGHTS {
+        return Err(t.error(
+            "extra",
+            format!("the most lights beside the first is {MAX_EXTRA_LIGHTS}"),
+        ));
+    }
+    t.finish()?;
+    Ok(Light {
+        direction,
+        intensity,
+        ambient,
+        extra,
+    })
+}
+
+/// A light's `direction` (not zero) and `intensity` (≥ 0), or the defaults.
+fn directional(t: &mut Table<'_>, direction: DVec3, intensity: f64) -> Result<Directional> {
     let direction = t
         .with("direction", |v| {
             let d = v.vec3()?;
@@ -148,18 +183,13 @@ fn light(t: &mut Table<'_>) -> Result<Light> {
             }
             Ok(d)
         })?
-        .unwrap_or(d.direction);
+        .unwrap_or(direction);
     let intensity = t
         .with("intensity", |v| unit_or_more(&v, f64::INFINITY))?
-        .unwrap_or(d.intensity);
-    let ambient = t
-        .with("ambient", |v| unit_or_more(&v, 1.0))?
-        .unwrap_or(d.ambient);
-    t.finish()?;
-    Ok(Light {
+        .unwrap_or(intensity);
+    Ok(Directional {
         direction,
         intensity,
-        ambient,
     })
 }
 

@@ -139,6 +139,14 @@ pub(super) fn scene(scene: &Scene, base_dir: &Path) -> Result<String> {
         num(l.intensity),
         num(l.ambient)
     );
+    for e in &l.extra {
+        let _ = writeln!(
+            out,
+            "[[light.extra]]\ndirection = {}\nintensity = {}",
+            vec3(e.direction),
+            num(e.intensity)
+        );
+    }
     let r = &scene.render;
     let _ = writeln!(
         out,

@@ -427,6 +427,20 @@ fn scene_light_material_and_bumps() {
         "model[0].glossiness",
         "must be from 1 to 10000",
     );
+    check(
+        "s.toml",
+        &format!("{HEAD}[light]\n[[light.extra]]\ndirection = [0, 0, 0]\n{model}"),
+        "s.toml:7",
+        "light.extra[0].direction",
+        "must not be zero",
+    );
+    check(
+        "s.toml",
+        &format!("{HEAD}[light]\n{}{model}", "[[light.extra]]\n".repeat(8)),
+        "s.toml:6",
+        "light.extra",
+        "the most lights beside the first is 7",
+    );
     let layer = "[[model.layer]]\ntexture = \"sky:64\"\n";
     check(
         "s.toml",

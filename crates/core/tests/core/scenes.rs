@@ -81,6 +81,10 @@ direction = [0, 0, 1]
 intensity = 0.5
 ambient = 0.25
 
+[[light.extra]]
+direction = [1, 2, 3]
+intensity = 0.75
+
 [render]
 filter = "super:4"
 shading = "none"
@@ -129,6 +133,13 @@ bump = 0.05
     );
     assert_eq!(scene.camera.up, DVec3::Y);
     assert_eq!(scene.light.intensity, 0.5);
+    assert_eq!(
+        scene.light.extra,
+        vec![txtmp_core::scene::Directional {
+            direction: DVec3::new(1.0, 2.0, 3.0),
+            intensity: 0.75
+        }]
+    );
     assert_eq!(scene.render.filter, Filter::Super(Samples::new(4).unwrap()));
     assert_eq!(scene.render.shading, Shading::None);
     assert!(!scene.render.culling);
@@ -338,6 +349,11 @@ up = [0, 1, 0]
 direction = [0, 0, 1]
 intensity = 0.5
 ambient = 0.25
+[[light.extra]]
+direction = [1, 0, 0.5]
+intensity = 0.125
+[[light.extra]]
+direction = [0, -1, 0]
 [render]
 filter = "auto:0.75"
 filter_space = "uvw"

@@ -11,32 +11,43 @@ use super::support::{Camera, one_model, render};
 /// The light of the tests: direction towards it, intensity, ambient.
 const LIGHT: ([f64; 3], f64, f64) = ([1.0, -1.0, 2.0], 0.8, 0.1);
 
+/// A second light (direction, intensity), from the left and behind.
+const SECOND: ([f64; 3], f64) = ([-2.0, 0.5, 0.3], 0.5);
+
 /// The surface of the tests: colour, specular weight, glossiness.
 const MATERIAL: ([u8; 3], f64, f64) = ([200, 160, 120], 0.5, 24.0);
 
+/// The test's lights: the first, and the second if `two`.
+fn lights(two: bool) -> Vec<([f64; 3], f64)> {
+    let mut l = vec![(LIGHT.0, LIGHT.1)];
+    if two {
+        l.push(SECOND);
+    }
+    l
+}
+
 /// The Blinn–Phong value of a channel of colour `c` at unit normal `n`
-/// seen from unit direction `to_eye`: c·(ambient + I·max(0, n·l)) + 255·ks·I·(n·h)^g
-/// where n·l > 0, clamped to 255.
-fn blinn_phong(c: u8, n: DVec3, to_eye: DVec3) -> f64 {
-    let (dir, intensity, ambient) = LIGHT;
+/// seen from unit direction `to_eye` under `lights`:
+/// c·(ambient + Σ I·max(0, n·l)) + 255·Σ ks·I·(n·h)^g over the lights with
+/// n·l > 0, clamped to 255.
+fn blinn_phong(c: u8, n: DVec3, to_eye: DVec3, lights: &[([f64; 3], f64)]) -> f64 {
     let (_, ks, g) = MATERIAL;
-    let l = DVec3::from_array(dir).normalize();
-    let nl = n.dot(l);
-    let (diffuse, specular) = if nl > 0.0 {
-        let h = (l + to_eye).normalize();
-        (
-            ambient + intensity * nl,
-            ks * intensity * n.dot(h).max(0.0).powf(g),
-        )
-    } else {
-        (ambient, 0.0)
-    };
+    let (mut diffuse, mut specular) = (LIGHT.2, 0.0);
+    for &(dir, intensity) in lights {
+        let l = DVec3::from_array(dir).normalize();
+        let nl = n.dot(l);
+        if nl > 0.0 {
+            let h = (l + to_eye).normalize();
+            diffuse += intensity * nl;
+            specular += ks * intensity * n.dot(h).max(0.0).powf(g);
+        }
+    }
     (f64::from(c) * diffuse + 255.0 * specular).min(255.0)
 }
 
-/// A unit sphere of `segments`, with the test's light and material, seen
-/// by `cam` with `shading`.
-fn sphere(cam: &Camera, shading: &str, segments: [u32; 2]) -> txtmp_core::Scene {
+/// A unit sphere of `segments`, with the test's light (and the second
+/// if `two`) and material, seen by `cam` with `shading`.
+fn sphere(cam: &Camera, shading: &str, segments: [u32; 2], two: bool) -> txtmp_core::Scene {
     let ([x, y, z], i, a) = (LIGHT.0, LIGHT.1, LIGHT.2);
     let ([r, g, b], ks, gl) = MATERIAL;
     let mut s = one_model(
@@ -52,6 +63,13 @@ fn sphere(cam: &Camera, shading: &str, segments: [u32; 2]) -> txtmp_core::Scene 
     s.light.direction = DVec3::new(x, y, z);
     s.light.intensity = i;
     s.light.ambient = a;
+    if two {
+        let ([x, y, z], intensity) = SECOND;
+        s.light.extra.push(txtmp_core::scene::Directional {
+            direction: DVec3::new(x, y, z),
+            intensity,
+        });
+    }
     s
 }
 
@@ -77,45 +95,49 @@ fn looking_at_the_sphere(size: u32) -> Camera {
 #[test]
 fn phong_is_blinn_phong_at_the_true_normal() {
     let cam = looking_at_the_sphere(200);
-    let (t, stats) = render(&sphere(&cam, "phong", [256, 128]), 2);
-    assert_eq!(stats.pixel_normals, stats.pixels_shaded);
-    assert_eq!(stats.vertices_lit, 0, "Phong lights no vertex");
-    let (mut checked, mut worst, mut sum) = (0, 0f64, 0f64);
-    let mut highlight = 0;
-    for y in 0..cam.size[1] {
-        for x in 0..cam.size[0] {
-            let (o, d) = cam.ray(x, y);
-            let Some(p) = hit_sphere(o, d) else { continue };
-            // Away from the silhouette, where the polygon and the sphere
-            // part.
-            if p.dot(-d) < 0.3 {
-                continue;
+    for two in [false, true] {
+        let lights = lights(two);
+        let (t, stats) = render(&sphere(&cam, "phong", [256, 128], two), 2);
+        assert_eq!(stats.pixel_normals, stats.pixels_shaded);
+        assert_eq!(stats.vertices_lit, 0, "Phong lights no vertex");
+        let (mut checked, mut worst, mut sum) = (0, 0f64, 0f64);
+        let mut highlight = 0;
+        for y in 0..cam.size[1] {
+            for x in 0..cam.size[0] {
+                let (o, d) = cam.ray(x, y);
+                let Some(p) = hit_sphere(o, d) else { continue };
+                // Away from the silhouette, where the polygon and the
+                // sphere part.
+                if p.dot(-d) < 0.3 {
+                    continue;
+                }
+                let got = t.color()[(y * cam.size[0] + x) as usize];
+                for (&g, &c) in got.iter().zip(&MATERIAL.0) {
+                    let want = blinn_phong(c, p, -d, &lights);
+                    let err = (f64::from(g) - want).abs();
+                    worst = worst.max(err);
+                    sum += err;
+                }
+                highlight += usize::from(blinn_phong(0, p, -d, &lights) > 60.0);
+                checked += 1;
             }
-            let got = t.color()[(y * cam.size[0] + x) as usize];
-            for (&g, &c) in got.iter().zip(&MATERIAL.0) {
-                let want = blinn_phong(c, p, -d);
-                let err = (f64::from(g) - want).abs();
-                worst = worst.max(err);
-                sum += err;
-            }
-            highlight += usize::from(blinn_phong(0, p, -d) > 60.0);
-            checked += 1;
         }
+        let mean = sum / (3.0 * checked as f64);
+        eprintln!(
+            "phong, {} lights: {checked} pixels, worst {worst:.3}, mean {mean:.4}, highlight {highlight}",
+            lights.len()
+        );
+        assert!(checked > 12_000, "{checked} pixels");
+        assert!(
+            highlight > 50,
+            "the view shows the highlight: {highlight} pixels"
+        );
+        assert!(
+            worst <= 2.0 && mean <= 0.75,
+            "{} lights, {checked} pixels: worst {worst:.2} levels, mean {mean:.3}",
+            lights.len()
+        );
     }
-    assert!(checked > 12_000, "{checked} pixels");
-    eprintln!(
-        "phong: {checked} pixels, worst {worst:.3}, mean {:.4}, highlight {highlight}",
-        sum / (3.0 * checked as f64)
-    );
-    assert!(
-        highlight > 50,
-        "the view shows the highlight: {highlight} pixels"
-    );
-    let mean = sum / (3.0 * checked as f64);
-    assert!(
-        worst <= 2.0 && mean <= 0.75,
-        "{checked} pixels: worst {worst:.2} levels, mean {mean:.3}"
-    );
 }
 
 /// The vertices of a unit sphere of `segments` (DESIGN.md's
@@ -151,8 +173,8 @@ fn gouraud_and_phong_agree_at_vertices_and_part_between() {
     let cam = looking_at_the_sphere(400);
     // Coarse, so that the two differ inside the triangles.
     let segments = [32, 16];
-    let (g, gs) = render(&sphere(&cam, "gouraud", segments), 2);
-    let (p, ps) = render(&sphere(&cam, "phong", segments), 2);
+    let (g, gs) = render(&sphere(&cam, "gouraud", segments, true), 2);
+    let (p, ps) = render(&sphere(&cam, "phong", segments, true), 2);
     assert_eq!(gs.pixel_normals, 0, "Gouraud interpolates no normal");
     assert_eq!(ps.pixel_normals, ps.pixels_shaded);
     let at = |t: &txtmp_core::Target, x: usize, y: usize| t.color()[y * cam.size[0] as usize + x];
@@ -207,7 +229,7 @@ fn a_models_colour_shows_where_no_layer_covers_it() {
         0.0,
         [64, 64],
     );
-    let mut s = sphere(&cam, "none", [32, 16]);
+    let mut s = sphere(&cam, "none", [32, 16], false);
     let (t, _) = render(&s, 1);
     let centre = t.color()[32 * 64 + 32];
     assert_eq!(centre, MATERIAL.0, "unlit, the colour itself");
