@@ -94,8 +94,10 @@ fn looking_at_the_sphere(size: u32) -> Camera {
 
 #[test]
 fn phong_is_blinn_phong_at_the_true_normal() {
-    let cam = looking_at_the_sphere(200);
-    for two in [false, true] {
+    let pinhole = looking_at_the_sphere(200);
+    // Parallel rays: the eye's direction is the same at every pixel.
+    let parallel = Camera::new(pinhole.eye, DVec3::ZERO, None, 2.6, [200, 200]);
+    for (cam, two) in [(&pinhole, false), (&pinhole, true), (&parallel, true)] {
         let lights = lights(two);
         let (t, stats) = render(&sphere(&cam, "phong", [256, 128], two), 2);
         assert_eq!(stats.pixel_normals, stats.pixels_shaded);
@@ -124,8 +126,13 @@ fn phong_is_blinn_phong_at_the_true_normal() {
         }
         let mean = sum / (3.0 * checked as f64);
         eprintln!(
-            "phong, {} lights: {checked} pixels, worst {worst:.3}, mean {mean:.4}, highlight {highlight}",
-            lights.len()
+            "phong, {} lights, {}: {checked} pixels, worst {worst:.3}, mean {mean:.4}, highlight {highlight}",
+            lights.len(),
+            if cam.tan_half.is_some() {
+                "perspective"
+            } else {
+                "axonometric"
+            }
         );
         assert!(checked > 12_000, "{checked} pixels");
         assert!(
