@@ -42,15 +42,17 @@ pub(crate) const ZERO_CODE: f32 = 128.0;
 /// None for a valid texture (the codes have its size).
 pub(crate) fn gradient_texture(height: &Texture, wrap: Wrap) -> Result<(Texture, f32)> {
     let (w, h) = (height.width(), height.height());
-    let l: Vec<i64> = height
+    // 4 bytes a texel beside the two textures: the luminance, in i32
+    // (at most 255 · 10⁴).
+    let l: Vec<i32> = height
         .words()
         .iter()
-        .map(|&c| luma(crate::texture::unpack(c)))
+        .map(|&c| luma(crate::texture::unpack(c)) as i32)
         .collect();
-    let at = |i: u32, k: u32| l[k as usize * w as usize + i as usize];
+    let at = |i: u32, k: u32| f64::from(l[k as usize * w as usize + i as usize]);
     // The two neighbours of index i along a side of n texels, wrapped,
-    // and how many texels apart they are.
-    let pair = |i: u32, n: u32| -> (u32, u32, i64) {
+    // and how many texels apart they are (0: no gradient along it).
+    let pair = |i: u32, n: u32| -> (u32, u32, f64) {
         let (mut lo, mut hi) = (i64::from(i) - 1, i64::from(i) + 1);
         if wrap != Wrap::Repeat {
             lo = lo.max(0);
@@ -60,28 +62,25 @@ pub(crate) fn gradient_texture(height: &Texture, wrap: Wrap) -> Result<(Texture,
         (
             wrap_index(lo as i32, n, wrap),
             wrap_index(hi as i32, n, wrap),
-            dist,
+            dist as f64,
         )
     };
-    // Gradients in luma units per texel, times 2 (exact in i64).
-    let mut grad = vec![[0f64; 2]; l.len()];
+    // The gradient at texel (i, k), luminance units per texel.
+    let grad = |i: u32, k: u32| -> [f64; 2] {
+        let ((il, ir, di), (kd, ku, dk)) = (pair(i, w), pair(k, h));
+        let along = |a: f64, b: f64, d: f64| if d > 0.0 { (b - a) / d } else { 0.0 };
+        [
+            along(at(il, k), at(ir, k), di),
+            along(at(i, kd), at(i, ku), dk),
+        ]
+    };
+    // Two passes (the largest gradient, then the codes) rather than a
+    // third copy of the texels.
     let mut max = 0f64;
     for k in 0..h {
-        let (kd, ku, dk) = pair(k, h);
         for i in 0..w {
-            let (il, ir, di) = pair(i, w);
-            let gs = if di > 0 {
-                (at(ir, k) - at(il, k)) as f64 / di as f64
-            } else {
-                0.0
-            };
-            let gt = if dk > 0 {
-                (at(i, ku) - at(i, kd)) as f64 / dk as f64
-            } else {
-                0.0
-            };
+            let [gs, gt] = grad(i, k);
             max = max.max(gs.abs()).max(gt.abs());
-            grad[k as usize * w as usize + i as usize] = [gs, gt];
         }
     }
     let code = |g: f64| {
@@ -95,7 +94,7 @@ pub(crate) fn gradient_texture(height: &Texture, wrap: Wrap) -> Result<(Texture,
         .rev()
         .flat_map(|k| (0..w).map(move |i| (i, k)))
         .map(|(i, k)| {
-            let [gs, gt] = grad[k as usize * w as usize + i as usize];
+            let [gs, gt] = grad(i, k);
             [code(gs), code(gt), 0]
         })
         .collect();

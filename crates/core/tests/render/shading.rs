@@ -99,7 +99,7 @@ fn phong_is_blinn_phong_at_the_true_normal() {
     let parallel = Camera::new(pinhole.eye, DVec3::ZERO, None, 2.6, [200, 200]);
     for (cam, two) in [(&pinhole, false), (&pinhole, true), (&parallel, true)] {
         let lights = lights(two);
-        let (t, stats) = render(&sphere(&cam, "phong", [256, 128], two), 2);
+        let (t, stats) = render(&sphere(cam, "phong", [256, 128], two), 2);
         assert_eq!(stats.pixel_normals, stats.pixels_shaded);
         assert_eq!(stats.vertices_lit, 0, "Phong lights no vertex");
         let (mut checked, mut worst, mut sum) = (0, 0f64, 0f64);
