@@ -450,7 +450,7 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
     let mips = t.mips().unwrap();
     assert_eq!(mips.len(), 7, "64×32 down to 1×1");
     // Level 2 by hand: the rounded mean of 4×4 blocks is not it (rounding
-    // twice), but the mean of 2×2 means is.
+    // twice), but the mean of 2×2 means is, ties to even.
     let mut level = base.clone();
     for _ in 0..2 {
         let (w, h) = (level.width() / 2, level.height() / 2);
@@ -463,7 +463,8 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
                         .iter()
                         .map(|&(a, b)| u32::from(level.texel(2 * i + a, 2 * k + b)[ch]))
                         .sum();
-                    ((s + 2) / 4) as u8
+                    let (q, r) = (s / 4, s % 4);
+                    (q + u32::from(r > 2 || (r == 2 && q % 2 == 1))) as u8
                 });
                 rows.push(c);
             }
@@ -491,6 +492,93 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
                 bilinear_on_level.sample(&Bilinear, wrap, &on_level)
             );
         }
+    }
+}
+
+/// Level `from` one level down by interval overlaps computed here: new
+/// texel i of a side of `n` (⌊m/2⌋, at least 1) from m covers
+/// [i·m/n, (i + 1)·m/n) of the side below, and takes each texel below by
+/// its overlap with that interval — in units of 1/n, so exactly: the
+/// overlap of [i·m, (i + 1)·m) with [j·n, (j + 1)·n), over m. The mean is
+/// rounded to nearest, ties to even.
+fn box_down(from: &Texture) -> Texture {
+    let (m, l) = (from.width(), from.height());
+    let (w, h) = ((m / 2).max(1), (l / 2).max(1));
+    let weights = |i: u32, n: u32, m: u32| -> Vec<(u32, u64)> {
+        let (a, b) = (u64::from(i) * u64::from(m), u64::from(i + 1) * u64::from(m));
+        (0..m)
+            .filter_map(|j| {
+                let (c, d) = (u64::from(j) * u64::from(n), u64::from(j + 1) * u64::from(n));
+                let o = b.min(d).saturating_sub(a.max(c));
+                (o > 0).then_some((j, o))
+            })
+            .collect()
+    };
+    let mut rows = Vec::new();
+    for r in 0..h {
+        let k = h - 1 - r;
+        for i in 0..w {
+            let mut c = [0u64; 3];
+            for (b, wy) in weights(k, h, l) {
+                for (a, wx) in weights(i, w, m) {
+                    let t = from.texel(a, b);
+                    for ch in 0..3 {
+                        c[ch] += u64::from(t[ch]) * wx * wy;
+                    }
+                }
+            }
+            let d = u64::from(m) * u64::from(l);
+            rows.push(c.map(|v| {
+                let (q, r) = (v / d, v % d);
+                (q + u64::from(2 * r > d || (2 * r == d && q % 2 == 1))) as u8
+            }));
+        }
+    }
+    Texture::from_top_rows(w, h, &rows).unwrap()
+}
+
+#[test]
+fn odd_sided_levels_cover_the_level_below_exactly() {
+    // A photograph's odd size (thesis-era scans rarely had powers of two).
+    let mut rng = Rng::new(451);
+    let base = random_texture(&mut rng, 451, 300);
+    let t = Tables::for_filter(base.clone(), Filter::Trilinear);
+    let mips = t.mips().unwrap();
+    assert_eq!(mips.len(), 9, "451×300 down to 1×1");
+    let mut below = base.clone();
+    let mean = |t: &Texture| {
+        let n = f64::from(t.width() * t.height());
+        t.words()
+            .iter()
+            .map(|&w| f64::from(txtmp_core::texture::unpack(w)[0]))
+            .sum::<f64>()
+            / n
+    };
+    for l in 1..mips.len() {
+        let level = mips.level(&base, l);
+        let want = box_down(&below);
+        assert_eq!(
+            (level.width(), level.height()),
+            (want.width(), want.height())
+        );
+        assert!(
+            level == &want,
+            "level {l} differs from the box of the level below"
+        );
+        below = level.clone();
+    }
+    // Every level keeps the mean of a ramp across the base (flooring odd
+    // sides dropped the last, brightest, column of each: a level darker
+    // at each step).
+    let ramp: Vec<[u8; 3]> = (0..451 * 300)
+        .map(|k| [((k % 451) * 255 / 450) as u8; 3])
+        .collect();
+    let ramp = Texture::from_top_rows(451, 300, &ramp).unwrap();
+    let t = Tables::for_filter(ramp.clone(), Filter::Trilinear);
+    let mips = t.mips().unwrap();
+    for l in 1..mips.len() {
+        let d = mean(mips.level(&ramp, l)) - mean(&ramp);
+        assert!(d.abs() < 0.5, "level {l}: mean {d:+.3} from the base's");
     }
 }
 

@@ -1,8 +1,9 @@
 //! Williams's mipmap pyramid (thesis §5.2) and trilinear filtering.
 //!
 //! Level l + 1 halves level l (sides floored, at least 1); each of its
-//! texels is the rounded mean of the 2×2 texels below it, the last row or
-//! column repeated for odd sides. The level of detail is log2 of the
+//! texels is the rounded mean of the level below over its area (a 2×2
+//! block, or along an odd side three texels with fractional weights, so
+//! that each level covers the base exactly; see `pyramid.rs`). The level of detail is log2 of the
 //! footprint's width in base texels; the two nearest levels are sampled
 //! bilinearly and blended with an 8-bit weight.
 

@@ -1,6 +1,10 @@
 //! Williams's pyramid: level l + 1 halves level l (sides floored, at least
-//! 1), each texel the rounded mean of the 2×2 below it, the last row or
-//! column repeated for odd sides.
+//! 1), each texel the rounded mean of the level below over its own area:
+//! the 2×2 block beneath it along an even side, and along an odd side of
+//! 2n + 1 texels the three texels its 1/n-wider interval overlaps, weighted
+//! by the overlaps (n − i, n, i + 1)/(2n + 1) — the box filter of
+//! non-power-of-two mipmaps, so that every level covers the base exactly.
+//! Means round half to even, so that the levels carry no bias.
 
 use crate::texture::{Texture, pack};
 
@@ -10,10 +14,40 @@ pub struct MipPyramid {
     levels: Vec<Texture>,
 }
 
+/// The texels of a side of `n` texels that texel `i` one level down
+/// covers, with their integer weights, and the weights' sum: (2i, 2i + 1)
+/// each 1 of 2 for an even side; (2i, 2i + 1, 2i + 2) weighted n' − i,
+/// n', i + 1 of 2n' + 1 for an odd side of 2n' + 1; the one texel of a
+/// side of 1.
+fn taps(i: u32, n: u32) -> ([(u32, u64); 3], u64) {
+    if n == 1 {
+        return ([(0, 1), (0, 0), (0, 0)], 1);
+    }
+    let j = 2 * i;
+    if n.is_multiple_of(2) {
+        return ([(j, 1), (j + 1, 1), (j, 0)], 2);
+    }
+    let half = u64::from(n / 2);
+    let i = u64::from(i);
+    ([(j, half - i), (j + 1, half), (j + 2, i + 1)], u64::from(n))
+}
+
+/// v/d rounded to the nearest integer, ties to even: rounding ties up
+/// (a 2×2 sum ≡ 2 mod 4, a quarter of all texels) would brighten every
+/// level by 1/8 of a level on average, and the levels compound.
+fn half_even(v: u64, d: u64) -> u64 {
+    let (q, r) = (v / d, v % d);
+    if 2 * r > d || (2 * r == d && q % 2 == 1) {
+        q + 1
+    } else {
+        q
+    }
+}
+
 /// One level down from a `width × height` grid (rows bottom first) whose
-/// texel (i, k) is `at(i, k)`: the rounded mean of each 2×2 block, the
-/// last row or column repeated for odd sides; returns the new sides and
-/// texels, rows bottom first.
+/// texel (i, k) is `at(i, k)`: each new texel the rounded mean of the
+/// texels beneath its area (see the module doc); returns the new sides
+/// and texels, rows bottom first.
 pub(crate) fn halve<T>(
     width: u32,
     height: u32,
@@ -23,13 +57,20 @@ pub(crate) fn halve<T>(
     let (w, h) = ((width / 2).max(1), (height / 2).max(1));
     let mut out = Vec::with_capacity(w as usize * h as usize);
     for k in 0..h {
+        let (rows, dy) = taps(k, height);
         for i in 0..w {
-            let (i0, k0) = (2 * i, 2 * k);
-            let (i1, k1) = ((i0 + 1).min(width - 1), (k0 + 1).min(height - 1));
-            let c = [(i0, k0), (i1, k0), (i0, k1), (i1, k1)].map(|(a, b)| at(a, b));
-            out.push(make(
-                [0, 1, 2].map(|ch| (c[0][ch] + c[1][ch] + c[2][ch] + c[3][ch] + 2) / 4),
-            ));
+            let (cols, dx) = taps(i, width);
+            let mut sum = [0u64; 3];
+            for &(b, wy) in rows.iter().filter(|t| t.1 > 0) {
+                for &(a, wx) in cols.iter().filter(|t| t.1 > 0) {
+                    let c = at(a, b);
+                    for ch in 0..3 {
+                        sum[ch] += u64::from(c[ch]) * wx * wy;
+                    }
+                }
+            }
+            let d = dx * dy;
+            out.push(make(sum.map(|v| half_even(v, d) as u32)));
         }
     }
     (w, h, out)
