@@ -330,12 +330,13 @@ fn progress(done: usize, total: usize, what: &str) {
 }
 
 fn csv(rows: &[Row]) -> String {
-    let mut out =
-        String::from("scene,reference,filter,ms_per_frame,ns_per_pixel,rmse,psnr_db,p99,pixels\n");
+    let mut out = String::from(
+        "scene,reference,filter,ms_per_frame,ns_per_pixel,rmse,psnr_db,p99,bias,pixels\n",
+    );
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{:.4},{:.2},{:.4},{:.3},{:.3},{}",
+            "{},{},{},{:.4},{:.2},{:.4},{:.3},{:.3},{:.4},{}",
             r.scene,
             r.reference,
             r.filter,
@@ -344,6 +345,7 @@ fn csv(rows: &[Row]) -> String {
             r.errors.rmse,
             r.errors.psnr,
             r.errors.p99,
+            r.errors.bias,
             r.errors.pixels
         );
     }
@@ -359,7 +361,7 @@ fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> Stri
          one of the same filter, in rounds across the filters (each round starting one filter \
          further on), {threads} threads. \
          Errors in 8-bit units over the pixels the reference covers; the best \
-         value of each column is in bold.\n"
+         value of each column is in bold; bias is the mean signed error (frame − reference).\n"
     );
     let mut start = 0;
     while start < rows.len() {
@@ -390,7 +392,7 @@ fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> Stri
                 .join(", ")
         );
         out.push_str(
-            "| filter | ms/frame | ns/pixel | RMSE | PSNR dB | p99 |\n|---|---:|---:|---:|---:|---:|\n",
+            "| filter | ms/frame | ns/pixel | RMSE | PSNR dB | p99 | bias |\n|---|---:|---:|---:|---:|---:|---:|\n",
         );
         let best = |key: &dyn Fn(&Row) -> f64, high: bool| {
             let pick = |a: f64, b: f64| if high { a.max(b) } else { a.min(b) };
@@ -422,7 +424,7 @@ fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> Stri
                     let _ = write!(out, " {text} |");
                 }
             }
-            out.push('\n');
+            let _ = writeln!(out, " {:+.3} |", r.errors.bias);
         }
         start = end;
     }

@@ -427,7 +427,7 @@ fn quality_measures_every_filter_on_every_scene() {
                 .iter()
                 .find(|r| r[0] == scene && r[2] == filter)
                 .unwrap();
-            assert_eq!(covered.to_string(), row[8], "{name}");
+            assert_eq!(covered.to_string(), row[9], "{name}");
         }
     }
 }

@@ -1,6 +1,8 @@
 //! How far a frame is from a reference, over the pixels the reference
-//! covers: RMSE and PSNR in 8-bit units, and the 99th percentile of the
-//! absolute error, all over every channel of every covered pixel.
+//! covers: RMSE and PSNR in 8-bit units, the 99th percentile of the
+//! absolute error and the mean signed error (a bias: truncation where
+//! there should be rounding), all over every channel of every covered
+//! pixel.
 
 use super::truth::Reference;
 
@@ -15,6 +17,9 @@ pub struct Errors {
     pub psnr: f64,
     /// 99th percentile of |frame − reference| over all channel values.
     pub p99: f64,
+    /// Mean of frame − reference over all channel values: negative for a
+    /// frame darker than its reference.
+    pub bias: f64,
 }
 
 /// Errors of `frame` (RGB8, row-major from the top) against `reference`.
@@ -31,12 +36,13 @@ pub fn compare(frame: &[[u8; 3]], reference: &Reference, scratch: &mut Vec<f64>)
         "frame and reference sizes"
     );
     scratch.clear();
-    let mut sq = 0.0;
+    let (mut sq, mut signed) = (0.0, 0.0);
     for ((px, r), &covered) in frame.iter().zip(&reference.rgb).zip(&reference.covered) {
         if covered {
             for c in 0..3 {
                 let e = f64::from(px[c]) - r[c];
                 sq += e * e;
+                signed += e;
                 scratch.push(e.abs());
             }
         }
@@ -48,6 +54,7 @@ pub fn compare(frame: &[[u8; 3]], reference: &Reference, scratch: &mut Vec<f64>)
             rmse: 0.0,
             psnr: f64::INFINITY,
             p99: 0.0,
+            bias: 0.0,
         };
     }
     let rmse = (sq / scratch.len() as f64).sqrt();
@@ -59,5 +66,6 @@ pub fn compare(frame: &[[u8; 3]], reference: &Reference, scratch: &mut Vec<f64>)
         rmse,
         psnr: 20.0 * (255.0 / rmse).log10(),
         p99: *p99,
+        bias: signed / scratch.len() as f64,
     }
 }

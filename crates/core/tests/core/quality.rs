@@ -292,6 +292,8 @@ fn metrics_of_known_errors() {
     assert!((e.rmse - rmse).abs() < 1e-12);
     assert!((e.psnr - 20.0 * (255.0 / rmse).log10()).abs() < 1e-12);
     assert_eq!(e.p99, 3.0);
+    // Signed errors −2·3 + 2·3 − 3 over 9 values.
+    assert!((e.bias + 1.0 / 3.0).abs() < 1e-12, "{}", e.bias);
     let perfect = compare(
         &[[12; 3], [12; 3], [12; 3], [1; 3]],
         &reference,
