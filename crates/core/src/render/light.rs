@@ -139,17 +139,19 @@ impl Lighting {
 const MAX_INTENSITY: f32 = 4.0;
 
 /// `color` lit by `light` (diffuse, specular) in fixed point: the colour
-/// times the diffuse intensity in 1/256 steps, plus the highlight's white.
+/// times the diffuse intensity in 1/256 steps, plus the highlight's white,
+/// each step rounded to nearest (truncating the intensity made every lit
+/// frame about a third of a level darker).
 #[inline]
 pub(crate) fn lit(color: [u8; 3], light: Vec2) -> [u8; 3] {
-    let k = (light.x.clamp(0.0, MAX_INTENSITY) * 256.0) as u32;
-    let s = (light.y.clamp(0.0, MAX_INTENSITY) * (255.0 * 256.0)) as u32;
+    let k = (light.x.clamp(0.0, MAX_INTENSITY) * 256.0).round() as u32;
+    let s = (light.y.clamp(0.0, MAX_INTENSITY) * (255.0 * 256.0)).round() as u32;
     color.map(|v| ((u32::from(v) * k + s + 128) >> 8).min(255) as u8)
 }
 
 /// [`lit`] without a highlight.
 #[inline]
 pub(crate) fn lit_diffuse(color: [u8; 3], diffuse: f32) -> [u8; 3] {
-    let k = (diffuse.clamp(0.0, MAX_INTENSITY) * 256.0) as u32;
+    let k = (diffuse.clamp(0.0, MAX_INTENSITY) * 256.0).round() as u32;
     color.map(|v| ((u32::from(v) * k + 128) >> 8).min(255) as u8)
 }

@@ -86,8 +86,8 @@ fn a_ramp_tilts_every_normal_by_the_analytic_angle() {
             let (bumped, stats) = render(&s, 2);
             assert_eq!(stats.bump_lookups, stats.pixels_shaded);
             assert_eq!(stats.pixels_shaded, 128 * 128);
-            // The light's fixed point: 255 × ⌊I·256⌋/256, rounded.
-            let fixed = |i: f64| ((255.0 * (i * 256.0).floor() + 128.0) / 256.0).floor();
+            // The light's fixed point: 255 × round(I·256)/256, rounded.
+            let fixed = |i: f64| ((255.0 * (i * 256.0).round() + 128.0) / 256.0).floor();
             let want = fixed(normal.dot(light.normalize()));
             let was = fixed(light.normalize().z);
             let mut worst = 0f64;

@@ -244,7 +244,8 @@ triangles = [[0, 1, 2], [0, 2, 3]]
 #[test]
 fn gouraud_intensity_is_ambient_plus_diffuse() {
     // Light along the normal: intensity = ambient + diffuse = 0.6 on white,
-    // in 8-bit fixed point: ⌊0.6·256⌋ = 153, (255·153 + 128) >> 8 = 152.
+    // in 8-bit fixed point: round(0.6·256) = 154, (255·154 + 128) >> 8 =
+    // 153 = 0.6·255 (truncating the intensity gave 152).
     let s = square_with(
         16,
         "shading = \"gouraud\"",
@@ -253,11 +254,12 @@ fn gouraud_intensity_is_ambient_plus_diffuse() {
     );
     let (t, _) = render(&s, 1);
     assert!(
-        t.color().iter().all(|&c| c == [152; 3]),
+        t.color().iter().all(|&c| c == [153; 3]),
         "{:?}",
         t.color()[0]
     );
-    // Light at 60° to the normal: 0.1 + 0.5·cos 60° = 0.35 → ⌊89.6⌋ = 89 → 89.
+    // Light at 60° to the normal: 0.1 + 0.5·cos 60° = 0.35 → round(89.6) =
+    // 90 → 89 (0.35·255 = 89.25).
     let s = square_with(
         16,
         "shading = \"gouraud\"",

@@ -102,7 +102,7 @@ fn phong_is_blinn_phong_at_the_true_normal() {
         let (t, stats) = render(&sphere(cam, "phong", [256, 128], two), 2);
         assert_eq!(stats.pixel_normals, stats.pixels_shaded);
         assert_eq!(stats.vertices_lit, 0, "Phong lights no vertex");
-        let (mut checked, mut worst, mut sum) = (0, 0f64, 0f64);
+        let (mut checked, mut worst, mut sum, mut signed) = (0, 0f64, 0f64, 0f64);
         let mut highlight = 0;
         for y in 0..cam.size[1] {
             for x in 0..cam.size[0] {
@@ -119,14 +119,16 @@ fn phong_is_blinn_phong_at_the_true_normal() {
                     let err = (f64::from(g) - want).abs();
                     worst = worst.max(err);
                     sum += err;
+                    signed += f64::from(g) - want;
                 }
                 highlight += usize::from(blinn_phong(0, p, -d, &lights) > 60.0);
                 checked += 1;
             }
         }
         let mean = sum / (3.0 * checked as f64);
+        let bias = signed / (3.0 * checked as f64);
         eprintln!(
-            "phong, {} lights, {}: {checked} pixels, worst {worst:.3}, mean {mean:.4}, highlight {highlight}",
+            "phong, {} lights, {}: {checked} pixels, worst {worst:.3}, mean {mean:.4}, bias {bias:+.4}, highlight {highlight}",
             lights.len(),
             if cam.tan_half.is_some() {
                 "perspective"
@@ -140,8 +142,8 @@ fn phong_is_blinn_phong_at_the_true_normal() {
             "the view shows the highlight: {highlight} pixels"
         );
         assert!(
-            worst <= 2.0 && mean <= 0.75,
-            "{} lights, {checked} pixels: worst {worst:.2} levels, mean {mean:.3}",
+            worst <= 1.5 && mean <= 0.4 && bias.abs() <= 0.05,
+            "{} lights, {checked} pixels: worst {worst:.2} levels, mean {mean:.3}, bias {bias:+.3}",
             lights.len()
         );
     }
