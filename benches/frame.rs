@@ -1,5 +1,8 @@
 //! Whole frames: prepare once, then render into a reused target, on one
-//! thread and on all cores.
+//! thread and on two (the pair the frame race against llvmpipe quotes):
+//! a torus with each table filter, the default scene, and the peer's own
+//! scenes (`examples/quality/peer_*`, the photo ones when the peer's
+//! photograph is there).
 
 use std::hint::black_box;
 
@@ -25,16 +28,41 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     let mut d = Scene::default_scene();
     d.output.size = [1024, 768];
     out.push(("default1024x768", d));
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/quality");
+    for (name, filter) in [
+        ("peer_base_checker", "point"),
+        ("peer_base_checker", "trilinear"),
+        ("peer_tiled8_checker", "point"),
+        ("peer_tiled8_checker", "bilinear"),
+        ("peer_tiled8_checker", "trilinear"),
+        ("peer_tiled8_checker", "sat"),
+        ("peer_tiled8_checker", "ewa"),
+        ("peer_base_photo", "trilinear"),
+        ("peer_tiled8_photo", "trilinear"),
+    ] {
+        let mut s = Scene::from_file(&dir.join(format!("{name}.toml"))).unwrap();
+        s.render.filter = txtmp::scene::Filter::parse(filter).unwrap();
+        let id: &'static str = Box::leak(format!("{name}_{filter}").into_boxed_str());
+        out.push((id, s));
+    }
     out
 }
 
 fn frames(c: &mut Criterion) {
     let mut group = c.benchmark_group("frame");
     group.sample_size(20);
-    for threads in [1usize, 0] {
+    for threads in [1usize, 2] {
         let renderer = Renderer::new(threads);
         for (name, scene) in scenes() {
-            let prepared = renderer.prepare(&scene).unwrap();
+            // The photo scenes read the peer's photograph beside the
+            // repository (`../shared/data/`): said, and skipped, without it.
+            let prepared = match renderer.prepare(&scene) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("skipping {name}: {e}");
+                    continue;
+                }
+            };
             let mut target = prepared.new_target().unwrap();
             let control = Control::default();
             let [w, h] = scene.output.size;

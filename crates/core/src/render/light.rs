@@ -144,14 +144,15 @@ const MAX_INTENSITY: f32 = 4.0;
 /// frame about a third of a level darker).
 #[inline]
 pub(crate) fn lit(color: [u8; 3], light: Vec2) -> [u8; 3] {
-    let k = (light.x.clamp(0.0, MAX_INTENSITY) * 256.0).round() as u32;
-    let s = (light.y.clamp(0.0, MAX_INTENSITY) * (255.0 * 256.0)).round() as u32;
+    // + ½ then truncation: round() is a libm call on baseline x86-64.
+    let k = (light.x.clamp(0.0, MAX_INTENSITY) * 256.0 + 0.5) as u32;
+    let s = (light.y.clamp(0.0, MAX_INTENSITY) * (255.0 * 256.0) + 0.5) as u32;
     color.map(|v| ((u32::from(v) * k + s + 128) >> 8).min(255) as u8)
 }
 
 /// [`lit`] without a highlight.
 #[inline]
 pub(crate) fn lit_diffuse(color: [u8; 3], diffuse: f32) -> [u8; 3] {
-    let k = (diffuse.clamp(0.0, MAX_INTENSITY) * 256.0).round() as u32;
+    let k = (diffuse.clamp(0.0, MAX_INTENSITY) * 256.0 + 0.5) as u32;
     color.map(|v| ((u32::from(v) * k + 128) >> 8).min(255) as u8)
 }
