@@ -74,7 +74,7 @@ fn indices(tex: &Texture, wrap: Wrap, fps: &[Footprint], at: &mut [u32; RUN]) {
             let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
             let a: &mut [u32; 8] = a.try_into().unwrap_or_else(|_| unreachable!());
             // SAFETY: the CPU has AVX2 (checked just now).
-            if !unsafe { avx2::indices8(tex, f, a) } {
+            if !unsafe { avx2::indices8(tex, wrap, f, a) } {
                 for (a, fp) in a.iter_mut().zip(f) {
                     *a = index(tex, wrap, fp);
                 }
