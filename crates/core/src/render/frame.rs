@@ -68,8 +68,9 @@ pub(super) fn render(
             ),
         ));
     }
-    target.color.fill(p.background);
-    target.depth.fill(0.0);
+    // Colour and depth are cleared band by band as each is drawn (so the
+    // rows are in cache when the triangles reach them), or all at once
+    // below if the frame stops before its bands.
     if pass == Pass::Coverage {
         target.coverage.clear();
         target.coverage.resize(target.color.len(), 0);
@@ -83,6 +84,8 @@ pub(super) fn render(
     stats.vertices_lit = transform_vertices(pool, p, &mut target.scratch.verts);
     let chunks = build_triangles(pool, p, target, &mut stats);
     if control.cancel.load(Ordering::Relaxed) {
+        target.color.fill(p.background);
+        target.depth.fill(0.0);
         stats.cancelled = true;
         return Ok(stats);
     }
@@ -308,6 +311,10 @@ fn draw_bands(
     );
     let totals: [AtomicU64; Counts::LEN] = std::array::from_fn(|_| AtomicU64::new(0));
     pool.for_each_chunk_mut(p.bands(), cuts, &|b, (color, depth, coverage)| {
+        // Cleared here, just before its triangles are drawn into it (and
+        // a band a cancel skips keeps the background).
+        color.fill(p.background);
+        depth.fill(0.0);
         if control.cancel.load(Ordering::Relaxed) {
             return;
         }

@@ -121,6 +121,12 @@ fn a_cancelled_frame_returns_with_the_background() {
     let stats = r.render(&p, &mut t, &control).unwrap();
     assert!(!stats.cancelled && stats.pixels_shaded > 0);
     assert_eq!(control.bands_done.load(Ordering::Relaxed), p.bands());
+    // Cancelled again, nothing of the frame before stays (bands clear
+    // themselves as they are drawn, so a skipped one must too).
+    control.cancel.store(true, Ordering::Relaxed);
+    r.render(&p, &mut t, &control).unwrap();
+    assert!(t.color().iter().all(|&c| c == [20, 30, 40]));
+    assert!(t.depth().iter().all(|&d| d == 0.0));
 }
 
 #[test]
