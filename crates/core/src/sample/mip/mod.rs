@@ -36,9 +36,12 @@ fn levels(mips: Option<&MipPyramid>, fp: &Footprint) -> Option<(usize, u32)> {
 /// [`levels`] for a footprint known to be minified.
 #[inline]
 fn level_pair(mips: &MipPyramid, fp: &Footprint) -> (usize, u32) {
+    // A minified footprint is at least a texel wide: lod ≥ 0, so `as`
+    // floors and + ½ rounds (floor and round are libm calls on baseline
+    // x86-64).
     let lod = fp.width().log2().min((mips.len() - 1) as f32);
-    let l0 = lod.floor() as usize;
-    let f = ((lod - l0 as f32) * 256.0).round() as u32;
+    let l0 = lod as usize;
+    let f = ((lod - l0 as f32) * 256.0 + 0.5) as u32;
     // Weight 0 or no coarser level: the finer level alone.
     let f = if l0 + 1 >= mips.len() { 0 } else { f };
     (l0, f)
