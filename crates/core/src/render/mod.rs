@@ -260,6 +260,18 @@ impl Renderer {
     pub fn prepare(&self, scene: &Scene) -> Result<Prepared> {
         let [w, h] = scene.output.size;
         check_size(w, h).map_err(|e| e.relocated(Location::field("output.size"), |m| m))?;
+        if scene.light.extra.len() > crate::scene::MAX_EXTRA_LIGHTS {
+            // The reader refuses such a file; a scene built in code is
+            // refused here rather than lit by its first lights alone.
+            return Err(Error::input(
+                Location::field("light.extra"),
+                format!(
+                    "{} lights beside the first; the most is {}",
+                    scene.light.extra.len(),
+                    crate::scene::MAX_EXTRA_LIGHTS
+                ),
+            ));
+        }
         let (distinct, texture_of) = budget::distinct_textures(scene);
         budget::check(scene, &distinct)?;
         let opts = &scene.render;

@@ -260,3 +260,24 @@ fn a_models_colour_shows_where_no_layer_covers_it() {
         MATERIAL.0
     );
 }
+
+#[test]
+fn a_scene_built_with_too_many_lights_is_refused_not_half_lit() {
+    let cam = looking_at_the_sphere(32);
+    let mut s = sphere(&cam, "phong", [16, 8], false);
+    let light = txtmp_core::scene::Directional {
+        direction: DVec3::X,
+        intensity: 0.1,
+    };
+    s.light.extra = vec![light; txtmp_core::scene::MAX_EXTRA_LIGHTS];
+    assert!(txtmp_core::Renderer::new(1).prepare(&s).is_ok());
+    s.light.extra.push(light);
+    let e = txtmp_core::Renderer::new(1)
+        .prepare(&s)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("light.extra") && e.contains("the most is 7"),
+        "{e}"
+    );
+}
