@@ -8,8 +8,8 @@
 use eframe::egui::{self, Ui};
 use txtmp_core::glam::DVec3;
 use txtmp_core::scene::{
-    Colormap, Dither, Filter, FilterSpace, Finish, Layer, Level, Mapping, Projection, Ray, Shading,
-    Wrap,
+    Bumps, Colormap, Dither, Filter, FilterSpace, Finish, Layer, Level, Mapping, Material,
+    Projection, Ray, Shading, Wrap,
 };
 
 use crate::app::App;
@@ -300,31 +300,28 @@ fn model(app: &mut App, ui: &mut Ui) {
 /// BUMP-HEIGHT and BUMP-WIDTH (thesis A.1): 1 maps no bumps.
 fn bumps(app: &mut App, ui: &mut Ui) {
     let b = app.doc.scene().render.bumps;
-    let sliders = [
+    type Set = fn(&mut Bumps, u32);
+    let sliders: [(u32, &str, &str, Set); 2] = [
         (
             b.height,
             "BUMP-HEIGHT",
             "How strongly the thesis's bumps alter the intensity: 1 maps none",
+            |b, v| b.height = v,
         ),
         (
             b.width,
             "BUMP-WIDTH",
             "The bumps' period in texels of the bottom texture: 1 maps none",
+            |b, v| b.width = v,
         ),
     ];
-    for (k, (mut v, label, hint)) in sliders.into_iter().enumerate() {
+    for (mut v, label, hint, set) in sliders {
         let r = ui
             .add(egui::Slider::new(&mut v, 1..=64).text(label))
             .on_hover_text(hint);
         if r.changed() {
-            app.doc.edit_live(label, |s| {
-                let bumps = &mut s.scene.render.bumps;
-                if k == 0 {
-                    bumps.height = v;
-                } else {
-                    bumps.width = v;
-                }
-            });
+            app.doc
+                .edit_live(label, |s| set(&mut s.scene.render.bumps, v));
         }
         if r.drag_stopped() {
             app.doc.end_live();
@@ -523,13 +520,23 @@ fn material(app: &mut App, ui: &mut Ui, k: usize) {
                 .edit_live("Colour", |s| s.scene.models[k].material.color = c);
         }
     });
-    for (mut v, range, label, hint, log) in [
+    /// A slider: value, range, label, tooltip, logarithmic, setter.
+    type Row = (
+        f64,
+        std::ops::RangeInclusive<f64>,
+        &'static str,
+        &'static str,
+        bool,
+        fn(&mut Material, f64),
+    );
+    let sliders: [Row; 2] = [
         (
             m.specular,
             0.0..=1.0,
             "specular",
             "the highlight's weight (Blinn–Phong): 0 is matte",
             false,
+            |m, v| m.specular = v,
         ),
         (
             m.glossiness,
@@ -537,8 +544,10 @@ fn material(app: &mut App, ui: &mut Ui, k: usize) {
             "glossiness",
             "the highlight's exponent: larger is smaller and sharper",
             true,
+            |m, v| m.glossiness = v,
         ),
-    ] {
+    ];
+    for (mut v, range, label, hint, log, set) in sliders {
         let r = ui
             .add(
                 egui::Slider::new(&mut v, range)
@@ -547,14 +556,8 @@ fn material(app: &mut App, ui: &mut Ui, k: usize) {
             )
             .on_hover_text(hint);
         if r.changed() {
-            app.doc.edit_live(label, |s| {
-                let m = &mut s.scene.models[k].material;
-                if label == "specular" {
-                    m.specular = v;
-                } else {
-                    m.glossiness = v;
-                }
-            });
+            app.doc
+                .edit_live(label, |s| set(&mut s.scene.models[k].material, v));
         }
         if r.drag_stopped() {
             app.doc.end_live();

@@ -149,10 +149,3 @@ pub(crate) fn lit(color: [u8; 3], light: Vec2) -> [u8; 3] {
     let s = (light.y.clamp(0.0, MAX_INTENSITY) * (255.0 * 256.0) + 0.5) as u32;
     color.map(|v| ((u32::from(v) * k + s + 128) >> 8).min(255) as u8)
 }
-
-/// [`lit`] without a highlight.
-#[inline]
-pub(crate) fn lit_diffuse(color: [u8; 3], diffuse: f32) -> [u8; 3] {
-    let k = (diffuse.clamp(0.0, MAX_INTENSITY) * 256.0 + 0.5) as u32;
-    color.map(|v| ((u32::from(v) * k + 128) >> 8).min(255) as u8)
-}

@@ -12,7 +12,7 @@
 use glam::{Vec2, Vec3};
 
 use super::bump::{height_change, perturb};
-use super::light::{lit, lit_diffuse};
+use super::light::lit;
 use super::raster::{Fragment, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
@@ -356,7 +356,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
                 }
                 Shading::Gouraud if material.specular <= 0.0 => {
                     for ((&i, frag), &c) in pixels {
-                        self.rows.color[i] = lit_diffuse(c, frag.shade.x);
+                        self.rows.color[i] = lit(c, Vec2::new(frag.shade.x, 0.0));
                     }
                     return;
                 }
@@ -388,9 +388,12 @@ impl<S: Sampler> Shade<'_, '_, S> {
                 Shading::Gouraud => {
                     let mut light = frag.shade;
                     if let Some(normal) = bumped() {
-                        // The change the tilt makes to the light here.
-                        light += lighting.at(normal, to_eye(i), material)
-                            - lighting.at(frag.normal, to_eye(i), material);
+                        // The change the tilt makes to the light here (the
+                        // eye's direction found once, if a highlight asks).
+                        let mut eye = None;
+                        let mut eye = || *eye.get_or_insert_with(to_eye(i));
+                        let tilted = lighting.at(normal, &mut eye, material);
+                        light += tilted - lighting.at(frag.normal, &mut eye, material);
                     }
                     light
                 }
