@@ -11,8 +11,8 @@ use glam::Vec2;
 use super::Target;
 use super::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
 use super::pool::{Cut, Pool};
-use super::raster::{PixelOp, RasterTri, ScreenVert, Setup};
-use super::shade::{BandRows, Counts, Coverage, Pending, Shade};
+use super::raster::{Lanes, PixelOp, RasterTri, ScreenVert, Setup};
+use super::shade::{BandRows, Counts, Coverage, Pending, Scratch, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
 
 use crate::error::{Error, Location, Result};
@@ -391,6 +391,7 @@ fn shade_band<'t, S: Sampler>(
         depth_test: wire || p.hidden == Hidden::ZBuffer,
         depth_only: wire,
         pending: Pending::new(),
+        scratch: Scratch::new(),
         counts: Counts::default(),
         y0,
     };
@@ -423,13 +424,14 @@ fn band<'t, P: PixelOp>(
     op: &mut P,
 ) -> u64 {
     let mut n = 0;
+    let mut lanes = Lanes::default();
     for t in tris {
         let setup = Setup::new(t, w, perspective);
         let first = (t.rows[0] as u32).max(y0);
         let last = (t.rows[1] as u32).min(y1 - 1);
         for y in first..=last {
             op.set_row(((y - y0) * w) as usize);
-            n += setup.row(i64::from(y), t.model, op);
+            n += setup.row(i64::from(y), t.model, op, &mut lanes);
         }
     }
     n

@@ -10,7 +10,7 @@
 //! depth (z/w) linearly, (u, v), intensity and normal either
 //! perspective-correct (through 1/w) or affinely; the normal only for pixel
 //! operations that ask for it. The uv footprint — (u, v) and its
-//! derivatives along x and y — is computed here, in [`Setup::footprint`],
+//! derivatives along x and y — is computed here, in [`Setup::lanes`],
 //! and nowhere else (a mapped layer's comes from its mapping); so are the
 //! screen derivatives of depth and of the unit normal
 //! that the mappings of §4 difference ([`SurfaceDerivatives`], computed
@@ -245,6 +245,27 @@ fn dot(a: &[f32; 3], w: &[f32; 3]) -> f32 {
     a[0] * w[0] + a[1] * w[1] + a[2] * w[2]
 }
 
+/// Pixels interpolated at a time.
+const LANES: usize = 8;
+
+/// [`LANES`] pixels' interpolated values, lane by lane (zero where a
+/// pixel operation does not ask for them).
+#[derive(Default)]
+pub(crate) struct Lanes {
+    /// Barycentrics.
+    l: [[f32; LANES]; 3],
+    z: [f32; LANES],
+    /// 1/Q.
+    inv: [f32; LANES],
+    u: [f32; LANES],
+    v: [f32; LANES],
+    /// ∂u/∂x, ∂u/∂y.
+    du: [[f32; LANES]; 2],
+    dv: [[f32; LANES]; 2],
+    shade: [f32; LANES],
+    specular: [f32; LANES],
+}
+
 /// A triangle's edge functions and attribute planes.
 pub(crate) struct Setup {
     e: [Edge; 3],
@@ -263,6 +284,8 @@ pub(crate) struct Setup {
     /// Derivatives of the barycentrics per pixel step in x and y.
     dl_dx: [f32; 3],
     dl_dy: [f32; 3],
+    /// 1/(a·ONE) of each edge (0 where a = 0): the span's estimate.
+    inv_step: [f64; 3],
     x_range: [i64; 2],
 }
 
@@ -296,6 +319,13 @@ impl Setup {
             nq: [0, 1, 2].map(|k| t.v[k].normal * q[k]),
             dl_dx: e.map(|e| (e.a * ONE) as f32 * inv_area),
             dl_dy: e.map(|e| (e.b * ONE) as f32 * inv_area),
+            inv_step: e.map(|e| {
+                if e.a == 0 {
+                    0.0
+                } else {
+                    1.0 / (e.a * ONE) as f64
+                }
+            }),
             x_range: [
                 first_centre(i64::from(lo)).max(0),
                 last_centre(i64::from(hi)).min(i64::from(width) - 1),
@@ -304,43 +334,9 @@ impl Setup {
         }
     }
 
-    /// The fragment at barycentrics `l` (always inlined into the row
-    /// loop: the uv path must stay lean).
-    #[inline(always)]
-    fn fragment(&self, l: [f32; 3], derivatives: bool, normal: bool) -> Fragment {
-        let z = dot(&self.z, &l);
-        let qq = dot(&self.q, &l);
-        let inv = 1.0 / qq;
-        let nu = dot(&self.uq, &l);
-        let nv = dot(&self.vq, &l);
-        let uv = Vec2::new(nu * inv, nv * inv);
-        let shade = Vec2::new(
-            dot(&self.sq, &l) * inv,
-            self.spq.map_or(0.0, |spq| dot(&spq, &l) * inv),
-        );
-        let (d_dx, d_dy) = if derivatives {
-            self.footprint(nu, nv, qq)
-        } else {
-            (Vec2::ZERO, Vec2::ZERO)
-        };
-        let normal = if normal {
-            self.unit_normal(inv, &l).0
-        } else {
-            Vec3::ZERO
-        };
-        Fragment {
-            z,
-            uv,
-            d_dx,
-            d_dy,
-            shade,
-            normal,
-        }
-    }
-
     /// The unit normal n̂ = n/|n| at barycentrics `l` (n = Σ nq·λ / Q) into
     /// `frag`, with its screen derivatives — ∂n̂ = (∂n − n̂(n̂·∂n))/|n|, ∂n by
-    /// the quotient rule as in [`Setup::footprint`] — and those of depth.
+    /// the quotient rule as in [`Setup::lanes`] — and those of depth.
     /// Out of line, so that the uv path's loop stays small.
     #[inline(never)]
     fn surface(&self, l: [f32; 3], frag: &mut Fragment) -> SurfaceDerivatives {
@@ -379,68 +375,173 @@ impl Setup {
         }
     }
 
-    /// The footprint's derivatives (thesis §5.4): with u = N/Q for planes
-    /// N, Q affine on screen, ∂u/∂x = (N_x·Q − N·Q_x)/Q², the exact
-    /// Jacobian of the screen-to-texture map at the pixel centre.
-    #[inline]
-    fn footprint(&self, nu: f32, nv: f32, qq: f32) -> (Vec2, Vec2) {
-        let inv2 = 1.0 / (qq * qq);
-        let d = |dl: &[f32; 3]| {
-            let qx = dot(&self.q, dl);
-            Vec2::new(
-                (dot(&self.uq, dl) * qq - nu * qx) * inv2,
-                (dot(&self.vq, dl) * qq - nv * qx) * inv2,
-            )
-        };
-        (d(&self.dl_dx), d(&self.dl_dy))
-    }
-
-    /// Scan-converts pixel row `y`, calling `op` for each covered pixel;
+    /// Scan-converts pixel row `y`, calling `op` for each covered pixel
+    /// (`lanes` is scratch, kept by the caller so that no row clears it);
     /// returns how many it shaded.
     #[inline]
-    pub(crate) fn row<P: PixelOp>(&self, y: i64, model: u32, op: &mut P) -> u64 {
+    pub(crate) fn row<P: PixelOp>(&self, y: i64, model: u32, op: &mut P, lanes: &mut Lanes) -> u64 {
         // A loop for each, so that the uv path's is the one it always was.
         match op.needs() {
-            Needs::Plain => self.row_of::<P, { Needs::PLAIN }>(y, model, op),
-            Needs::Normal => self.row_of::<P, { Needs::NORMAL }>(y, model, op),
-            Needs::Surface => self.row_of::<P, { Needs::SURFACE }>(y, model, op),
+            Needs::Plain => self.row_of::<P, { Needs::PLAIN }>(y, model, op, lanes),
+            Needs::Normal => self.row_of::<P, { Needs::NORMAL }>(y, model, op, lanes),
+            Needs::Surface => self.row_of::<P, { Needs::SURFACE }>(y, model, op, lanes),
             Needs::SurfaceAndFootprint => {
-                self.row_of::<P, { Needs::SURFACE_AND_FOOTPRINT }>(y, model, op)
+                self.row_of::<P, { Needs::SURFACE_AND_FOOTPRINT }>(y, model, op, lanes)
             }
         }
     }
 
-    /// [`Setup::row`] for the needs `NEEDS` (a [`Needs`] constant).
+    /// [`Setup::row`] for the needs `NEEDS` (a [`Needs`] constant): the
+    /// row's covered span found exactly, then its fragments interpolated
+    /// [`LANES`] at a time (the same operations in the same order as one
+    /// at a time, so the same bits) and handed to `op` in order.
     #[inline(always)]
-    fn row_of<P: PixelOp, const NEEDS: u8>(&self, y: i64, model: u32, op: &mut P) -> u64 {
+    fn row_of<P: PixelOp, const NEEDS: u8>(
+        &self,
+        y: i64,
+        model: u32,
+        op: &mut P,
+        lanes: &mut Lanes,
+    ) -> u64 {
         let surface = NEEDS >= Needs::SURFACE;
         let derivatives = P::NEEDS_DERIVATIVES || NEEDS == Needs::SURFACE_AND_FOOTPRINT;
         let normal = NEEDS == Needs::NORMAL;
-        let [x0, x1] = self.x_range;
-        if x0 > x1 {
+        let Some((lo, hi, mut ev)) = self.span(y) else {
             return 0;
-        }
-        let (cx, cy) = (x0 * ONE + HALF, y * ONE + HALF);
-        let mut ev = self.e.map(|e| e.at(cx, cy));
+        };
         let step = self.e.map(|e| e.a * ONE);
-        let bias = self.e.map(|e| e.bias);
         let mut shaded = 0;
-        for x in x0..=x1 {
-            if (ev[0] + bias[0]) | (ev[1] + bias[1]) | (ev[2] + bias[2]) >= 0 {
-                let l = ev.map(|e| e as f32 * self.inv_area);
-                let mut frag = self.fragment(l, derivatives, normal);
+        let mut x = lo;
+        while x <= hi {
+            let n = ((hi - x + 1) as usize).min(LANES);
+            self.lanes(&ev, &step, derivatives, lanes);
+            for j in 0..n {
+                let l = [lanes.l[0][j], lanes.l[1][j], lanes.l[2][j]];
+                let mut frag = Fragment {
+                    z: lanes.z[j],
+                    uv: Vec2::new(lanes.u[j], lanes.v[j]),
+                    d_dx: Vec2::new(lanes.du[0][j], lanes.dv[0][j]),
+                    d_dy: Vec2::new(lanes.du[1][j], lanes.dv[1][j]),
+                    shade: Vec2::new(lanes.shade[j], lanes.specular[j]),
+                    normal: if normal {
+                        self.unit_normal(lanes.inv[j], &l).0
+                    } else {
+                        Vec3::ZERO
+                    },
+                };
+                let xj = (x as usize) + j;
                 shaded += u64::from(if surface {
                     let derivatives = self.surface(l, &mut frag);
-                    op.pixel_on_surface(x as usize, model, &frag, &derivatives)
+                    op.pixel_on_surface(xj, model, &frag, &derivatives)
                 } else {
-                    op.pixel(x as usize, model, &frag)
+                    op.pixel(xj, model, &frag)
                 });
             }
             for k in 0..3 {
-                ev[k] += step[k];
+                ev[k] += step[k] * n as i64;
             }
+            x += n as i64;
         }
         shaded
+    }
+
+    /// The covered pixels of row `y`, `lo..=hi`, with the edge functions
+    /// at `lo`; `None` if the row has none. Exact: pixel `x` is covered
+    /// when every edge's value plus its top-left bias is ≥ 0, and that
+    /// value is affine in `x`.
+    #[inline]
+    fn span(&self, y: i64) -> Option<(i64, i64, [i64; 3])> {
+        let [x0, x1] = self.x_range;
+        if x0 > x1 {
+            return None;
+        }
+        let (cx, cy) = (x0 * ONE + HALF, y * ONE + HALF);
+        let at = self.e.map(|e| e.at(cx, cy));
+        // Offsets from x0: lo..=hi.
+        let (mut lo, mut hi) = (0, x1 - x0);
+        for ((e, &v), &inv) in self.e.iter().zip(&at).zip(&self.inv_step) {
+            let (v, s) = (v + e.bias, e.a * ONE);
+            let inside = |j: i64| v + s * j >= 0;
+            // The quotient's estimate, off by at most one either way, then
+            // made exact with the integer test.
+            let mut j = (-v as f64 * inv) as i64;
+            match s.cmp(&0) {
+                // The first j with v + s·j ≥ 0.
+                std::cmp::Ordering::Greater => {
+                    while !inside(j) {
+                        j += 1;
+                    }
+                    while inside(j - 1) {
+                        j -= 1;
+                    }
+                    lo = lo.max(j);
+                }
+                // The last.
+                std::cmp::Ordering::Less => {
+                    while !inside(j) {
+                        j -= 1;
+                    }
+                    while inside(j + 1) {
+                        j += 1;
+                    }
+                    hi = hi.min(j);
+                }
+                std::cmp::Ordering::Equal if v < 0 => return None,
+                std::cmp::Ordering::Equal => {}
+            }
+        }
+        (lo <= hi).then(|| {
+            let ev = [0, 1, 2].map(|k| at[k] + self.e[k].a * ONE * lo);
+            (x0 + lo, x0 + hi, ev)
+        })
+    }
+
+    /// Interpolates [`LANES`] pixels from the one whose edge functions are
+    /// `ev`, each step `step` on (with the footprint's
+    /// derivatives if asked: with u = N/Q for planes N, Q affine on
+    /// screen, ∂u/∂x = (N_x·Q − N·Q_x)/Q², the exact Jacobian of the
+    /// screen-to-texture map at the pixel centre (thesis §5.4).
+    #[inline(always)]
+    fn lanes(&self, ev: &[i64; 3], step: &[i64; 3], derivatives: bool, out: &mut Lanes) {
+        for k in 0..3 {
+            for j in 0..LANES {
+                out.l[k][j] = (ev[k] + step[k] * j as i64) as f32 * self.inv_area;
+            }
+        }
+        let l = &out.l;
+        let at = |a: &[f32; 3], j: usize| a[0] * l[0][j] + a[1] * l[1][j] + a[2] * l[2][j];
+        let mut qq = [0.0f32; LANES];
+        let mut nu = [0.0f32; LANES];
+        let mut nv = [0.0f32; LANES];
+        for j in 0..LANES {
+            out.z[j] = at(&self.z, j);
+            qq[j] = at(&self.q, j);
+            out.inv[j] = 1.0 / qq[j];
+            nu[j] = at(&self.uq, j);
+            nv[j] = at(&self.vq, j);
+            out.u[j] = nu[j] * out.inv[j];
+            out.v[j] = nv[j] * out.inv[j];
+            out.shade[j] = at(&self.sq, j) * out.inv[j];
+        }
+        match &self.spq {
+            Some(spq) => {
+                for j in 0..LANES {
+                    out.specular[j] = at(spq, j) * out.inv[j];
+                }
+            }
+            None => out.specular = [0.0; LANES],
+        }
+        if derivatives {
+            // N_x, Q_x are the triangle's own.
+            for (d, dl) in [&self.dl_dx, &self.dl_dy].into_iter().enumerate() {
+                let (qx, ux, vx) = (dot(&self.q, dl), dot(&self.uq, dl), dot(&self.vq, dl));
+                for j in 0..LANES {
+                    let inv2 = 1.0 / (qq[j] * qq[j]);
+                    out.du[d][j] = (ux * qq[j] - nu[j] * qx) * inv2;
+                    out.dv[d][j] = (vx * qq[j] - nv[j] * qx) * inv2;
+                }
+            }
+        }
     }
 
     /// Depth at pixel centre (x, y) on the triangle's plane.
@@ -521,7 +622,7 @@ mod tests {
         };
         for y in t.rows[0]..=t.rows[1] {
             rec.set_row(y as usize * w as usize);
-            setup.row(i64::from(y), 0, &mut rec);
+            setup.row(i64::from(y), 0, &mut rec, &mut Lanes::default());
         }
         let at: std::collections::HashMap<usize, (Fragment, SurfaceDerivatives)> =
             rec.seen.iter().copied().collect();

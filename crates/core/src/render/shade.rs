@@ -75,6 +75,33 @@ impl Pending {
     }
 }
 
+/// A batch's working arrays, kept between batches so that none is
+/// cleared whole (only the part a batch reads is set).
+pub(super) struct Scratch {
+    color: [[u8; 3]; BATCH],
+    texel: [[u8; 3]; BATCH],
+    fps: [Footprint; BATCH],
+    /// Whether the layer being blended covers each pixel.
+    covered: [bool; BATCH],
+    /// The bump layers' change of height per pixel along x and y.
+    db: [Vec2; BATCH],
+    /// The thesis's bumps: a factor on the diffuse light.
+    periodic: [f32; BATCH],
+}
+
+impl Scratch {
+    pub(super) fn new() -> Self {
+        Self {
+            color: [[0; 3]; BATCH],
+            texel: [[0; 3]; BATCH],
+            fps: [Footprint::default(); BATCH],
+            covered: [true; BATCH],
+            db: [Vec2::ZERO; BATCH],
+            periodic: [1.0; BATCH],
+        }
+    }
+}
+
 /// Shading with sampler `S`.
 pub(super) struct Shade<'a, 'b, S> {
     pub p: &'a Prepared,
@@ -85,6 +112,7 @@ pub(super) struct Shade<'a, 'b, S> {
     /// Only write depth (the first pass of the wireframe).
     pub depth_only: bool,
     pub pending: Pending,
+    pub scratch: Scratch,
     pub counts: Counts,
     /// The band's first row.
     pub y0: u32,
@@ -202,14 +230,22 @@ impl<S: Sampler> Shade<'_, '_, S> {
         let pending = &self.pending;
         let surfaces = &pending.surface[..n];
         let frags = &pending.frag[..n];
-        let mut color = [model.material.color; BATCH];
-        let mut texel = [[0u8; 3]; BATCH];
-        let mut fps = [Footprint::default(); BATCH];
-        let mut covered = [true; BATCH];
-        // The bump layers' change of height per pixel along x and y.
-        let mut db = [Vec2::ZERO; BATCH];
-        // The thesis's bumps: a factor on the diffuse light.
-        let mut periodic = [1.0f32; BATCH];
+        let Scratch {
+            color,
+            texel,
+            fps,
+            covered,
+            db,
+            periodic,
+        } = &mut self.scratch;
+        color[..n].fill(model.material.color);
+        covered[..n].fill(true);
+        if model.bumps {
+            db[..n].fill(Vec2::ZERO);
+        }
+        if model.periodic.is_some() {
+            periodic[..n].fill(1.0);
+        }
         for (index, layer) in layers.iter().enumerate() {
             // Whether a pixel of the batch misses this layer (a template
             // the line does not meet).
@@ -229,7 +265,9 @@ impl<S: Sampler> Shade<'_, '_, S> {
                         }
                         Some(map) => {
                             let counts = &mut self.counts;
-                            for ((fp, s), hit) in fps.iter_mut().zip(surfaces).zip(&mut covered) {
+                            for ((fp, s), hit) in
+                                fps.iter_mut().zip(surfaces).zip(covered.iter_mut())
+                            {
                                 let c = map.coords(s, derivatives, &mut counts.lookups);
                                 *hit = c.is_some();
                                 missed |= c.is_none();
@@ -286,8 +324,11 @@ impl<S: Sampler> Shade<'_, '_, S> {
             }
             if let Some(bump) = layer.bump {
                 let (strength, step) = (bump.strength, bump.step);
-                for (((d, &g), fp), hit) in
-                    db.iter_mut().zip(&texel[..n]).zip(&fps).zip(&mut covered)
+                for (((d, &g), fp), hit) in db
+                    .iter_mut()
+                    .zip(&texel[..n])
+                    .zip(fps.iter())
+                    .zip(covered.iter_mut())
                 {
                     if std::mem::replace(hit, true) {
                         *d += height_change(g, fp, strength, step);
@@ -299,7 +340,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
             if let Some((bottom, pattern)) = &model.periodic
                 && *bottom == index
             {
-                for ((f, fp), hit) in periodic.iter_mut().zip(&fps[..n]).zip(&covered) {
+                for ((f, fp), hit) in periodic.iter_mut().zip(&fps[..n]).zip(covered.iter()) {
                     if *hit {
                         *f = pattern.factor(fp, S::NEEDS_DERIVATIVES);
                     }
@@ -309,7 +350,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
                 self.counts.blends += n as u64;
             }
             if missed {
-                for ((c, &t), hit) in color.iter_mut().zip(&texel[..n]).zip(&mut covered) {
+                for ((c, &t), hit) in color.iter_mut().zip(&texel[..n]).zip(covered.iter_mut()) {
                     if std::mem::replace(hit, true) {
                         *c = blend(*c, t, layer.keep);
                     } // else the layer misses here: what lies below shows
@@ -325,21 +366,21 @@ impl<S: Sampler> Shade<'_, '_, S> {
         if self.p.needs != Needs::Plain {
             self.counts.normals += n as u64;
         }
-        self.light(n, &color, &db, &periodic);
+        self.light(n);
     }
 
-    /// Lights the `n` waiting pixels of colours `color` (their bump
-    /// layers' height changes `db`, the thesis's bump factors `periodic`)
-    /// and writes them.
-    fn light(
-        &mut self,
-        n: usize,
-        color: &[[u8; 3]; BATCH],
-        db: &[Vec2; BATCH],
-        periodic: &[f32; BATCH],
-    ) {
+    /// Lights the `n` waiting pixels of colours `scratch.color` (their
+    /// bump layers' height changes `scratch.db`, the thesis's bump factors
+    /// `scratch.periodic`) and writes them.
+    fn light(&mut self, n: usize) {
         let p = self.p;
         let pending = &self.pending;
+        let Scratch {
+            color,
+            db,
+            periodic,
+            ..
+        } = &self.scratch;
         let model = &p.models[pending.model as usize];
         let (lighting, material) = (&p.lighting, &model.material);
         let (bumps, pattern) = (model.bumps, model.periodic.is_some());
