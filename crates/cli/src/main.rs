@@ -5,6 +5,7 @@ mod mesh_cmd;
 mod quality_cmd;
 mod quality_peer;
 mod quality_plot;
+mod quality_race;
 mod quantize_cmd;
 mod render_cmd;
 

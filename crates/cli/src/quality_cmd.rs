@@ -12,7 +12,7 @@ use txtmp_core::quality::{Errors, Reference, compare, dense, exact, slowdown};
 use txtmp_core::scene::{Filter, TextureSource};
 use txtmp_core::{Control, Error, Renderer, Scene};
 
-use crate::{quality_peer, quality_plot};
+use crate::{quality_peer, quality_plot, quality_race};
 
 /// Render every quality scene with every filter; time each and measure
 /// its error against a ground truth (exact for planar scenes, 32×32
@@ -428,6 +428,16 @@ fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> Stri
         }
         start = end;
     }
+    let runs: Vec<quality_race::Run> = rows
+        .iter()
+        .map(|r| quality_race::Run {
+            scene: &r.scene,
+            filter: &r.filter,
+            ms: r.ms,
+            psnr: r.errors.psnr,
+        })
+        .collect();
+    out.push_str(&quality_race::table(&runs));
     if !notes.is_empty() {
         out.push_str("\n## Notes\n\n");
         for n in notes {
