@@ -450,7 +450,8 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
     let mips = t.mips().unwrap();
     assert_eq!(mips.len(), 7, "64×32 down to 1×1");
     // Level 2 by hand: the rounded mean of 4×4 blocks is not it (rounding
-    // twice), but the mean of 2×2 means is, ties to even.
+    // twice), but the mean of 2×2 means is, ties up at odd i + k (k
+    // counted from the bottom row).
     let mut level = base.clone();
     for _ in 0..2 {
         let (w, h) = (level.width() / 2, level.height() / 2);
@@ -464,7 +465,7 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
                         .map(|&(a, b)| u32::from(level.texel(2 * i + a, 2 * k + b)[ch]))
                         .sum();
                     let (q, r) = (s / 4, s % 4);
-                    (q + u32::from(r > 2 || (r == 2 && q % 2 == 1))) as u8
+                    (q + u32::from(r > 2 || (r == 2 && (i + k) % 2 == 1))) as u8
                 });
                 rows.push(c);
             }
@@ -500,7 +501,7 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
 /// [i·m/n, (i + 1)·m/n) of the side below, and takes each texel below by
 /// its overlap with that interval — in units of 1/n, so exactly: the
 /// overlap of [i·m, (i + 1)·m) with [j·n, (j + 1)·n), over m. The mean is
-/// rounded to nearest, ties to even.
+/// rounded to nearest, ties up at odd i + k (k from the bottom row).
 fn box_down(from: &Texture) -> Texture {
     let (m, l) = (from.width(), from.height());
     let (w, h) = ((m / 2).max(1), (l / 2).max(1));
@@ -530,11 +531,45 @@ fn box_down(from: &Texture) -> Texture {
             let d = u64::from(m) * u64::from(l);
             rows.push(c.map(|v| {
                 let (q, r) = (v / d, v % d);
-                (q + u64::from(2 * r > d || (2 * r == d && q % 2 == 1))) as u8
+                (q + u64::from(2 * r > d || (2 * r == d && (i + k) % 2 == 1))) as u8
             }));
         }
     }
     Texture::from_top_rows(w, h, &rows).unwrap()
+}
+
+#[test]
+fn a_pyramid_of_ties_keeps_its_mean() {
+    // 0/255 checks of 8 texels: from level 4 on every new texel is a tie
+    // (127.5); rounding them all one way (up, or to even: 127.5 → 128)
+    // brightens the far field of every checker scene by half a level.
+    let rows: Vec<[u8; 3]> = (0..64u32 * 64)
+        .map(|n| {
+            [if (n % 64 / 8 + n / 64 / 8) % 2 == 0 {
+                255
+            } else {
+                0
+            }; 3]
+        })
+        .collect();
+    let base = Texture::from_top_rows(64, 64, &rows).unwrap();
+    let t = Tables::for_filter(base.clone(), Filter::Trilinear);
+    let mips = t.mips().unwrap();
+    for l in 4..mips.len() - 1 {
+        let level = mips.level(&base, l);
+        let texels: Vec<u8> = level
+            .words()
+            .iter()
+            .map(|&w| txtmp_core::texture::unpack(w)[0])
+            .collect();
+        let sum: u32 = texels.iter().map(|&v| u32::from(v)).sum();
+        assert_eq!(
+            f64::from(sum) / texels.len() as f64,
+            127.5,
+            "level {l}: {texels:?}"
+        );
+        assert!(texels.iter().all(|&v| v == 127 || v == 128), "level {l}");
+    }
 }
 
 #[test]

@@ -100,7 +100,9 @@ mod tests {
                     d_dx: d,
                     d_dy: dy,
                 };
-                assert_eq!(Ewa.sample(&tables, Wrap::Repeat, &fp), [128; 3], "{fp:?}");
+                // The mean, 127.5, as the pyramid's 1×1 level rounds it
+                // (a tie at texel (0, 0) goes down).
+                assert_eq!(Ewa.sample(&tables, Wrap::Repeat, &fp), [127; 3], "{fp:?}");
             }
         }
     }

@@ -4,7 +4,8 @@
 //! 2n + 1 texels the three texels its 1/n-wider interval overlaps, weighted
 //! by the overlaps (n − i, n, i + 1)/(2n + 1) — the box filter of
 //! non-power-of-two mipmaps, so that every level covers the base exactly.
-//! Means round half to even, so that the levels carry no bias.
+//! Means round to nearest, a tie up or down by the new texel's parity
+//! ((i + k) odd up), so that the levels carry no bias.
 
 use crate::texture::{Texture, pack};
 
@@ -32,12 +33,15 @@ fn taps(i: u32, n: u32) -> ([(u32, u64); 3], u64) {
     ([(j, half - i), (j + 1, half), (j + 2, i + 1)], u64::from(n))
 }
 
-/// v/d rounded to the nearest integer, ties to even: rounding ties up
-/// (a 2×2 sum ≡ 2 mod 4, a quarter of all texels) would brighten every
-/// level by 1/8 of a level on average, and the levels compound.
-fn half_even(v: u64, d: u64) -> u64 {
+/// v/d rounded to the nearest integer, a tie up if `up`: rounding ties
+/// always up (a 2×2 sum ≡ 2 mod 4, a quarter of all texels) would brighten
+/// every level by 1/8 of a level on average, and the levels compound;
+/// ties to even do no better where a level is all ties (a checker's
+/// 127.5 grey stays 128 down the pyramid). Alternating by texel parity
+/// keeps a level's mean that of the level below.
+fn round_tie(v: u64, d: u64, up: bool) -> u64 {
     let (q, r) = (v / d, v % d);
-    if 2 * r > d || (2 * r == d && q % 2 == 1) {
+    if 2 * r > d || (2 * r == d && up) {
         q + 1
     } else {
         q
@@ -70,7 +74,8 @@ pub(crate) fn halve<T>(
                 }
             }
             let d = dx * dy;
-            out.push(make(sum.map(|v| half_even(v, d) as u32)));
+            let up = (i + k) % 2 == 1;
+            out.push(make(sum.map(|v| round_tie(v, d, up) as u32)));
         }
     }
     (w, h, out)
