@@ -685,13 +685,17 @@ fn a_layer_takes_every_mapping_with_its_options() {
             .next()
             .is_some()
     );
-    // Under a filter that reads no footprint (the default scene's
-    // bilinear) the lobe cannot widen: the panel says so, and not under ewa.
+    // Under a filter that reads no footprint (bilinear) the lobe cannot
+    // widen: the panel says so, and not under ewa.
     let said = |h: &Harness<'_, App>| {
         h.query_all_by_label_contains("reads no footprint")
             .next()
             .is_some()
     };
+    h.state_mut().doc.edit("Filter", |s| {
+        s.scene.render.filter = txtmp_core::scene::Filter::Bilinear
+    });
+    h.run_steps(3);
     assert!(!h.state().doc.scene().render.filter.reads_footprint());
     assert!(said(&h));
     h.state_mut().doc.edit("Filter", |s| {

@@ -214,6 +214,11 @@ fn the_quality_knob_sets_the_auto_level() {
         );
         Scene::from_toml(&text, Path::new("q.toml"), Path::new("."))
     };
+    // No filter named: auto at quality 0.5, in a file and in the app's
+    // default scene alike.
+    let auto = Filter::Auto(Level::new(2).unwrap());
+    assert_eq!(scene("").unwrap().render.filter, auto);
+    assert_eq!(Scene::default_scene().render.filter, auto);
     for (q, level) in [(0.0, 0), (0.2, 1), (0.5, 2), (0.75, 3), (1.0, 4)] {
         let s = scene(&format!("filter = \"auto\"\nquality = {q}")).unwrap();
         assert_eq!(
