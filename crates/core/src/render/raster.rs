@@ -590,6 +590,96 @@ mod tests {
         }
     }
 
+    /// Counts covered pixels by row and column.
+    struct Covered {
+        row: usize,
+        seen: Vec<usize>,
+    }
+
+    impl PixelOp for Covered {
+        const NEEDS_DERIVATIVES: bool = false;
+        fn set_row(&mut self, offset: usize) {
+            self.row = offset;
+        }
+        fn pixel(&mut self, x: usize, _model: u32, _frag: &Fragment) -> bool {
+            self.seen.push(self.row + x);
+            true
+        }
+    }
+
+    #[test]
+    fn row_spans_cover_exactly_the_pixels_the_edge_test_does() {
+        // Random snapped triangles, thin, steep, level-edged and partly off
+        // screen, against the edge functions tested at every pixel centre.
+        let (w, h) = (48u32, 40u32);
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |lo: i32, hi: i32| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            lo + (seed % (hi - lo) as u64) as i32
+        };
+        let mut total = 0;
+        for n in 0..3000 {
+            let span = if n % 3 == 0 {
+                6 * ONE as i32
+            } else {
+                60 * ONE as i32
+            };
+            let (bx, by) = (
+                next(-8 * ONE as i32, 56 * ONE as i32),
+                next(-8 * ONE as i32, 48 * ONE as i32),
+            );
+            let mut v = [0, 1, 2].map(|_| ScreenVert {
+                x: bx + next(-span, span),
+                y: by + next(-span, span),
+                ..ScreenVert::default()
+            });
+            if n % 5 == 0 {
+                // A level edge, on a pixel centre's row now and then.
+                v[1].y = v[0].y;
+                if n % 10 == 0 {
+                    v[0].y = v[0].y / ONE as i32 * ONE as i32 + HALF as i32;
+                    v[1].y = v[0].y;
+                }
+            }
+            let Some(t) = RasterTri::new(v, 0, h) else {
+                continue;
+            };
+            let setup = Setup::new(&t, w, false);
+            let mut got = Covered {
+                row: 0,
+                seen: Vec::new(),
+            };
+            for y in t.rows[0]..=t.rows[1] {
+                got.set_row(y as usize * w as usize);
+                setup.row(i64::from(y), 0, &mut got, &mut Lanes::default());
+            }
+            let e = [
+                Edge::new(&t.v[1], &t.v[2]),
+                Edge::new(&t.v[2], &t.v[0]),
+                Edge::new(&t.v[0], &t.v[1]),
+            ];
+            let mut want = Vec::new();
+            for y in 0..i64::from(h) {
+                for x in 0..i64::from(w) {
+                    let (cx, cy) = (x * ONE + HALF, y * ONE + HALF);
+                    if e.iter().all(|e| e.at(cx, cy) + e.bias >= 0) {
+                        want.push((y * i64::from(w) + x) as usize);
+                    }
+                }
+            }
+            assert_eq!(
+                got.seen,
+                want,
+                "triangle {n}: {:?}",
+                t.v.map(|v| (v.x, v.y))
+            );
+            total += want.len();
+        }
+        assert!(total > 100_000, "{total}");
+    }
+
     #[test]
     fn footprint_derivatives_match_finite_differences() {
         // A triangle leaning away in perspective: w grows across it.
