@@ -503,9 +503,15 @@ impl Setup {
     /// screen-to-texture map at the pixel centre (thesis §5.4).
     #[inline(always)]
     fn lanes(&self, ev: &[i64; 3], step: &[i64; 3], derivatives: bool, out: &mut Lanes) {
+        // In f64, which holds every edge value exactly (the guard band
+        // keeps them below 2^51), so that each rounds to f32 as from i64 —
+        // in vector lanes, which i64 → f32 has none of.
+        const J: [f64; LANES] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
         for k in 0..3 {
-            for j in 0..LANES {
-                out.l[k][j] = (ev[k] + step[k] * j as i64) as f32 * self.inv_area;
+            debug_assert!(ev[k].unsigned_abs() < 1 << 51 && step[k].unsigned_abs() < 1 << 40);
+            let (e, s) = (ev[k] as f64, step[k] as f64);
+            for (l, j) in out.l[k].iter_mut().zip(J) {
+                *l = (e + s * j) as f32 * self.inv_area;
             }
         }
         let l = &out.l;
