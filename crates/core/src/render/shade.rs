@@ -76,7 +76,8 @@ impl Pending {
 }
 
 /// A batch's working arrays, kept between batches so that none is
-/// cleared whole (only the part a batch reads is set).
+/// cleared whole: a batch sets what it reads, `db` and `periodic` only
+/// for a model that has bumps of that kind (and reads them only then).
 pub(super) struct Scratch {
     color: [[u8; 3]; BATCH],
     texel: [[u8; 3]; BATCH],
@@ -443,7 +444,9 @@ impl<S: Sampler> Shade<'_, '_, S> {
                     lighting.at(normal, to_eye(i), material)
                 }
             };
-            light.x *= periodic[k];
+            if pattern {
+                light.x *= periodic[k];
+            }
             self.rows.color[i] = lit(color[k], light);
         }
     }

@@ -317,3 +317,45 @@ fn minified_bumps_keep_the_variance_of_a_supersampled_reference() {
         "the view reaches footprints where the bumps average out"
     );
 }
+
+#[test]
+fn the_thesis_bumps_of_one_model_leave_an_untextured_neighbour_alone() {
+    // Two squares side by side in the same rows, lit per pixel: the left
+    // textured (so the thesis's bumps dome it), the right untextured (no
+    // bumps). The right one's pixels must be those it has alone — a
+    // batch of it must not take the factors of the left's batch before.
+    let square = |x0: i32, textured: bool| {
+        let layer = if textured {
+            "[[model.layer]]\ntexture = \"checker:64:4\"\n"
+        } else {
+            ""
+        };
+        format!(
+            "[[model]]\nkind = \"mesh\"\n\
+             vertices = [[{x0}, -1, 0], [{x1}, -1, 0], [{x1}, 1, 0], [{x0}, 1, 0]]\n\
+             uvs = [[0, 0], [1, 0], [1, 1], [0, 1]]\n\
+             triangles = [[0, 1, 2], [0, 2, 3]]\n{layer}",
+            x1 = x0 + 1
+        )
+    };
+    let head = "[output]\nsize = [128, 64]\n\
+         [camera]\nprojection = \"axonometric\"\nheight = 2\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\n\
+         [light]\nintensity = 1\nambient = 0\ndirection = [1, 1, 2]\n\
+         [render]\nshading = \"phong\"\nfilter = \"bilinear\"\nbump_height = 9\nbump_width = 8\n";
+    let both = scene(&format!("{head}{}{}", square(-1, true), square(0, false)));
+    let alone = scene(&format!("{head}{}", square(0, false)));
+    let (a, _) = render(&both, 1);
+    let (b, _) = render(&alone, 1);
+    let (ca, cb) = (a.color(), b.color());
+    let mut right = 0;
+    for (i, (p, q)) in ca.iter().zip(cb).enumerate() {
+        if i % 128 >= 66 && i % 128 < 126 {
+            assert_eq!(p, q, "pixel {i}");
+            right += 1;
+        }
+    }
+    // And the left square is domed (the bumps are on).
+    let left: Vec<u8> = (0..64).map(|y| ca[y * 128 + 32][0]).collect();
+    assert!(left.iter().max() > left.iter().min(), "{left:?}");
+    assert!(right > 3000, "{right}");
+}
