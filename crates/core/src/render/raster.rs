@@ -248,8 +248,9 @@ fn dot(a: &[f32; 3], w: &[f32; 3]) -> f32 {
 /// Pixels interpolated at a time.
 const LANES: usize = 8;
 
-/// [`LANES`] pixels' interpolated values, lane by lane (zero where a
-/// pixel operation does not ask for them).
+/// [`LANES`] pixels' interpolated values, lane by lane. One is made per
+/// band and its pixel operation, whose needs do not change, so what the
+/// operation does not ask for (the derivatives) stays zero.
 #[derive(Default)]
 pub(crate) struct Lanes {
     /// Barycentrics.

@@ -46,6 +46,10 @@ impl Filter {
     /// Crow's summed-area table: repeated integration of order 1.
     pub const SAT: Self = Self::RepeatedIntegration(Order::SAT);
 
+    /// `auto` at its default quality, 0.5 (level 2): the filter of a
+    /// scene that names none, and what `"auto"` alone means.
+    pub const AUTO: Self = Self::Auto(Level(2));
+
     /// The filter names a scene accepts (`N` stands for 1–16).
     pub const NAMES: &'static [&'static str] = &[
         "point",
@@ -101,7 +105,7 @@ impl Filter {
             "ri4" => Self::RepeatedIntegration(Order(4)),
             "sat-adaptive" => Self::SatAdaptive,
             "ewa" => Self::Ewa,
-            "auto" => Self::Auto(Level::of_quality(0.5)),
+            "auto" => Self::AUTO,
             _ => {
                 if let Some(n) = text.strip_prefix("super:") {
                     Self::Super(samples(n)?)

@@ -172,10 +172,10 @@ impl Bumps {
 impl Default for RenderOptions {
     fn default() -> Self {
         Self {
-            // `auto` at quality 0.5: minified pixels filtered (summed-area
-            // boxes), magnified ones bilinear — the accurate picture by
-            // default, at a price the frame race measures.
-            filter: Filter::Auto(Level::of_quality(0.5)),
+            // Minified pixels filtered (summed-area boxes), magnified ones
+            // bilinear: the accurate picture by default, at a price the
+            // frame race measures.
+            filter: Filter::AUTO,
             filter_space: FilterSpace::Rgb,
             shading: Shading::Gouraud,
             culling: true,
