@@ -66,17 +66,27 @@ fn short(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
     for (f, o) in f8.clone().zip(&mut o8) {
         let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
         let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
-        let [x, fu, y, fv] = fixed_group(f);
-        let pairs = match contiguous(x, y, tex.width() as i32, tex.height() as i32, wrap) {
-            // SAFETY: the indices are from `contiguous`.
-            Some(idx) => unsafe { fetch_inside(tex, &idx) },
-            None => fetch_wrapped(tex, wrap, x, y),
-        };
-        blend8(&pairs, fu, fv, o);
+        let (s, t) = positions(f);
+        bilinear8(tex, wrap, s, t, o);
     }
     for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
         *o = bilinear(tex, wrap, fp.s, fp.t);
     }
+}
+
+/// The bilinear colours at eight positions (s, t) of `tex`, read as they
+/// come: the group body of [`short`], and the step other filters take per
+/// level or lane group.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn bilinear8(tex: &Texture, wrap: Wrap, s: __m256, t: __m256, out: &mut [[u8; 3]; 8]) {
+    let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
+    let pairs = match contiguous(x, y, tex.width() as i32, tex.height() as i32, wrap) {
+        // SAFETY: the indices are from `contiguous`.
+        Some(idx) => unsafe { fetch_inside(tex, &idx) },
+        None => fetch_wrapped(tex, wrap, x, y),
+    };
+    blend8(&pairs, fu, fv, out);
 }
 
 /// The texel indices and fractions [x, fu, y, fv] of eight footprints.

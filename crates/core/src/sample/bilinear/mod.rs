@@ -6,6 +6,9 @@
 mod avx2;
 pub(crate) mod scalar;
 
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx2::bilinear8;
+
 use super::Wrap;
 use super::footprint::Footprint;
 use super::tables::{Kernel, Tables};
