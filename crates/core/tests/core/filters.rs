@@ -487,11 +487,18 @@ fn trilinear_at_whole_levels_is_bilinear_on_an_independent_pyramid() {
             t: tt / 4.0,
             ..fp
         };
+        // A thin footprint 4√2 texels long: the derivatives' root mean
+        // square is 4 as well, so level 2 alone (the longer length alone
+        // would blend levels 2 and 3 half and half).
+        let thin = Footprint {
+            d_dx: [4.0, 4.0],
+            d_dy: [0.0, 0.0],
+            ..fp
+        };
         for wrap in WRAPS {
-            assert_eq!(
-                t.sample(&Trilinear, wrap, &fp),
-                bilinear_on_level.sample(&Bilinear, wrap, &on_level)
-            );
+            let want = bilinear_on_level.sample(&Bilinear, wrap, &on_level);
+            assert_eq!(t.sample(&Trilinear, wrap, &fp), want);
+            assert_eq!(t.sample(&Trilinear, wrap, &thin), want, "{thin:?}");
         }
     }
 }

@@ -30,7 +30,10 @@ fn width2(d: [__m256; 4]) -> __m256 {
             _mm256_min_ps(l2, _mm256_set1_ps(MAX_FOOTPRINT * MAX_FOOTPRINT)),
         )
     };
-    _mm256_max_ps(len2(d[0], d[1]), len2(d[2], d[3]))
+    _mm256_mul_ps(
+        _mm256_add_ps(len2(d[0], d[1]), len2(d[2], d[3])),
+        _mm256_set1_ps(0.5),
+    )
 }
 
 /// `lod::lod256` per lane.
