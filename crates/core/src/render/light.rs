@@ -7,6 +7,7 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::mapping::surface::Eye;
+use crate::sample::div256_even;
 use crate::scene::{Light, MAX_EXTRA_LIGHTS, Material};
 
 /// A model's material as the frame uses it.
@@ -140,12 +141,35 @@ const MAX_INTENSITY: f32 = 4.0;
 
 /// `color` lit by `light` (diffuse, specular) in fixed point: the colour
 /// times the diffuse intensity in 1/256 steps, plus the highlight's white,
-/// each step rounded to nearest (truncating the intensity made every lit
-/// frame about a third of a level darker).
+/// each step rounded to nearest, ties to even (truncating the intensity
+/// made every lit frame about a third of a level darker; ties up, a grey
+/// of 128 at odd steps a quarter of a level brighter).
 #[inline]
 pub(crate) fn lit(color: [u8; 3], light: Vec2) -> [u8; 3] {
     // + ½ then truncation: round() is a libm call on baseline x86-64.
     let k = (light.x.clamp(0.0, MAX_INTENSITY) * 256.0 + 0.5) as u32;
     let s = (light.y.clamp(0.0, MAX_INTENSITY) * (255.0 * 256.0) + 0.5) as u32;
-    color.map(|v| ((u32::from(v) * k + s + 128) >> 8).min(255) as u8)
+    color.map(|v| div256_even(u32::from(v) * k + s).min(255) as u8)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lit;
+    use glam::Vec2;
+
+    /// Every byte at every diffuse step up to 4 (exact in f32), with and
+    /// without a highlight, against exact arithmetic rounded half to even.
+    #[test]
+    fn lit_rounds_the_exact_product_ties_to_even() {
+        for k in 0..=1024u32 {
+            for s in [0u32, 1, 128, 300, 12_345] {
+                let light = Vec2::new(k as f32 / 256.0, s as f32 / (255.0 * 256.0));
+                for v in 0..=255u8 {
+                    let exact = (f64::from(v) * f64::from(k) + f64::from(s)) / 256.0;
+                    let want = exact.round_ties_even().min(255.0) as u8;
+                    assert_eq!(lit([v; 3], light), [want; 3], "v {v}, k {k}, s {s}");
+                }
+            }
+        }
+    }
 }

@@ -17,7 +17,7 @@ use super::raster::{Fragment, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
 use crate::mapping::surface::{Eye, Surface};
-use crate::sample::{Footprint, Sampler};
+use crate::sample::{Footprint, Sampler, div256_even};
 use crate::scene::Shading;
 
 /// The rows of one band: colour, depth and the offset of the current row.
@@ -187,12 +187,13 @@ impl Counts {
     }
 }
 
-/// Blends `new` over `below`, keeping `keep`/256 of what lies below.
+/// Blends `new` over `below`, keeping `keep`/256 of what lies below (ties
+/// to even).
 #[inline]
 fn blend(below: [u8; 3], new: [u8; 3], keep: u32) -> [u8; 3] {
     let mut out = [0; 3];
     for c in 0..3 {
-        out[c] = ((u32::from(below[c]) * keep + u32::from(new[c]) * (256 - keep) + 128) >> 8) as u8;
+        out[c] = div256_even(u32::from(below[c]) * keep + u32::from(new[c]) * (256 - keep)) as u8;
     }
     out
 }

@@ -1,7 +1,8 @@
-//! Rounding a filter's mean to a byte, in one place: [`round_byte`] for
-//! f64 means, [`round_byte32`] for f32 ones (the vector paths round the
-//! same way lane by lane), and [`Unrounded`], a mean or a bilinear
-//! fallback before its rounding.
+//! Rounding to a byte, in one place: [`round_byte`] for f64 means,
+//! [`round_byte32`] for f32 ones (the vector paths round the same way lane
+//! by lane), [`Unrounded`], a mean or a bilinear fallback before its
+//! rounding, and [`div256_even`], the 8-bit fixed-point steps' (mip level
+//! blend, light, layer blend).
 
 use super::Wrap;
 use super::bilinear::{bilinear, bilinear_mean};
@@ -57,9 +58,30 @@ pub(crate) fn round_byte32(v: f32) -> u8 {
     (v + 0.5).clamp(0.0, 255.0) as u8
 }
 
+/// `t`/256 rounded to nearest, ties to even. Ties up (+ 128, then >> 8)
+/// brightened whatever ties often: a grey of 128 lit at an odd step of
+/// intensity ties at every pixel, a blend of 127 and 128 half and half too.
+#[inline(always)]
+pub(crate) const fn div256_even(t: u32) -> u32 {
+    (t + 127 + ((t >> 8) & 1)) >> 8
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{round_byte, round_byte32};
+    use super::{div256_even, round_byte, round_byte32};
+
+    /// Against f64 division and rounding half to even, every t up to 2²¹
+    /// (the light's largest sum is under 2²⁰) and the top of the range.
+    #[test]
+    fn div256_even_rounds_ties_to_even() {
+        let check = |t: u32| {
+            let exact = f64::from(t) / 256.0;
+            assert_eq!(f64::from(div256_even(t)), exact.round_ties_even(), "{t}");
+        };
+        (0..1u32 << 21).for_each(check);
+        (u32::MAX - 255 - (1 << 16)..=u32::MAX - 255).for_each(check);
+        assert_eq!([128, 384, 383, 385].map(div256_even), [0, 2, 1, 2]);
+    }
     use crate::sample::testing::xorshift;
 
     /// The definition it replaces, libm's `round` and a clamp.

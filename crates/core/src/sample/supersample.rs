@@ -81,7 +81,9 @@ fn sub_samples(
 }
 
 /// The rounded mean of the rounded bilinear sub-samples (each group one
-/// bilinear batch).
+/// bilinear batch), ties to even: an even count of samples ties once in
+/// `count` sums, and rounding those up brightened every frame by 1/(2n²)
+/// of a level (+0.03 at 4×4).
 fn average(
     tables: &Tables,
     wrap: Wrap,
@@ -103,7 +105,11 @@ fn average(
             }
         }
     });
-    acc.map(|v| ((v + count / 2) / count) as u8)
+    acc.map(|v| {
+        let (q, r) = (v / count, v % count);
+        let up = 2 * r > count || (2 * r == count && q % 2 == 1);
+        (q + u32::from(up)) as u8
+    })
 }
 
 /// The mean of the unrounded bilinear sub-samples.

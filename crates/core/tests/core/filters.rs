@@ -754,7 +754,9 @@ fn supersampling_averages_its_grid_and_converges_to_the_footprint_mean() {
                     }
                 }
             }
-            acc.map(|v| (v + n * n / 2) / (n * n))
+            // Rounded half to even (n² is a power of two or odd here, so
+            // f64 holds every tie exactly).
+            acc.map(|v| (f64::from(v) / f64::from(n * n)).round_ties_even() as u32)
         };
     for _ in 0..300 {
         let (major, minor) = (rng.range(1.5, 40.0) as f32, rng.range(0.2, 10.0) as f32);

@@ -9,6 +9,7 @@ mod mapped_filtering;
 mod mappings;
 mod pixels;
 mod references;
+mod rounding;
 mod shading;
 mod stress;
 mod support;

@@ -13,10 +13,10 @@ mod avx2;
 mod lod;
 pub(crate) mod pyramid;
 
-use super::Wrap;
 use super::bilinear::{bilinear, bilinear_many, bilinear_mean};
 use super::footprint::Footprint;
 use super::tables::{Kernel, Needs, Tables};
+use super::{Wrap, div256_even};
 use crate::texture::Texture;
 use pyramid::MipPyramid;
 
@@ -34,12 +34,13 @@ fn level_pair(mips: &MipPyramid, fp: &Footprint) -> (usize, u32) {
     ((code >> 8) as usize, (code & 255) as u32)
 }
 
-/// Blends two levels' colours with weight `f`/256 on the coarser.
+/// Blends two levels' colours with weight `f`/256 on the coarser, ties to
+/// even.
 #[inline]
 fn mix(a: [u8; 3], b: [u8; 3], f: u32) -> [u8; 3] {
     let mut out = [0u8; 3];
     for c in 0..3 {
-        out[c] = ((u32::from(a[c]) * (256 - f) + u32::from(b[c]) * f + 128) >> 8) as u8;
+        out[c] = div256_even(u32::from(a[c]) * (256 - f) + u32::from(b[c]) * f) as u8;
     }
     out
 }
