@@ -48,7 +48,7 @@ mod params;
 mod point;
 mod repeated;
 mod round;
-pub(crate) use round::div256_even;
+pub(crate) use round::{div_even, div256_even};
 mod sat;
 pub(crate) mod simd;
 mod supersample;

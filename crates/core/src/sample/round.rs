@@ -1,8 +1,8 @@
 //! Rounding to a byte, in one place: [`round_byte`] for f64 means,
 //! [`round_byte32`] for f32 ones (the vector paths round the same way lane
 //! by lane), [`Unrounded`], a mean or a bilinear fallback before its
-//! rounding, and [`div256_even`], the 8-bit fixed-point steps' (mip level
-//! blend, light, layer blend).
+//! rounding, and [`div_even`], an integer mean's ties to even
+//! ([`div256_even`] for the 8-bit fixed-point steps).
 
 use super::Wrap;
 use super::bilinear::{bilinear, bilinear_mean};
@@ -58,17 +58,28 @@ pub(crate) fn round_byte32(v: f32) -> u8 {
     (v + 0.5).clamp(0.0, 255.0) as u8
 }
 
-/// `t`/256 rounded to nearest, ties to even. Ties up (+ 128, then >> 8)
-/// brightened whatever ties often: a grey of 128 lit at an odd step of
-/// intensity ties at every pixel, a blend of 127 and 128 half and half too.
+/// `t`/`d` rounded to nearest, ties to even (`d` > 0). Ties up (+ d/2,
+/// then the division) brightened whatever ties often: a grey of 128 lit at
+/// an odd step of intensity ties at every pixel, a blend of 127 and 128
+/// half and half too, supersampling's mean of an even count once in `d`.
+#[inline(always)]
+pub(crate) const fn div_even(t: u32, d: u32) -> u32 {
+    // Below half of d rounds down and above it up; exactly half (d even)
+    // goes up by the parity of the quotient. No exact halves when d is odd.
+    (t + (d - 1) / 2 + (1 - d % 2) * ((t / d) & 1)) / d
+}
+
+/// [`div_even`] by 256, the 8-bit fixed-point steps' rounding (mip level
+/// blend, light, layer blend): an add and two shifts once inlined.
 #[inline(always)]
 pub(crate) const fn div256_even(t: u32) -> u32 {
-    (t + 127 + ((t >> 8) & 1)) >> 8
+    div_even(t, 256)
 }
 
 #[cfg(test)]
 mod tests {
     use super::{div256_even, round_byte, round_byte32};
+    use crate::sample::testing::xorshift;
 
     /// Against f64 division and rounding half to even, every t up to 2²¹
     /// (the light's largest sum is under 2²⁰) and the top of the range.
@@ -82,7 +93,6 @@ mod tests {
         (u32::MAX - 255 - (1 << 16)..=u32::MAX - 255).for_each(check);
         assert_eq!([128, 384, 383, 385].map(div256_even), [0, 2, 1, 2]);
     }
-    use crate::sample::testing::xorshift;
 
     /// The definition it replaces, libm's `round` and a clamp.
     fn by_libm(v: f64) -> u8 {

@@ -10,7 +10,7 @@ use super::Wrap;
 use super::bilinear::{bilinear, bilinear_mean};
 use super::footprint::{Footprint, clean};
 use super::tables::{Kernel, Tables};
-use super::{Bilinear, Samples};
+use super::{Bilinear, Samples, div_even};
 
 /// Regular N×N supersampling.
 #[derive(Clone, Copy, Debug)]
@@ -105,11 +105,7 @@ fn average(
             }
         }
     });
-    acc.map(|v| {
-        let (q, r) = (v / count, v % count);
-        let up = 2 * r > count || (2 * r == count && q % 2 == 1);
-        (q + u32::from(up)) as u8
-    })
+    acc.map(|v| div_even(v, count) as u8)
 }
 
 /// The mean of the unrounded bilinear sub-samples.

@@ -38,8 +38,9 @@ pub(super) fn width2(fp: &Footprint) -> f32 {
 }
 
 /// round(128 · log2 x) (that is, 256 · log2 √x) for a finite x > 0, at
-/// least 0 (so 0 for x ≤ 1: a minified footprint's mean may be under 1). With |z| ≤ 0.172 the series' first dropped term is under
-/// 5·10⁻⁸ of a level, far below the 1/512 the rounding allows.
+/// least 0 (so 0 for x ≤ 1: a minified footprint's mean may be under 1).
+/// With |z| ≤ 0.172 the series' first dropped term is under 5·10⁻⁸ of a
+/// level, far below the 1/512 the rounding allows.
 #[inline]
 pub(super) fn lod256(x: f32) -> i32 {
     let bits = x.to_bits().cast_signed();
