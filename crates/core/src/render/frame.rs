@@ -429,9 +429,10 @@ fn band<'t, P: PixelOp>(
         let setup = Setup::new(t, w, perspective);
         let first = (t.rows[0] as u32).max(y0);
         let last = (t.rows[1] as u32).min(y1 - 1);
+        let mut walk = setup.walk(i64::from(first));
         for y in first..=last {
             op.set_row(((y - y0) * w) as usize);
-            n += setup.row(i64::from(y), t.model, op, &mut lanes);
+            n += setup.row(&mut walk, t.model, op, &mut lanes);
         }
     }
     n

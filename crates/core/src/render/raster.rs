@@ -20,6 +20,10 @@ use glam::{Vec2, Vec3};
 
 use super::clip::ClipVert;
 
+mod lanes;
+
+pub(crate) use lanes::{LANES, Lanes};
+
 /// Sub-pixel bits of snapped vertex coordinates.
 pub const SUBPIXEL: i32 = 8;
 const ONE: i64 = 1 << SUBPIXEL;
@@ -245,26 +249,69 @@ fn dot(a: &[f32; 3], w: &[f32; 3]) -> f32 {
     a[0] * w[0] + a[1] * w[1] + a[2] * w[2]
 }
 
-/// Pixels interpolated at a time.
-const LANES: usize = 8;
+/// The covered spans of a triangle's rows, walked down one row at a time.
+/// Pixel `x0 + j` of a row is inside edge k when v + s·j ≥ 0, v its value
+/// (plus bias) at `x0`, s its step along x: the span's end on that edge is
+/// the first such j (s > 0) or the last (s < 0). Each end is found by
+/// division once, at the first row; a row down adds the edge's step along
+/// y to v, so the end moves by ⌊step/|s|⌋ and maybe one more, which the
+/// excess v + s·j ∈ [0, |s|) tells exactly (an integer DDA).
+pub(crate) struct Walk {
+    /// The last offset, `x1 − x0`, and the first column.
+    width: i64,
+    x0: i64,
+    edges: [EdgeWalk; 3],
+}
 
-/// [`LANES`] pixels' interpolated values, lane by lane. One is made per
-/// band and its pixel operation, whose needs do not change, so what the
-/// operation does not ask for (the derivatives) stays zero.
-#[derive(Default)]
-pub(crate) struct Lanes {
-    /// Barycentrics.
-    l: [[f32; LANES]; 3],
-    z: [f32; LANES],
-    /// 1/Q.
-    inv: [f32; LANES],
-    u: [f32; LANES],
-    v: [f32; LANES],
-    /// ∂u/∂x, ∂u/∂y.
-    du: [[f32; LANES]; 2],
-    dv: [[f32; LANES]; 2],
-    shade: [f32; LANES],
-    specular: [f32; LANES],
+/// One edge of a [`Walk`].
+#[derive(Clone, Copy, Default)]
+struct EdgeWalk {
+    /// The edge's value at column `x0` of the row (without bias), its
+    /// top-left bias, its steps along x (`a·ONE`) and y (`b·ONE`).
+    at: i64,
+    bias: i64,
+    step: i64,
+    dy: i64,
+    /// The span's end on the edge (where the step is not 0).
+    end: i64,
+    /// v + bias + s·end, in [0, |s|).
+    excess: i64,
+    /// The step along y as ⌊dy/|s|⌋ and its remainder.
+    carry: (i64, i64),
+}
+
+impl Walk {
+    /// The current row's covered span `lo..=hi` with the edge values at
+    /// `lo` (`None` if it has none), moving on to the next row.
+    #[inline]
+    fn next(&mut self) -> Option<(i64, i64, [i64; 3])> {
+        let (mut lo, mut hi) = (0, self.width);
+        for e in &self.edges {
+            if e.step > 0 {
+                lo = lo.max(e.end);
+            } else if e.step < 0 {
+                hi = hi.min(e.end);
+            } else if e.at + e.bias < 0 {
+                hi = -1;
+            }
+        }
+        let span = (lo <= hi).then(|| {
+            let ev = self.edges.map(|e| e.at + e.step * lo);
+            (self.x0 + lo, self.x0 + hi, ev)
+        });
+        for e in &mut self.edges {
+            e.at += e.dy;
+            if e.step != 0 {
+                let (q, r) = e.carry;
+                let x = e.excess + r;
+                let over = x >= e.step.abs();
+                e.excess = if over { x - e.step.abs() } else { x };
+                let moved = q + i64::from(over);
+                e.end += if e.step > 0 { -moved } else { moved };
+            }
+        }
+        span
+    }
 }
 
 /// A triangle's edge functions and attribute planes.
@@ -285,8 +332,6 @@ pub(crate) struct Setup {
     /// Derivatives of the barycentrics per pixel step in x and y.
     dl_dx: [f32; 3],
     dl_dy: [f32; 3],
-    /// 1/(a·ONE) of each edge (0 where a = 0): the span's estimate.
-    inv_step: [f64; 3],
     x_range: [i64; 2],
 }
 
@@ -320,13 +365,6 @@ impl Setup {
             nq: [0, 1, 2].map(|k| t.v[k].normal * q[k]),
             dl_dx: e.map(|e| (e.a * ONE) as f32 * inv_area),
             dl_dy: e.map(|e| (e.b * ONE) as f32 * inv_area),
-            inv_step: e.map(|e| {
-                if e.a == 0 {
-                    0.0
-                } else {
-                    1.0 / (e.a * ONE) as f64
-                }
-            }),
             x_range: [
                 first_centre(i64::from(lo)).max(0),
                 last_centre(i64::from(hi)).min(i64::from(width) - 1),
@@ -376,30 +414,15 @@ impl Setup {
         }
     }
 
-    /// Scan-converts pixel row `y`, calling `op` for each covered pixel
-    /// (`lanes` is scratch, kept by the caller so that no row clears it);
-    /// returns how many it shaded.
-    #[inline]
-    pub(crate) fn row<P: PixelOp>(&self, y: i64, model: u32, op: &mut P, lanes: &mut Lanes) -> u64 {
-        // A loop for each, so that the uv path's is the one it always was.
-        match op.needs() {
-            Needs::Plain => self.row_of::<P, { Needs::PLAIN }>(y, model, op, lanes),
-            Needs::Normal => self.row_of::<P, { Needs::NORMAL }>(y, model, op, lanes),
-            Needs::Surface => self.row_of::<P, { Needs::SURFACE }>(y, model, op, lanes),
-            Needs::SurfaceAndFootprint => {
-                self.row_of::<P, { Needs::SURFACE_AND_FOOTPRINT }>(y, model, op, lanes)
-            }
-        }
-    }
-
     /// [`Setup::row`] for the needs `NEEDS` (a [`Needs`] constant): the
-    /// row's covered span found exactly, then its fragments interpolated
+    /// row's covered span, `lo..=hi` with the edge functions at `lo`, its
+    /// fragments interpolated
     /// [`LANES`] at a time (the same operations in the same order as one
     /// at a time, so the same bits) and handed to `op` in order.
     #[inline(always)]
     fn row_of<P: PixelOp, const NEEDS: u8>(
         &self,
-        y: i64,
+        span: Option<(i64, i64, [i64; 3])>,
         model: u32,
         op: &mut P,
         lanes: &mut Lanes,
@@ -407,7 +430,7 @@ impl Setup {
         let surface = NEEDS >= Needs::SURFACE;
         let derivatives = P::NEEDS_DERIVATIVES || NEEDS == Needs::SURFACE_AND_FOOTPRINT;
         let normal = NEEDS == Needs::NORMAL;
-        let Some((lo, hi, mut ev)) = self.span(y) else {
+        let Some((lo, hi, mut ev)) = span else {
             return 0;
         };
         let step = self.e.map(|e| e.a * ONE);
@@ -446,107 +469,56 @@ impl Setup {
         shaded
     }
 
-    /// The covered pixels of row `y`, `lo..=hi`, with the edge functions
-    /// at `lo`; `None` if the row has none. Exact: pixel `x` is covered
-    /// when every edge's value plus its top-left bias is ≥ 0, and that
-    /// value is affine in `x`.
-    #[inline]
-    fn span(&self, y: i64) -> Option<(i64, i64, [i64; 3])> {
+    /// The walk of the covered spans from row `y` down (see [`Walk`]).
+    pub(crate) fn walk(&self, y: i64) -> Walk {
         let [x0, x1] = self.x_range;
-        if x0 > x1 {
-            return None;
-        }
         let (cx, cy) = (x0 * ONE + HALF, y * ONE + HALF);
-        let at = self.e.map(|e| e.at(cx, cy));
-        // Offsets from x0: lo..=hi.
-        let (mut lo, mut hi) = (0, x1 - x0);
-        for ((e, &v), &inv) in self.e.iter().zip(&at).zip(&self.inv_step) {
-            let (v, s) = (v + e.bias, e.a * ONE);
-            let inside = |j: i64| v + s * j >= 0;
-            // The quotient's estimate, off by at most one either way, then
-            // made exact with the integer test.
-            let mut j = (-v as f64 * inv) as i64;
-            match s.cmp(&0) {
-                // The first j with v + s·j ≥ 0.
-                std::cmp::Ordering::Greater => {
-                    while !inside(j) {
-                        j += 1;
-                    }
-                    while inside(j - 1) {
-                        j -= 1;
-                    }
-                    lo = lo.max(j);
+        Walk {
+            width: x1 - x0,
+            x0,
+            edges: self.e.map(|e| {
+                let (at, step, dy) = (e.at(cx, cy), e.a * ONE, e.b * ONE);
+                let mut w = EdgeWalk {
+                    at,
+                    bias: e.bias,
+                    step,
+                    dy,
+                    ..EdgeWalk::default()
+                };
+                if step != 0 {
+                    // With S = |s| and v = value + bias: the first j with
+                    // v + s·j ≥ 0 (s > 0) is −⌊v/S⌋, the last (s < 0) ⌊v/S⌋;
+                    // the excess v + s·j at it is v mod S either way.
+                    let (v, s) = (at + e.bias, step.abs());
+                    let q = v.div_euclid(s);
+                    w.end = if step > 0 { -q } else { q };
+                    w.excess = v.rem_euclid(s);
+                    w.carry = (dy.div_euclid(s), dy.rem_euclid(s));
                 }
-                // The last.
-                std::cmp::Ordering::Less => {
-                    while !inside(j) {
-                        j -= 1;
-                    }
-                    while inside(j + 1) {
-                        j += 1;
-                    }
-                    hi = hi.min(j);
-                }
-                std::cmp::Ordering::Equal if v < 0 => return None,
-                std::cmp::Ordering::Equal => {}
-            }
+                w
+            }),
         }
-        (lo <= hi).then(|| {
-            let ev = [0, 1, 2].map(|k| at[k] + self.e[k].a * ONE * lo);
-            (x0 + lo, x0 + hi, ev)
-        })
     }
 
-    /// Interpolates [`LANES`] pixels from the one whose edge functions are
-    /// `ev`, each step `step` on (with the footprint's
-    /// derivatives if asked: with u = N/Q for planes N, Q affine on
-    /// screen, ∂u/∂x = (N_x·Q − N·Q_x)/Q², the exact Jacobian of the
-    /// screen-to-texture map at the pixel centre (thesis §5.4).
-    #[inline(always)]
-    fn lanes(&self, ev: &[i64; 3], step: &[i64; 3], derivatives: bool, out: &mut Lanes) {
-        // In f64, which holds every edge value exactly (the guard band
-        // keeps them below 2^51), so that each rounds to f32 as from i64 —
-        // in vector lanes, which i64 → f32 has none of.
-        const J: [f64; LANES] = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
-        for k in 0..3 {
-            debug_assert!(ev[k].unsigned_abs() < 1 << 51 && step[k].unsigned_abs() < 1 << 40);
-            let (e, s) = (ev[k] as f64, step[k] as f64);
-            for (l, j) in out.l[k].iter_mut().zip(J) {
-                *l = (e + s * j) as f32 * self.inv_area;
-            }
-        }
-        let l = &out.l;
-        let at = |a: &[f32; 3], j: usize| a[0] * l[0][j] + a[1] * l[1][j] + a[2] * l[2][j];
-        let mut qq = [0.0f32; LANES];
-        let mut nu = [0.0f32; LANES];
-        let mut nv = [0.0f32; LANES];
-        for j in 0..LANES {
-            out.z[j] = at(&self.z, j);
-            qq[j] = at(&self.q, j);
-            out.inv[j] = 1.0 / qq[j];
-            nu[j] = at(&self.uq, j);
-            nv[j] = at(&self.vq, j);
-            out.u[j] = nu[j] * out.inv[j];
-            out.v[j] = nv[j] * out.inv[j];
-            out.shade[j] = at(&self.sq, j) * out.inv[j];
-        }
-        match &self.spq {
-            Some(spq) => {
-                for j in 0..LANES {
-                    out.specular[j] = at(spq, j) * out.inv[j];
-                }
-            }
-            None => out.specular = [0.0; LANES],
-        }
-        if derivatives {
-            // N_x, Q_x are the triangle's own.
-            for (d, dl) in [&self.dl_dx, &self.dl_dy].into_iter().enumerate() {
-                let (qx, ux, vx) = (dot(&self.q, dl), dot(&self.uq, dl), dot(&self.vq, dl));
-                for j in 0..LANES {
-                    let inv2 = 1.0 / (qq[j] * qq[j]);
-                    out.du[d][j] = (ux * qq[j] - nu[j] * qx) * inv2;
-                    out.dv[d][j] = (vx * qq[j] - nv[j] * qx) * inv2;
-                }
+    /// Scan-converts the next pixel row of `walk`, calling `op` for each
+    /// covered pixel (`lanes` is scratch, kept by the caller so that no
+    /// row clears it); returns how many it shaded.
+    #[inline]
+    pub(crate) fn row<P: PixelOp>(
+        &self,
+        walk: &mut Walk,
+        model: u32,
+        op: &mut P,
+        lanes: &mut Lanes,
+    ) -> u64 {
+        // A loop for each, so that the uv path's is the one it always was.
+        let span = walk.next();
+        match op.needs() {
+            Needs::Plain => self.row_of::<P, { Needs::PLAIN }>(span, model, op, lanes),
+            Needs::Normal => self.row_of::<P, { Needs::NORMAL }>(span, model, op, lanes),
+            Needs::Surface => self.row_of::<P, { Needs::SURFACE }>(span, model, op, lanes),
+            Needs::SurfaceAndFootprint => {
+                self.row_of::<P, { Needs::SURFACE_AND_FOOTPRINT }>(span, model, op, lanes)
             }
         }
     }
@@ -650,18 +622,34 @@ mod tests {
                     v[1].y = v[0].y;
                 }
             }
+            if n % 7 == 0 {
+                // On pixel centres: edges run through the centres of the
+                // rows they cross now and then, exactly.
+                for p in &mut v {
+                    p.x = p.x / ONE as i32 * ONE as i32 + HALF as i32;
+                    p.y = p.y / ONE as i32 * ONE as i32 + HALF as i32;
+                }
+            }
             let Some(t) = RasterTri::new(v, 0, h) else {
                 continue;
             };
             let setup = Setup::new(&t, w, false);
-            let mut got = Covered {
-                row: 0,
-                seen: Vec::new(),
+            // The walk from the first row, and from a later one (as a band
+            // boundary starts it).
+            let walked = |from: i32| {
+                let mut got = Covered {
+                    row: 0,
+                    seen: Vec::new(),
+                };
+                let mut walk = setup.walk(i64::from(from));
+                for y in from..=t.rows[1] {
+                    got.set_row(y as usize * w as usize);
+                    setup.row(&mut walk, 0, &mut got, &mut Lanes::default());
+                }
+                got.seen
             };
-            for y in t.rows[0]..=t.rows[1] {
-                got.set_row(y as usize * w as usize);
-                setup.row(i64::from(y), 0, &mut got, &mut Lanes::default());
-            }
+            let mid = (t.rows[0] + t.rows[1] + 1) / 2;
+            let (got, from_mid) = (walked(t.rows[0]), walked(mid));
             let e = [
                 Edge::new(&t.v[1], &t.v[2]),
                 Edge::new(&t.v[2], &t.v[0]),
@@ -676,12 +664,10 @@ mod tests {
                     }
                 }
             }
-            assert_eq!(
-                got.seen,
-                want,
-                "triangle {n}: {:?}",
-                t.v.map(|v| (v.x, v.y))
-            );
+            assert_eq!(got, want, "triangle {n}: {:?}", t.v.map(|v| (v.x, v.y)));
+            let below = mid as usize * w as usize;
+            let want_below: Vec<usize> = want.iter().copied().filter(|&i| i >= below).collect();
+            assert_eq!(from_mid, want_below, "triangle {n} from row {mid}");
             total += want.len();
         }
         assert!(total > 100_000, "{total}");
@@ -717,9 +703,10 @@ mod tests {
             row: 0,
             seen: Vec::new(),
         };
+        let mut walk = setup.walk(i64::from(t.rows[0]));
         for y in t.rows[0]..=t.rows[1] {
             rec.set_row(y as usize * w as usize);
-            setup.row(i64::from(y), 0, &mut rec, &mut Lanes::default());
+            setup.row(&mut walk, 0, &mut rec, &mut Lanes::default());
         }
         let at: std::collections::HashMap<usize, (Fragment, SurfaceDerivatives)> =
             rec.seen.iter().copied().collect();
