@@ -10,9 +10,10 @@ use glam::Vec2;
 
 use super::Target;
 use super::clip::{self, ClipVert, MAX_CLIPPED, Outcome};
+use super::pending::Pending;
 use super::pool::{Cut, Pool};
 use super::raster::{Lanes, PixelOp, RasterTri, ScreenVert, Setup};
-use super::shade::{BandRows, Counts, Coverage, Pending, Scratch, Shade};
+use super::shade::{BandRows, Counts, Coverage, Scratch, Shade};
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
 
 use crate::error::{Error, Location, Result};

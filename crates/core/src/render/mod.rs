@@ -22,6 +22,7 @@ mod clip;
 mod frame;
 mod layers;
 mod light;
+mod pending;
 mod pool;
 mod raster;
 mod shade;

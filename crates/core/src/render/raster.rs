@@ -226,6 +226,13 @@ pub(crate) trait PixelOp {
     /// Handles the fragment at column `x` of the current row; returns
     /// whether the pixel was shaded.
     fn pixel(&mut self, x: usize, model: u32, frag: &Fragment) -> bool;
+    /// Handles the covered pixels `x..x + n` of the current row (n ≤
+    /// [`LANES`]), their values in `lanes`, when the op [`PixelOp::needs`]
+    /// nothing more; returns how many were shaded.
+    #[inline]
+    fn pixels(&mut self, x: usize, n: usize, model: u32, lanes: &Lanes) -> u64 {
+        pixels_one_at_a_time(self, x, n, model, lanes)
+    }
     /// What fragments need besides.
     fn needs(&self) -> Needs {
         Needs::Plain
@@ -241,6 +248,20 @@ pub(crate) trait PixelOp {
     ) -> bool {
         self.pixel(x, model, frag)
     }
+}
+
+/// [`PixelOp::pixels`] by [`PixelOp::pixel`], lane by lane.
+#[inline]
+pub(crate) fn pixels_one_at_a_time<P: PixelOp + ?Sized>(
+    op: &mut P,
+    x: usize,
+    n: usize,
+    model: u32,
+    lanes: &Lanes,
+) -> u64 {
+    (0..n)
+        .map(|j| u64::from(op.pixel(x + j, model, &lanes.fragment(j))))
+        .sum()
 }
 
 /// Σ a_k·w_k over a triangle's three vertices.
@@ -439,27 +460,25 @@ impl Setup {
         while x <= hi {
             let n = ((hi - x + 1) as usize).min(LANES);
             self.lanes(&ev, &step, derivatives, lanes);
-            for j in 0..n {
-                let l = [lanes.l[0][j], lanes.l[1][j], lanes.l[2][j]];
-                let mut frag = Fragment {
-                    z: lanes.z[j],
-                    uv: Vec2::new(lanes.u[j], lanes.v[j]),
-                    d_dx: Vec2::new(lanes.du[0][j], lanes.dv[0][j]),
-                    d_dy: Vec2::new(lanes.du[1][j], lanes.dv[1][j]),
-                    shade: Vec2::new(lanes.shade[j], lanes.specular[j]),
-                    normal: if normal {
-                        self.unit_normal(lanes.inv[j], &l).0
+            if NEEDS == Needs::PLAIN {
+                // The eight at once (the op may test and queue them as
+                // vectors).
+                shaded += op.pixels(x as usize, n, model, lanes);
+            } else {
+                for j in 0..n {
+                    let l = [lanes.l[0][j], lanes.l[1][j], lanes.l[2][j]];
+                    let mut frag = lanes.fragment(j);
+                    if normal {
+                        frag.normal = self.unit_normal(lanes.inv[j], &l).0;
+                    }
+                    let xj = (x as usize) + j;
+                    shaded += u64::from(if surface {
+                        let derivatives = self.surface(l, &mut frag);
+                        op.pixel_on_surface(xj, model, &frag, &derivatives)
                     } else {
-                        Vec3::ZERO
-                    },
-                };
-                let xj = (x as usize) + j;
-                shaded += u64::from(if surface {
-                    let derivatives = self.surface(l, &mut frag);
-                    op.pixel_on_surface(xj, model, &frag, &derivatives)
-                } else {
-                    op.pixel(xj, model, &frag)
-                });
+                        op.pixel(xj, model, &frag)
+                    });
+                }
             }
             for k in 0..3 {
                 ev[k] += step[k] * n as i64;

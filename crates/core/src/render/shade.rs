@@ -13,10 +13,11 @@ use glam::{Vec2, Vec3};
 
 use super::bump::{height_change, perturb};
 use super::light::lit;
-use super::raster::{Fragment, Needs, PixelOp, SurfaceDerivatives};
+use super::pending::{BATCH, Pending};
+use super::raster::{Fragment, LANES, Lanes, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
-use crate::mapping::surface::{Eye, Surface};
+use crate::mapping::surface::Surface;
 use crate::sample::{Footprint, Sampler, div256_even};
 use crate::scene::Shading;
 
@@ -27,52 +28,6 @@ pub(super) struct BandRows<'a> {
     pub coverage: &'a mut [u16],
     /// Index of the current row's first pixel within the band.
     pub row: usize,
-}
-
-/// Pixels whose colour waits for one batch of sampling.
-pub(super) const BATCH: usize = 64;
-
-/// The fragments of the waiting pixels, all of one model.
-pub(super) struct Pending {
-    n: usize,
-    model: u32,
-    /// Pixel index within the band.
-    index: [usize; BATCH],
-    frag: [Fragment; BATCH],
-    /// Their surface derivatives (written only when the scene's layers
-    /// read the surface).
-    deriv: [SurfaceDerivatives; BATCH],
-    /// The surface at each, for the mappings of §4 (filled only for a
-    /// model whose layers read it; kept here so that a batch does not
-    /// clear it).
-    surface: [Surface; BATCH],
-}
-
-impl Pending {
-    pub(super) fn new() -> Self {
-        Self {
-            n: 0,
-            model: 0,
-            index: [0; BATCH],
-            frag: [Fragment::default(); BATCH],
-            deriv: [SurfaceDerivatives::default(); BATCH],
-            surface: [Surface::default(); BATCH],
-        }
-    }
-
-    /// Fills `surface[..n]` from the fragments of a band starting at row
-    /// `y0` of a `w`-pixel-wide frame seen by `eye`.
-    fn fill_surfaces(&mut self, n: usize, eye: &Eye, w: usize, y0: u32) {
-        for (((s, &i), f), d) in self.surface[..n]
-            .iter_mut()
-            .zip(&self.index)
-            .zip(&self.frag)
-            .zip(&self.deriv)
-        {
-            let (x, y) = (i % w, y0 as usize + i / w);
-            *s = eye.surface(x as f64 + 0.5, y as f64 + 0.5, f.z, d.dz, f.normal, d.dn);
-        }
-    }
 }
 
 /// A batch's working arrays, kept between batches so that none is
@@ -231,7 +186,6 @@ impl<S: Sampler> Shade<'_, '_, S> {
         }
         let pending = &self.pending;
         let surfaces = &pending.surface[..n];
-        let frags = &pending.frag[..n];
         let Scratch {
             color,
             texel,
@@ -261,8 +215,9 @@ impl<S: Sampler> Shade<'_, '_, S> {
                     let (w, h) = (tex.texture.width(), tex.texture.height());
                     match map {
                         None => {
-                            for (fp, frag) in fps.iter_mut().zip(frags) {
-                                *fp = footprint(layer, w, h, frag.uv, frag.d_dx, frag.d_dy);
+                            for (k, fp) in fps[..n].iter_mut().enumerate() {
+                                let (d_dx, d_dy) = pending.derivatives(k);
+                                *fp = footprint(layer, w, h, pending.uv(k), d_dx, d_dy);
                             }
                         }
                         Some(map) => {
@@ -386,20 +341,19 @@ impl<S: Sampler> Shade<'_, '_, S> {
         let model = &p.models[pending.model as usize];
         let (lighting, material) = (&p.lighting, &model.material);
         let (bumps, pattern) = (model.bumps, model.periodic.is_some());
-        let frags = &pending.frag[..n];
-        let pixels = pending.index[..n].iter().zip(frags).zip(color);
+        let pixels = pending.index[..n].iter().zip(&color[..n]);
         // The common cases in loops of their own.
         if !bumps && !pattern {
             match p.shading {
                 Shading::None => {
-                    for ((&i, _), &c) in pixels {
-                        self.rows.color[i] = c;
+                    for (&i, &c) in pixels {
+                        self.rows.color[i as usize] = c;
                     }
                     return;
                 }
                 Shading::Gouraud if material.specular <= 0.0 => {
-                    for ((&i, frag), &c) in pixels {
-                        self.rows.color[i] = lit(c, Vec2::new(frag.shade.x, 0.0));
+                    for (k, (&i, &c)) in pixels.enumerate() {
+                        self.rows.color[i as usize] = lit(c, Vec2::new(pending.shade(k).x, 0.0));
                     }
                     return;
                 }
@@ -413,7 +367,8 @@ impl<S: Sampler> Shade<'_, '_, S> {
             move || lighting.eye_from_pixel((i % w) as f32 + 0.5, (y0 + i / w) as f32 + 0.5)
         };
         for k in 0..n {
-            let (i, frag) = (pending.index[k], &pending.frag[k]);
+            // The interpolated normal, before any bump tilts it.
+            let (i, smooth) = (pending.index[k] as usize, pending.normal[k]);
             // The normal as the bump layers leave it, if they change it.
             let bumped = || -> Option<Vec3> {
                 if bumps {
@@ -429,19 +384,19 @@ impl<S: Sampler> Shade<'_, '_, S> {
                 }
                 Shading::None => Vec2::X,
                 Shading::Gouraud => {
-                    let mut light = frag.shade;
+                    let mut light = pending.shade(k);
                     if let Some(normal) = bumped() {
                         // The change the tilt makes to the light here (the
                         // eye's direction found once, if a highlight asks).
                         let mut eye = None;
                         let mut eye = || *eye.get_or_insert_with(to_eye(i));
                         let tilted = lighting.at(normal, &mut eye, material);
-                        light += tilted - lighting.at(frag.normal, &mut eye, material);
+                        light += tilted - lighting.at(smooth, &mut eye, material);
                     }
                     light
                 }
                 Shading::Phong => {
-                    let normal = bumped().unwrap_or(frag.normal);
+                    let normal = bumped().unwrap_or(smooth);
                     lighting.at(normal, to_eye(i), material)
                 }
             };
@@ -497,12 +452,35 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
         if self.pending.n == BATCH || (self.pending.n > 0 && self.pending.model != model) {
             self.flush();
         }
-        let q = &mut self.pending;
-        q.model = model;
-        q.index[q.n] = i;
-        q.frag[q.n] = *frag;
-        q.n += 1;
+        self.pending.model = model;
+        self.pending.push(i, frag);
         true
+    }
+
+    #[inline]
+    fn pixels(&mut self, x: usize, n: usize, model: u32, lanes: &Lanes) -> u64 {
+        let i = self.rows.row + x;
+        #[cfg(target_arch = "x86_64")]
+        if crate::sample::simd::avx2()
+            && let Some(depth) = self.rows.depth.get_mut(i..i + LANES)
+        {
+            let depth: &mut [f32; LANES] = depth.try_into().expect("eight");
+            // SAFETY: the CPU has AVX2.
+            let pass = unsafe { Pending::depth_test8(depth, lanes, n, self.depth_test) };
+            if self.depth_only || pass == 0 {
+                return u64::from(pass.count_ones());
+            }
+            let q = &self.pending;
+            if q.n + LANES > BATCH || (q.n > 0 && q.model != model) {
+                self.flush();
+            }
+            let q = &mut self.pending;
+            q.model = model;
+            // SAFETY: the CPU has AVX2; the queue has room for eight.
+            unsafe { q.push8(i, pass, lanes, S::NEEDS_DERIVATIVES) };
+            return u64::from(pass.count_ones());
+        }
+        super::raster::pixels_one_at_a_time(self, x, n, model, lanes)
     }
 }
 

@@ -4,7 +4,9 @@
 //! the same operations in AVX2 vectors, in the same order, so the same
 //! bits (no fused multiply-add).
 
-use super::{Setup, dot};
+use glam::{Vec2, Vec3};
+
+use super::{Fragment, Setup, dot};
 
 /// Pixels interpolated at a time.
 pub(crate) const LANES: usize = 8;
@@ -26,6 +28,21 @@ pub(crate) struct Lanes {
     pub dv: [[f32; LANES]; 2],
     pub shade: [f32; LANES],
     pub specular: [f32; LANES],
+}
+
+impl Lanes {
+    /// Lane `j`'s fragment (its normal zero).
+    #[inline]
+    pub(crate) fn fragment(&self, j: usize) -> Fragment {
+        Fragment {
+            z: self.z[j],
+            uv: Vec2::new(self.u[j], self.v[j]),
+            d_dx: Vec2::new(self.du[0][j], self.dv[0][j]),
+            d_dy: Vec2::new(self.du[1][j], self.dv[1][j]),
+            shade: Vec2::new(self.shade[j], self.specular[j]),
+            normal: Vec3::ZERO,
+        }
+    }
 }
 
 /// Lane offsets along the row.
@@ -168,8 +185,6 @@ impl Setup {
 
 #[cfg(test)]
 mod tests {
-    use glam::{Vec2, Vec3};
-
     use super::super::{RasterTri, ScreenVert};
     use super::*;
 
