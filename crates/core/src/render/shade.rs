@@ -245,7 +245,13 @@ impl<S: Sampler> Shade<'_, '_, S> {
                         let magnified = fps[..n].iter().filter(|fp| !fp.is_minified()).count();
                         self.counts.magnified += magnified as u64;
                     }
-                    tex.sample_batch(&self.sampler, layer.wrap, &fps[..n], &mut texel[..n]);
+                    // Padded with copies of the last footprint to whole
+                    // vector groups (their colours unused): cheaper than
+                    // a remainder one at a time.
+                    let m = tex.padded_len(&self.sampler, n).min(BATCH);
+                    let last = fps[n - 1];
+                    fps[n..m].fill(last);
+                    tex.sample_batch(&self.sampler, layer.wrap, &fps[..m], &mut texel[..m]);
                 }
                 Source::Irradiance(irradiance) => {
                     for (t, s) in texel.iter_mut().zip(surfaces) {

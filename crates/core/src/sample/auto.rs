@@ -176,6 +176,12 @@ impl Kernel for Auto {
         }
     }
 
+    /// A chunk that chose one filter takes its vector path whole.
+    #[inline]
+    fn lanes(&self, _: &Tables) -> usize {
+        crate::sample::simd::batch_lanes()
+    }
+
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         const CHUNK: usize = 64;
         for (fps, out) in fps.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {

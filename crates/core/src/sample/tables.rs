@@ -114,6 +114,16 @@ impl Tables {
             .then(|| Kernel::mean(sampler, self, wrap, fp))
     }
 
+    /// `n` rounded up to a whole number of `sampler`'s batch groups
+    /// ([`Kernel::lanes`]; filtering in another space goes one at a time).
+    #[must_use]
+    pub fn padded_len<S: Sampler>(&self, sampler: &S, n: usize) -> usize {
+        match &self.wide {
+            None => n.next_multiple_of(Kernel::lanes(sampler, self)),
+            Some(_) => n,
+        }
+    }
+
     /// `out[i]` = `sampler`'s colour over `fps[i]`, filtered in the
     /// tables' space.
     pub fn sample_batch<S: Sampler>(
@@ -186,6 +196,16 @@ pub(crate) trait Kernel: Sync {
         for (fp, o) in fps.iter().zip(out) {
             *o = self.sample(tex, wrap, fp);
         }
+    }
+
+    /// How many footprints [`Kernel::sample_batch`] takes at once: a batch
+    /// whose length is a multiple of this runs wholly on the vector path
+    /// (a caller pads its batch to one rather than leave a remainder to
+    /// the one-at-a-time path). 1 for filters without one.
+    #[inline]
+    fn lanes(&self, tex: &Tables) -> usize {
+        let _ = tex;
+        1
     }
 
     /// The tables the filter reads besides the texels.
@@ -329,5 +349,62 @@ impl Working {
         let lo = sampler.mean(&self.low, wrap, fp);
         let c = decode(self.space, [0, 1, 2].map(|k| 256.0 * hi[k] + lo[k]));
         [0, 1, 2].map(|k| c[k].clamp(self.range[k][0], self.range[k][1]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Tables;
+    use crate::color_space::FilterSpace;
+    use crate::sample::testing::random_texture;
+    use crate::sample::{Bilinear, Ewa, Filter, Point, Repeated, Sat, Trilinear, Wrap};
+
+    /// A batch padded to `padded_len` runs whole on the vector path: a
+    /// multiple of eight with AVX2 for the filters that have one (but
+    /// EWA), and no padding for those without or when another colour
+    /// space filters one at a time; and the padded batch's first colours
+    /// are the unpadded batch's.
+    #[test]
+    fn padding_reaches_whole_vector_groups_only_where_there_are_some() {
+        crate::sample::simd::require_avx2();
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let tex = random_texture(37, 29, &mut x);
+        let rgb = |f: &str| Tables::for_filter(tex.clone(), Filter::parse(f).unwrap());
+        let (tri, sat) = (rgb("trilinear"), rgb("sat"));
+        for n in 1..=64usize {
+            let up = n.next_multiple_of(8);
+            assert_eq!(rgb("point").padded_len(&Point, n), up);
+            assert_eq!(rgb("bilinear").padded_len(&Bilinear, n), up);
+            assert_eq!(tri.padded_len(&Trilinear, n), up);
+            assert_eq!(sat.padded_len(&Sat, n), up);
+            // EWA's lanes cost their footprints' areas: a padded group
+            // measured dearer than the remainder one at a time.
+            assert_eq!(rgb("ewa").padded_len(&Ewa, n), n);
+            assert_eq!(
+                rgb("ri2").padded_len(&Repeated::new(crate::sample::Order(2)), n),
+                n
+            );
+        }
+        let linear = Tables::for_layers(
+            tex.clone(),
+            Filter::parse("trilinear").unwrap(),
+            FilterSpace::Linear,
+            &[Wrap::Repeat],
+        );
+        assert_eq!(linear.padded_len(&Trilinear, 5), 5);
+        let fps: Vec<_> = (0..5)
+            .map(|k| crate::sample::Footprint {
+                s: 3.3 * k as f32,
+                t: 1.7 * k as f32,
+                d_dx: [2.5, 0.3],
+                d_dy: [-0.4, 3.1],
+            })
+            .collect();
+        let mut padded = fps.clone();
+        padded.resize(tri.padded_len(&Trilinear, 5), fps[4]);
+        let (mut a, mut b) = ([[0u8; 3]; 5], [[0u8; 3]; 8]);
+        tri.sample_batch(&Trilinear, Wrap::Repeat, &fps, &mut a);
+        tri.sample_batch(&Trilinear, Wrap::Repeat, &padded, &mut b);
+        assert_eq!(a[..], b[..5]);
     }
 }

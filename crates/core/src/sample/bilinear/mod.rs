@@ -27,6 +27,11 @@ impl Kernel for Bilinear {
         bilinear(&tex.texture, wrap, fp.s, fp.t)
     }
 
+    #[inline]
+    fn lanes(&self, _: &Tables) -> usize {
+        crate::sample::simd::batch_lanes()
+    }
+
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         bilinear_many(&tex.texture, wrap, fps, out);
     }

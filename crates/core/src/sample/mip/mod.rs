@@ -96,6 +96,11 @@ impl Kernel for Trilinear {
         [0, 1, 2].map(|c| (a[c] * fa + b[c] * fb) / 256.0)
     }
 
+    #[inline]
+    fn lanes(&self, _: &Tables) -> usize {
+        crate::sample::simd::batch_lanes()
+    }
+
     /// Eight at a time with AVX2 where the CPU has it.
     fn sample_batch(&self, tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         let Some(mips) = tables.mips.as_ref() else {

@@ -34,6 +34,11 @@ impl Kernel for Point {
         self.sample(tex, wrap, fp).map(f32::from)
     }
 
+    #[inline]
+    fn lanes(&self, _: &Tables) -> usize {
+        crate::sample::simd::batch_lanes()
+    }
+
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         let tex = &tex.texture;
         let words = tex.words();

@@ -215,6 +215,14 @@ impl Kernel for Sat {
         table.footprint_mean(tex, wrap, &table.way(wrap, fp), fp)
     }
 
+    #[inline]
+    fn lanes(&self, tables: &Tables) -> usize {
+        match &tables.sat {
+            Some(table) if table.sums.len() < 1 << 27 => crate::sample::simd::batch_lanes(),
+            _ => 1,
+        }
+    }
+
     /// Plans a group of footprints and asks for their table rows first,
     /// so that the memory reads of the group overlap; then evaluates.
     fn sample_batch(&self, tables: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {

@@ -30,6 +30,13 @@ pub(crate) fn avx2() -> bool {
     false
 }
 
+/// The group a vector batch path takes at once: eight with AVX2, else one
+/// (see [`Kernel::lanes`](crate::sample::tables::Kernel::lanes)).
+#[inline]
+pub(crate) fn batch_lanes() -> usize {
+    if avx2() { 8 } else { 1 }
+}
+
 /// For the unit tests that compare a vector path with its definition:
 /// fails, saying why, on a CPU without AVX2, rather than letting the test
 /// pass without comparing anything.
