@@ -75,18 +75,25 @@ fn short(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
 }
 
 /// The bilinear colours at eight positions (s, t) of `tex`, read as they
-/// come: the group body of [`short`], and the step other filters take per
-/// level or lane group.
+/// come: the group body of [`short`].
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(crate) fn bilinear8(tex: &Texture, wrap: Wrap, s: __m256, t: __m256, out: &mut [[u8; 3]; 8]) {
+fn bilinear8(tex: &Texture, wrap: Wrap, s: __m256, t: __m256, out: &mut [[u8; 3]; 8]) {
+    store_rgb(bilinear8_words(tex, wrap, s, t), out);
+}
+
+/// [`bilinear8`]'s colours as RGB0 words (red in the low byte): the step
+/// other filters take per level or lane group, computing on with them.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn bilinear8_words(tex: &Texture, wrap: Wrap, s: __m256, t: __m256) -> __m256i {
     let ((x, fu), (y, fv)) = (fixed8(s), fixed8(t));
     let pairs = match contiguous(x, y, tex.width() as i32, tex.height() as i32, wrap) {
         // SAFETY: the indices are from `contiguous`.
         Some(idx) => unsafe { fetch_inside(tex, &idx) },
         None => fetch_wrapped(tex, wrap, x, y),
     };
-    blend8(&pairs, fu, fv, out);
+    blend8_words(&pairs, fu, fv)
 }
 
 /// The texel indices and fractions [x, fu, y, fv] of eight footprints.
@@ -242,6 +249,13 @@ fn fetch_wrapped(tex: &Texture, wrap: Wrap, x: __m256i, y: __m256i) -> [__m128i;
 #[target_feature(enable = "avx2")]
 #[inline]
 fn blend8(pairs: &[__m128i; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8]) {
+    store_rgb(blend8_words(pairs, fu, fv), out);
+}
+
+/// [`blend8`]'s colours as RGB0 words.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn blend8_words(pairs: &[__m128i; 8], fu: __m256i, fv: __m256i) -> __m256i {
     // Weight pairs as 16-bit lanes: (256 − f, f).
     let pair = |f: __m256i| {
         _mm256_or_si256(
@@ -303,16 +317,22 @@ fn blend8(pairs: &[__m128i; 8], fu: __m256i, fv: __m256i, out: &mut [[u8; 3]; 8]
         ),
     ];
     // Words in sample order: 0 1 2 3 | 4 5 6 7.
-    let ordered = _mm256_packus_epi16(
+    _mm256_packus_epi16(
         _mm256_packus_epi32(rgb[0], rgb[1]),
         _mm256_packus_epi32(rgb[2], rgb[3]),
-    );
+    )
+}
+
+/// Eight RGB0 words (red in the low byte) to eight colours.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn store_rgb(words: __m256i, out: &mut [[u8; 3]; 8]) {
     // Four RGB0 words to twelve bytes per half.
     let squeeze = _mm256_setr_epi8(
         0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -128, -128, -128, -128, 0, 1, 2, 4, 5, 6, 8, 9, 10,
         12, 13, 14, -128, -128, -128, -128,
     );
-    let bytes = _mm256_shuffle_epi8(ordered, squeeze);
+    let bytes = _mm256_shuffle_epi8(words, squeeze);
     let mut staged = [0u8; 32];
     // SAFETY: `staged` is 32 bytes; storeu has no alignment need.
     unsafe { _mm256_storeu_si256(staged.as_mut_ptr().cast::<__m256i>(), bytes) };

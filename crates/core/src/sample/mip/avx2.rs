@@ -10,12 +10,12 @@
 use std::arch::x86_64::*;
 
 use super::super::Wrap;
-use super::super::bilinear::bilinear8;
+use super::super::bilinear::{bilinear8_words, store_rgb};
 use super::super::footprint::{Footprint, MAX_FOOTPRINT};
 use super::super::simd::lanes::{fields, lanes_i, minified, sq};
 use super::lod::{C1, C3, C5, C7, SQRT_HALF_BITS};
 use super::pyramid::MipPyramid;
-use super::{mix, sample_one};
+use super::sample_one;
 use crate::texture::Texture;
 
 /// `lod::width2` per lane.
@@ -56,6 +56,41 @@ fn lod256(x: __m256) -> __m256i {
     _mm256_cvttps_epi32(v)
 }
 
+/// `mix` per lane: each lane's colour on its level `code >> 8` (counted
+/// from `lo` in `at`, RGB0 words) blended with the next level's by the
+/// weight `code & 255`. A lane on the last level of `at` has weight 0
+/// (`trilinear_batch` samples the level past a weighed one), so its
+/// second colour is never weighed.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn mix8(at: [__m256i; 3], code: __m256i, lo: usize) -> __m256i {
+    let l = _mm256_sub_epi32(_mm256_srli_epi32::<8>(code), _mm256_set1_epi32(lo as i32));
+    let is = |k: i32| _mm256_cmpeq_epi32(l, _mm256_set1_epi32(k));
+    let a = _mm256_blendv_epi8(_mm256_blendv_epi8(at[0], at[1], is(1)), at[2], is(2));
+    let b = _mm256_blendv_epi8(at[1], at[2], _mm256_cmpgt_epi32(l, _mm256_setzero_si256()));
+    let byte = _mm256_set1_epi32(255);
+    let fb = _mm256_and_si256(code, byte);
+    let fa = _mm256_sub_epi32(_mm256_set1_epi32(256), fb);
+    let mut out = _mm256_setzero_si256();
+    for c in 0..3 {
+        let shift = _mm256_set1_epi64x(8 * c);
+        let channel =
+            |w: __m256i| _mm256_and_si256(_mm256_srl_epi32(w, _mm256_castsi256_si128(shift)), byte);
+        let t = _mm256_add_epi32(
+            _mm256_mullo_epi32(channel(a), fa),
+            _mm256_mullo_epi32(channel(b), fb),
+        );
+        // div256_even: (t + 127 + ((t >> 8) & 1)) >> 8.
+        let odd = _mm256_and_si256(_mm256_srli_epi32::<8>(t), _mm256_set1_epi32(1));
+        let r = _mm256_srli_epi32::<8>(_mm256_add_epi32(
+            _mm256_add_epi32(t, _mm256_set1_epi32(127)),
+            odd,
+        ));
+        out = _mm256_or_si256(out, _mm256_sll_epi32(r, _mm256_castsi256_si128(shift)));
+    }
+    out
+}
+
 /// `out[i]` = the trilinear colour of `fps[i]` on `base` and its pyramid,
 /// eight at a time (the last few one at a time).
 #[target_feature(enable = "avx2")]
@@ -78,12 +113,12 @@ pub(crate) fn trilinear_batch(
             _mm256_castps_si256(minified(v)),
             _mm256_min_epi32(lod256(width2([v[2], v[3], v[4], v[5]])), top),
         );
-        let code = lanes_i(code);
+        let codes = lanes_i(code);
         let level = |c: u32| (c >> 8) as usize;
-        let lo = code.iter().map(|&c| level(c)).min().unwrap_or(0);
-        let hi = code.iter().map(|&c| level(c)).max().unwrap_or(0);
+        let lo = codes.iter().map(|&c| level(c)).min().unwrap_or(0);
+        let hi = codes.iter().map(|&c| level(c)).max().unwrap_or(0);
         // The coarser level of the finest pair too, when it is weighed.
-        let last = if code.iter().any(|&c| level(c) == hi && c & 255 != 0) {
+        let last = if codes.iter().any(|&c| level(c) == hi && c & 255 != 0) {
             hi + 1
         } else {
             hi
@@ -94,21 +129,14 @@ pub(crate) fn trilinear_batch(
             }
             continue;
         }
-        let mut at = [[[0u8; 3]; 8]; 3];
-        for (l, colours) in (lo..=last).zip(&mut at) {
+        let mut at = [_mm256_setzero_si256(); 3];
+        for (l, words) in (lo..=last).zip(&mut at) {
             let (tex, [sx, sy]) = mips.scaled_level(base, l);
             let s = _mm256_mul_ps(v[0], _mm256_set1_ps(sx));
             let t = _mm256_mul_ps(v[1], _mm256_set1_ps(sy));
-            bilinear8(tex, wrap, s, t, colours);
+            *words = bilinear8_words(tex, wrap, s, t);
         }
-        for (j, (o, &c)) in o.iter_mut().zip(&code).enumerate() {
-            let (l, w) = (level(c) - lo, c & 255);
-            *o = if w == 0 {
-                at[l][j]
-            } else {
-                mix(at[l][j], at[l + 1][j], w)
-            };
-        }
+        store_rgb(mix8(at, code, lo), o);
     }
     for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
         *o = sample_one(base, mips, wrap, fp);
@@ -174,6 +202,79 @@ mod tests {
                         *o,
                         sample_one(&tex, &mips, wrap, fp),
                         "{wrap:?} {len} {fp:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Groups over three levels, each lane's level and weight chosen:
+    /// lanes on the coarsest level (weight 0, clamped or exact) beside
+    /// weighed ones two levels finer, magnified lanes among minified ones.
+    #[test]
+    fn avx2_trilinear_mixes_each_lane_on_its_own_levels() {
+        crate::sample::simd::require_avx2();
+        let mut x = 0x51_7cc1_b727_220a_u64;
+        let tex = random_texture(61, 37, &mut x);
+        let mips = MipPyramid::new(&tex);
+        let top = (mips.len() - 1) as f32;
+        // log2 of each lane's width in base texels.
+        let groups: [[f32; 8]; 4] = [
+            [
+                top - 2.0 + 0.5,
+                top,
+                top - 1.0 + 0.25,
+                top + 3.0,
+                top - 1.0,
+                top - 2.0 + 0.9,
+                top + 5.0,
+                top,
+            ],
+            [
+                top,
+                top - 2.0,
+                top - 2.0 + 0.125,
+                top - 1.0 + 0.75,
+                top + 1.0,
+                top - 2.0,
+                top,
+                top - 1.0,
+            ],
+            [
+                -1.0,
+                top - 2.0 + 0.5,
+                -3.0,
+                top - 1.0 + 0.5,
+                0.0,
+                top - 2.0,
+                -0.5,
+                top - 1.0,
+            ],
+            [1.0, 1.5, 2.0 + 0.25, 2.0, 1.0 + 0.99, -2.0, 3.0, 1.0 + 0.01],
+        ];
+        for wrap in [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror] {
+            for g in groups {
+                let fps: Vec<Footprint> = g
+                    .iter()
+                    .map(|&e| {
+                        let w = e.exp2();
+                        let mut at = |scale: f32| unit_f32(&mut x) * 3.0 * scale - scale;
+                        Footprint {
+                            s: at(61.0),
+                            t: at(37.0),
+                            d_dx: [w, 0.0],
+                            d_dy: [0.0, w],
+                        }
+                    })
+                    .collect();
+                let mut out = [[0u8; 3]; 8];
+                // SAFETY: require_avx2 passed.
+                unsafe { trilinear_batch(&tex, &mips, wrap, &fps, &mut out) };
+                for (o, fp) in out.iter().zip(&fps) {
+                    assert_eq!(
+                        *o,
+                        sample_one(&tex, &mips, wrap, fp),
+                        "{wrap:?} {g:?} {fp:?}"
                     );
                 }
             }
