@@ -152,9 +152,92 @@ pub(crate) fn lit(color: [u8; 3], light: Vec2) -> [u8; 3] {
     color.map(|v| div256_even(u32::from(v) * k + s).min(255) as u8)
 }
 
+/// `out[index[k]] = lit(color[k], (diffuse[k], 0))` for k < `n`, in
+/// order (a pixel twice in the batch ends with its later colour): Gouraud
+/// without a highlight, the common frame, eight at a time with AVX2.
+pub(crate) fn lit_diffuse(
+    n: usize,
+    index: &[u32],
+    diffuse: &[f32],
+    color: &[[u8; 3]],
+    out: &mut [[u8; 3]],
+) {
+    let mut done = 0;
+    #[cfg(target_arch = "x86_64")]
+    if crate::sample::simd::avx2() {
+        // SAFETY: the CPU has AVX2 (checked just now).
+        done = unsafe { lit_diffuse_avx2(n, index, diffuse, color, out) };
+    }
+    for k in done..n {
+        out[index[k] as usize] = lit(color[k], Vec2::new(diffuse[k], 0.0));
+    }
+}
+
+/// The whole groups of eight of [`lit_diffuse`]; returns how many pixels
+/// it wrote. A group of consecutive pixels is stored at once, any other
+/// lane by lane in order.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn lit_diffuse_avx2(
+    n: usize,
+    index: &[u32],
+    diffuse: &[f32],
+    color: &[[u8; 3]],
+    out: &mut [[u8; 3]],
+) -> usize {
+    #[allow(clippy::wildcard_imports)]
+    use std::arch::x86_64::*;
+
+    use crate::sample::simd::lanes::{lanes_i, load_f, load_i};
+    use crate::sample::simd::rgb::{channel, div256_even8, load_rgb, place, store_rgb};
+
+    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let mut k = 0;
+    while k + 8 <= n {
+        let words = load_rgb(color, k);
+        let x: &[f32; 8] = diffuse[k..k + 8]
+            .try_into()
+            .unwrap_or_else(|_| unreachable!());
+        // lit's clamp, + ½ and truncation; max maps NaN to 0, as `as u32`.
+        let x = _mm256_min_ps(
+            _mm256_max_ps(load_f(x), _mm256_setzero_ps()),
+            _mm256_set1_ps(MAX_INTENSITY),
+        );
+        let step = _mm256_cvttps_epi32(_mm256_add_ps(
+            _mm256_mul_ps(x, _mm256_set1_ps(256.0)),
+            _mm256_set1_ps(0.5),
+        ));
+        let mut lit = _mm256_setzero_si256();
+        for c in 0..3 {
+            let v = div256_even8(_mm256_mullo_epi32(channel(words, c), step));
+            lit = _mm256_or_si256(lit, place(_mm256_min_epi32(v, _mm256_set1_epi32(255)), c));
+        }
+        let at: &[u32; 8] = index[k..k + 8]
+            .try_into()
+            .unwrap_or_else(|_| unreachable!());
+        let at_v = load_i(&at.map(u32::cast_signed));
+        let first = at[0] as usize;
+        let run = _mm256_add_epi32(_mm256_set1_epi32(at[0].cast_signed()), iota);
+        let consecutive = _mm256_movemask_epi8(_mm256_cmpeq_epi32(at_v, run)) == -1;
+        match out.get_mut(first..first + 8) {
+            Some(row) if consecutive => {
+                let row: &mut [[u8; 3]; 8] = row.try_into().unwrap_or_else(|_| unreachable!());
+                store_rgb(lit, row);
+            }
+            _ => {
+                for (&i, w) in at.iter().zip(lanes_i(lit)) {
+                    out[i as usize] = [w as u8, (w >> 8) as u8, (w >> 16) as u8];
+                }
+            }
+        }
+        k += 8;
+    }
+    k
+}
+
 #[cfg(test)]
 mod tests {
-    use super::lit;
+    use super::{lit, lit_diffuse};
     use glam::Vec2;
 
     /// Every byte at every diffuse step up to 4 (exact in f32), with and
@@ -169,6 +252,51 @@ mod tests {
                     let want = exact.round_ties_even().min(255.0) as u8;
                     assert_eq!(lit([v; 3], light), [want; 3], "v {v}, k {k}, s {s}");
                 }
+            }
+        }
+    }
+
+    /// The batch equals `lit` pixel by pixel: whole groups and the rest,
+    /// runs of consecutive pixels and scattered ones, a pixel twice (the
+    /// later colour stays), intensities below 0, above 4, NaN, infinite.
+    #[test]
+    fn lit_diffuse_writes_what_lit_gives_one_at_a_time() {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let odd = [f32::NAN, f32::INFINITY, -f32::INFINITY, -0.5, 7.0, 4.0, 0.0];
+        for n in [0, 5, 8, 13, 56, 64] {
+            for scattered in [false, true] {
+                let index: Vec<u32> = (0..64u32)
+                    .map(|k| {
+                        if scattered && k % 5 == 3 {
+                            (next() % 300) as u32
+                        } else {
+                            100 + k
+                        }
+                    })
+                    .collect();
+                let diffuse: Vec<f32> = (0..64)
+                    .map(|k| {
+                        if k % 7 == 2 {
+                            odd[k % odd.len()]
+                        } else {
+                            (next() % 5000) as f32 / 1000.0 - 0.3
+                        }
+                    })
+                    .collect();
+                let color: Vec<[u8; 3]> =
+                    (0..64).map(|_| [0; 3].map(|_: u8| next() as u8)).collect();
+                let (mut got, mut want) = (vec![[1u8; 3]; 300], vec![[1u8; 3]; 300]);
+                lit_diffuse(n, &index, &diffuse, &color, &mut got);
+                for k in 0..n {
+                    want[index[k] as usize] = lit(color[k], Vec2::new(diffuse[k], 0.0));
+                }
+                assert_eq!(got, want, "n {n}, scattered {scattered}");
             }
         }
     }

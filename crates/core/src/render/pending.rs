@@ -84,6 +84,11 @@ impl Pending {
         )
     }
 
+    /// Gouraud's diffuse light of every slot.
+    pub(super) fn diffuse(&self) -> &[f32; BATCH] {
+        &self.shade[0]
+    }
+
     /// Its Gouraud light: diffuse and specular intensity.
     #[inline]
     pub(super) fn shade(&self, k: usize) -> Vec2 {

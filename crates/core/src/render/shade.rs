@@ -12,7 +12,7 @@
 use glam::{Vec2, Vec3};
 
 use super::bump::{height_change, perturb};
-use super::light::lit;
+use super::light::{lit, lit_diffuse};
 use super::pending::{BATCH, Pending};
 use super::raster::{Fragment, LANES, Lanes, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
@@ -358,9 +358,8 @@ impl<S: Sampler> Shade<'_, '_, S> {
                     return;
                 }
                 Shading::Gouraud if material.specular <= 0.0 => {
-                    for (k, (&i, &c)) in pixels.enumerate() {
-                        self.rows.color[i as usize] = lit(c, Vec2::new(pending.shade(k).x, 0.0));
-                    }
+                    let (index, diffuse) = (&pending.index, pending.diffuse());
+                    lit_diffuse(n, index, diffuse, color, self.rows.color);
                     return;
                 }
                 _ => {}

@@ -12,6 +12,7 @@ use super::super::Wrap;
 use super::scalar::{LIMIT, bilinear};
 
 use super::super::simd::lanes::{all_below, floor_clamped8, lanes_i, positions, row_major, wrap8};
+use super::super::simd::rgb::store_rgb;
 
 use super::super::footprint::Footprint;
 
@@ -321,24 +322,6 @@ fn blend8_words(pairs: &[__m128i; 8], fu: __m256i, fv: __m256i) -> __m256i {
         _mm256_packus_epi32(rgb[0], rgb[1]),
         _mm256_packus_epi32(rgb[2], rgb[3]),
     )
-}
-
-/// Eight RGB0 words (red in the low byte) to eight colours.
-#[target_feature(enable = "avx2")]
-#[inline]
-pub(crate) fn store_rgb(words: __m256i, out: &mut [[u8; 3]; 8]) {
-    // Four RGB0 words to twelve bytes per half.
-    let squeeze = _mm256_setr_epi8(
-        0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -128, -128, -128, -128, 0, 1, 2, 4, 5, 6, 8, 9, 10,
-        12, 13, 14, -128, -128, -128, -128,
-    );
-    let bytes = _mm256_shuffle_epi8(words, squeeze);
-    let mut staged = [0u8; 32];
-    // SAFETY: `staged` is 32 bytes; storeu has no alignment need.
-    unsafe { _mm256_storeu_si256(staged.as_mut_ptr().cast::<__m256i>(), bytes) };
-    let flat = out.as_flattened_mut();
-    flat[..12].copy_from_slice(&staged[..12]);
-    flat[12..].copy_from_slice(&staged[16..28]);
 }
 
 #[cfg(test)]

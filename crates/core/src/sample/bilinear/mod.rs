@@ -7,7 +7,7 @@ mod avx2;
 pub(crate) mod scalar;
 
 #[cfg(target_arch = "x86_64")]
-pub(crate) use avx2::{bilinear8_words, store_rgb};
+pub(crate) use avx2::bilinear8_words;
 
 use super::Wrap;
 use super::footprint::Footprint;

@@ -10,9 +10,10 @@
 use std::arch::x86_64::*;
 
 use super::super::Wrap;
-use super::super::bilinear::{bilinear8_words, store_rgb};
+use super::super::bilinear::bilinear8_words;
 use super::super::footprint::{Footprint, MAX_FOOTPRINT};
 use super::super::simd::lanes::{fields, lanes_i, minified, sq};
+use super::super::simd::rgb::{channel, div256_even8, place, store_rgb};
 use super::lod::{C1, C3, C5, C7, SQRT_HALF_BITS};
 use super::pyramid::MipPyramid;
 use super::sample_one;
@@ -68,25 +69,15 @@ fn mix8(at: [__m256i; 3], code: __m256i, lo: usize) -> __m256i {
     let is = |k: i32| _mm256_cmpeq_epi32(l, _mm256_set1_epi32(k));
     let a = _mm256_blendv_epi8(_mm256_blendv_epi8(at[0], at[1], is(1)), at[2], is(2));
     let b = _mm256_blendv_epi8(at[1], at[2], _mm256_cmpgt_epi32(l, _mm256_setzero_si256()));
-    let byte = _mm256_set1_epi32(255);
-    let fb = _mm256_and_si256(code, byte);
+    let fb = _mm256_and_si256(code, _mm256_set1_epi32(255));
     let fa = _mm256_sub_epi32(_mm256_set1_epi32(256), fb);
     let mut out = _mm256_setzero_si256();
     for c in 0..3 {
-        let shift = _mm256_set1_epi64x(8 * c);
-        let channel =
-            |w: __m256i| _mm256_and_si256(_mm256_srl_epi32(w, _mm256_castsi256_si128(shift)), byte);
         let t = _mm256_add_epi32(
-            _mm256_mullo_epi32(channel(a), fa),
-            _mm256_mullo_epi32(channel(b), fb),
+            _mm256_mullo_epi32(channel(a, c), fa),
+            _mm256_mullo_epi32(channel(b, c), fb),
         );
-        // div256_even: (t + 127 + ((t >> 8) & 1)) >> 8.
-        let odd = _mm256_and_si256(_mm256_srli_epi32::<8>(t), _mm256_set1_epi32(1));
-        let r = _mm256_srli_epi32::<8>(_mm256_add_epi32(
-            _mm256_add_epi32(t, _mm256_set1_epi32(127)),
-            odd,
-        ));
-        out = _mm256_or_si256(out, _mm256_sll_epi32(r, _mm256_castsi256_si128(shift)));
+        out = _mm256_or_si256(out, place(div256_even8(t), c));
     }
     out
 }

@@ -1,8 +1,11 @@
 //! What the vector paths share: the one CPU-feature check ([`avx2`]),
-//! prefetching, and (x86-64) the eight-lane helpers of `lanes`.
+//! prefetching, and (x86-64) the eight-lane helpers of `lanes` and the
+//! colour words of `rgb`.
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod lanes;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod rgb;
 
 /// Asks the cache for the line holding `p`: only a hint, which reads
 /// nothing and cannot fault, so any address will do (none is
