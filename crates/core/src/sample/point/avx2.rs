@@ -41,6 +41,39 @@ pub(crate) fn indices8(tex: &Texture, wrap: Wrap, fps: &[Footprint; 8], at: &mut
     true
 }
 
+/// The whole groups of eight of `Point::sample_batch`: indices by
+/// [`indices8`], texels by one gather (eight loads in flight at once);
+/// returns how many footprints it sampled (a group with a lane past
+/// [`REM8_LIMIT`] stops it, for the caller's one-at-a-time path).
+#[target_feature(enable = "avx2")]
+pub(crate) fn gathered(tex: &Texture, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) -> usize {
+    use super::super::simd::lanes::load_i;
+    use super::super::simd::rgb::store_rgb;
+    use std::arch::x86_64::_mm256_i32gather_epi32;
+    let words = tex.words();
+    let mut done = 0;
+    for (f, o) in fps.chunks_exact(8).zip(out.chunks_exact_mut(8)) {
+        let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
+        let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
+        let mut at = [0u32; 8];
+        if !indices8(tex, wrap, f, &mut at) {
+            break;
+        }
+        // SAFETY: the indices are within the texture (`indices8` wraps
+        // them into it), whose words are `words`; i32 lanes hold them, as
+        // they are below 2²⁶.
+        let texels = unsafe {
+            _mm256_i32gather_epi32::<4>(
+                words.as_ptr().cast::<i32>(),
+                load_i(&at.map(u32::cast_signed)),
+            )
+        };
+        store_rgb(texels, o);
+        done += 8;
+    }
+    done
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::index;

@@ -1,7 +1,8 @@
-//! The nearest texel (`point`). Batches work out a run's texel indices
-//! first (eight at a time with AVX2 where the CPU has it) and prefetch
-//! each texel [`AHEAD`] samples before reading it, so that cache misses at
-//! scattered positions overlap instead of coming one after another.
+//! The nearest texel (`point`). With AVX2 a batch takes eight texels at
+//! a time by one gather (`avx2.rs`); otherwise it works out a run's texel
+//! indices first and prefetches each texel [`AHEAD`] samples before
+//! reading it. Either way the cache misses at scattered positions overlap
+//! instead of coming one after another.
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -41,6 +42,14 @@ impl Kernel for Point {
 
     fn sample_batch(&self, tex: &Tables, wrap: Wrap, fps: &[Footprint], out: &mut [[u8; 3]]) {
         let tex = &tex.texture;
+        let mut fps = &fps[..fps.len().min(out.len())];
+        let mut out = out;
+        #[cfg(target_arch = "x86_64")]
+        if crate::sample::simd::avx2() {
+            // SAFETY: the CPU has AVX2 (checked just now).
+            let done = unsafe { avx2::gathered(tex, wrap, fps, out) };
+            (fps, out) = (&fps[done..], &mut out[done..]);
+        }
         let words = tex.words();
         for (f, o) in fps.chunks(RUN).zip(out.chunks_mut(RUN)) {
             let mut at = [0u32; RUN];
