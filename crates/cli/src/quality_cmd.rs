@@ -84,7 +84,8 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
     std::fs::create_dir_all(&heat_dir)
         .map_err(|e| Error::io(&heat_dir, "create the heat-map folder", e))?;
     let renderer = Renderer::new(args.threads);
-    // The peer first, so that its timings come from this run too.
+    // The peer first and again after txtmp's frames (below), so that its
+    // timings come from this run too and bracket txtmp's.
     let peer = match &args.peer {
         Some(_) => {
             eprintln!("running the llvmpipe peer (a few minutes)…");
@@ -101,6 +102,8 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
     let mut rows = Vec::with_capacity(total);
     let mut notes = Vec::new();
     let mut scratch = Vec::new();
+    // Each scene's name and reference kind, for its plot.
+    let mut plotted = Vec::new();
     for (k, path) in scenes.iter().enumerate() {
         let name = path
             .file_stem()
@@ -196,9 +199,32 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
             });
         }
         notes.extend(auto_verdicts(&name, &rows));
+        plotted.push((name, kind));
+    }
+    progress(total, total, "done");
+    eprintln!();
+    if !peer.is_empty() {
+        eprintln!("running the llvmpipe peer again, after txtmp's frames…");
+        let again = quality_peer::run_llvmpipe(
+            &args.peer_python,
+            &args.peer_script,
+            &args.output.join("peer").join("again"),
+            renderer.threads(),
+        )?;
+        let faster = quality_peer::faster(&peer, &again);
+        for r in &mut rows {
+            let Some(mode) = r.filter.strip_prefix("llvmpipe ") else {
+                continue;
+            };
+            if let Some(f) = faster.iter().find(|f| f.scene == r.scene && f.mode == mode) {
+                (r.ms, r.ns_per_pixel) = (f.ms, f.ns_per_pixel);
+            }
+        }
+    }
+    for (name, kind) in &plotted {
         let points: Vec<quality_plot::Point> = rows
             .iter()
-            .filter(|r| r.scene == name)
+            .filter(|r| r.scene == *name)
             .map(|r| quality_plot::Point {
                 label: &r.filter,
                 ms: r.ms,
@@ -208,8 +234,6 @@ pub fn run(args: &QualityArgs) -> txtmp_core::Result<()> {
         let title = format!("{name}: error against time ({kind} reference)");
         quality_plot::error_vs_time(&args.output.join(format!("{name}.png")), &title, &points)?;
     }
-    progress(total, total, "done");
-    eprintln!();
     let csv = csv(&rows);
     let md = markdown(&rows, &notes, renderer.threads(), args.frames);
     write_atomic(&args.output.join("results.csv"), csv.as_bytes())?;

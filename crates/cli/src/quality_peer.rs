@@ -56,6 +56,28 @@ pub fn run_llvmpipe(
     parse_runs(&text, out).map_err(|why| Error::input(Location::file(&json), why))
 }
 
+/// The peer's runs with, for each scene and mode, the faster of its two
+/// timings (`first` before txtmp's frames, `again` after): a slow spell
+/// of the machine during one of them does not count against the peer.
+/// Frames stay `first`'s; a run missing from `again` keeps its time.
+#[must_use]
+pub fn faster(first: &[PeerRun], again: &[PeerRun]) -> Vec<PeerRun> {
+    first
+        .iter()
+        .map(|f| {
+            let mut out = f.clone();
+            if let Some(a) = again
+                .iter()
+                .find(|a| a.scene == f.scene && a.mode == f.mode)
+                && a.ms < f.ms
+            {
+                (out.ms, out.ns_per_pixel) = (a.ms, a.ns_per_pixel);
+            }
+            out
+        })
+        .collect()
+}
+
 /// The textured runs of the peer's `run.json`, frames expected in `dir`.
 ///
 /// # Errors
@@ -122,7 +144,7 @@ pub fn load_frame(path: &Path, size: [u32; 2]) -> txtmp_core::Result<Vec<[u8; 3]
 mod tests {
     use std::path::Path;
 
-    use super::parse_runs;
+    use super::{PeerRun, faster, parse_runs};
 
     #[test]
     fn runs_parse_and_bad_results_are_named() {
@@ -151,6 +173,35 @@ mod tests {
             parse_runs("nope", Path::new("."))
                 .unwrap_err()
                 .contains("not JSON")
+        );
+    }
+
+    #[test]
+    fn the_faster_of_two_timings_counts_and_the_first_frames_stay() {
+        let run = |scene: &str, mode: &str, ms: f64, image: &str| PeerRun {
+            scene: scene.to_owned(),
+            mode: mode.to_owned(),
+            ms,
+            ns_per_pixel: ms * 2.0,
+            image: image.into(),
+        };
+        let first = [
+            run("peer_a", "nearest", 9.0, "a1.png"),
+            run("peer_a", "trilinear", 10.0, "b1.png"),
+            run("peer_b", "nearest", 5.0, "c1.png"),
+        ];
+        let again = [
+            run("peer_a", "nearest", 6.0, "a2.png"),
+            run("peer_a", "trilinear", 12.0, "b2.png"),
+        ];
+        let got = faster(&first, &again);
+        assert_eq!(
+            got,
+            [
+                run("peer_a", "nearest", 6.0, "a1.png"),
+                run("peer_a", "trilinear", 10.0, "b1.png"),
+                run("peer_b", "nearest", 5.0, "c1.png"),
+            ]
         );
     }
 }

@@ -55,7 +55,8 @@ pub fn table(runs: &[Run]) -> String {
     }
     format!(
         "\n## The race against llvmpipe\n\nEach txtmp filter's median frame time over its llvmpipe \
-         counterpart's, both timed in this run on the same threads, and its PSNR margin \
+         counterpart's, both timed in this run on the same threads (llvmpipe's the faster of \
+         two timings, one before txtmp's frames and one after), and its PSNR margin \
          (txtmp − llvmpipe) against the same reference.\n\n\
          | scene | txtmp | llvmpipe | txtmp ms | llvmpipe ms | ratio | target | PSNR margin dB |\n\
          |---|---|---|---:|---:|---:|---|---:|\n{lines}"
