@@ -18,6 +18,7 @@ use super::raster::{Fragment, LANES, Lanes, Needs, PixelOp, SurfaceDerivatives};
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
 use crate::mapping::surface::Surface;
+use crate::sample::simd::count_magnified;
 use crate::sample::{Footprint, Sampler, div256_even};
 use crate::scene::Shading;
 
@@ -242,8 +243,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
                     }
                     self.counts.samples += n as u64;
                     if S::NEEDS_DERIVATIVES {
-                        let magnified = fps[..n].iter().filter(|fp| !fp.is_minified()).count();
-                        self.counts.magnified += magnified as u64;
+                        self.counts.magnified += count_magnified(&fps[..n]) as u64;
                     }
                     // Padded with copies of the last footprint to whole
                     // vector groups (their colours unused): cheaper than

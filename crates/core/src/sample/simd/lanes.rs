@@ -101,6 +101,13 @@ pub(crate) fn minified(f: [__m256; 6]) -> __m256 {
     )
 }
 
+/// How many of eight footprints are minified.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn count_minified(fps: &[Footprint; 8]) -> usize {
+    _mm256_movemask_ps(minified(fields(fps))).count_ones() as usize
+}
+
 #[target_feature(enable = "avx2")]
 #[inline]
 pub(crate) fn lanes_f(v: __m256) -> [f32; 8] {

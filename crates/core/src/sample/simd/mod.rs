@@ -1,6 +1,6 @@
 //! What the vector paths share: the one CPU-feature check ([`avx2`]),
-//! prefetching, and (x86-64) the eight-lane helpers of `lanes` and the
-//! colour words of `rgb`.
+//! prefetching, the count of magnified footprints, and (x86-64) the
+//! eight-lane helpers of `lanes` and the colour words of `rgb`.
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod lanes;
@@ -40,6 +40,25 @@ pub(crate) fn batch_lanes() -> usize {
     if avx2() { 8 } else { 1 }
 }
 
+/// How many of `fps` are not [`is_minified`](super::Footprint::is_minified)
+/// (the frame's count of magnified samples), eight at a time with AVX2.
+#[must_use]
+pub(crate) fn count_magnified(fps: &[super::Footprint]) -> usize {
+    let mut rest = fps;
+    let mut count = 0;
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        let groups = fps.chunks_exact(8);
+        rest = groups.remainder();
+        for g in groups {
+            let g: &[super::Footprint; 8] = g.try_into().unwrap_or_else(|_| unreachable!());
+            // SAFETY: the CPU has AVX2 (checked just now).
+            count += 8 - unsafe { lanes::count_minified(g) };
+        }
+    }
+    count + rest.iter().filter(|fp| !fp.is_minified()).count()
+}
+
 /// For the unit tests that compare a vector path with its definition:
 /// fails, saying why, on a CPU without AVX2, rather than letting the test
 /// pass without comparing anything.
@@ -51,4 +70,49 @@ pub(crate) fn require_avx2() {
         "this test compares an AVX2 path with its definition and needs a CPU with AVX2; \
          skip it there with `--skip avx2`"
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::count_magnified;
+    use crate::sample::Footprint;
+    use crate::sample::testing::unit_f32;
+
+    /// The count is the one-at-a-time count: whole groups and the rest,
+    /// derivatives either side of one texel, NaN and infinite fields.
+    #[test]
+    fn count_magnified_counts_what_is_minified_refuses() {
+        let mut x = 0x0123_4567_89ab_cdef_u64;
+        let odd = [f32::NAN, f32::INFINITY, -f32::INFINITY, 1.0, -1.0, 0.0];
+        let fps: Vec<Footprint> = (0..203)
+            .map(|k| {
+                let mut d = || unit_f32(&mut x) * 2.4 - 1.2;
+                let mut fp = Footprint {
+                    s: d() * 50.0,
+                    t: d() * 50.0,
+                    d_dx: [d(), d()],
+                    d_dy: [d(), d()],
+                };
+                match k % 11 {
+                    2 => fp.s = odd[k % odd.len()],
+                    5 => fp.d_dx[1] = odd[k % odd.len()],
+                    7 => fp.d_dy[0] = odd[(k + 3) % odd.len()],
+                    9 => fp.t = odd[(k + 1) % odd.len()],
+                    _ => {}
+                }
+                fp
+            })
+            .collect();
+        let (mut magnified, mut minified) = (false, false);
+        for len in [0, 1, 7, 8, 9, 16, 63, 64, 203] {
+            let want = fps[..len].iter().filter(|fp| !fp.is_minified()).count();
+            magnified |= want > 0;
+            minified |= len > 0 && want < len;
+            assert_eq!(count_magnified(&fps[..len]), want, "len {len}");
+        }
+        assert!(
+            magnified && minified,
+            "the set holds magnified and minified footprints"
+        );
+    }
 }
