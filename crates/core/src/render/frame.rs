@@ -14,6 +14,7 @@ use super::pending::Pending;
 use super::pool::{Cut, Pool};
 use super::raster::{Lanes, PixelOp, RasterTri, ScreenVert, Setup};
 use super::shade::{BandRows, Counts, Coverage, Scratch, Shade};
+use super::target::fill_rgb;
 use super::{BAND_ROWS, Control, Prepared, RenderStats};
 
 use crate::error::{Error, Location, Result};
@@ -85,7 +86,7 @@ pub(super) fn render(
     stats.vertices_lit = transform_vertices(pool, p, &mut target.scratch.verts);
     let chunks = build_triangles(pool, p, target, &mut stats);
     if control.cancel.load(Ordering::Relaxed) {
-        target.color.fill(p.background);
+        fill_rgb(&mut target.color, p.background);
         target.depth.fill(0.0);
         stats.cancelled = true;
         return Ok(stats);
@@ -314,7 +315,7 @@ fn draw_bands(
     pool.for_each_chunk_mut(p.bands(), cuts, &|b, (color, depth, coverage)| {
         // Cleared here, just before its triangles are drawn into it (and
         // a band a cancel skips keeps the background).
-        color.fill(p.background);
+        fill_rgb(color, p.background);
         depth.fill(0.0);
         if control.cancel.load(Ordering::Relaxed) {
             return;

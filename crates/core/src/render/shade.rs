@@ -15,6 +15,7 @@ use super::bump::{height_change, perturb};
 use super::light::{lit, lit_diffuse};
 use super::pending::{BATCH, Pending};
 use super::raster::{Fragment, LANES, Lanes, Needs, PixelOp, SurfaceDerivatives};
+use super::target::fill_rgb;
 use super::{Prepared, PreparedLayer, Source};
 use crate::mapping::Lookups;
 use crate::mapping::surface::Surface;
@@ -195,7 +196,7 @@ impl<S: Sampler> Shade<'_, '_, S> {
             db,
             periodic,
         } = &mut self.scratch;
-        color[..n].fill(model.material.color);
+        fill_rgb(&mut color[..n], model.material.color);
         covered[..n].fill(true);
         if model.bumps {
             db[..n].fill(Vec2::ZERO);

@@ -6,6 +6,26 @@ use super::raster::RasterTri;
 use crate::error::{Error, Location, Result};
 use crate::limits::MAX_IMAGE_SIDE;
 
+/// Sets every pixel of `dst` to `c`: a byte fill (`memset`) for a grey,
+/// else one pixel copied to twice the span at each step (`memcpy`), both
+/// far quicker than storing three bytes a pixel.
+pub(crate) fn fill_rgb(dst: &mut [[u8; 3]], c: [u8; 3]) {
+    if c[0] == c[1] && c[1] == c[2] {
+        dst.as_flattened_mut().fill(c[0]);
+        return;
+    }
+    let Some(first) = dst.first_mut() else {
+        return;
+    };
+    *first = c;
+    let mut done = 1;
+    while done < dst.len() {
+        let n = done.min(dst.len() - done);
+        dst.copy_within(..n, done);
+        done += n;
+    }
+}
+
 /// Per-frame working memory, kept between frames.
 #[derive(Clone, Default)]
 pub(crate) struct Scratch {
@@ -120,4 +140,24 @@ pub fn check_size(width: u32, height: u32) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fill_rgb;
+
+    /// Every pixel is the colour, grey or not, at every length to past a
+    /// few doublings (and nothing is written past the slice).
+    #[test]
+    fn fill_rgb_sets_every_pixel_and_no_other() {
+        for c in [[0, 0, 0], [7, 7, 7], [1, 2, 3], [255, 0, 128]] {
+            for len in 0..70 {
+                let mut buf = vec![[9u8, 8, 7]; len + 2];
+                fill_rgb(&mut buf[1..=len], c);
+                assert_eq!(buf[0], [9, 8, 7]);
+                assert_eq!(buf[len + 1], [9, 8, 7]);
+                assert!(buf[1..=len].iter().all(|&p| p == c), "{c:?} {len}");
+            }
+        }
+    }
 }
