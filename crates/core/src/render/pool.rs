@@ -7,13 +7,16 @@
 //! a job is a pointer to a closure on the caller's stack, published under a
 //! mutex; `run` waits until every worker has let go of it before returning,
 //! which is what makes lending the pointer sound. Mutex and Condvar do not
-//! allocate.
+//! allocate. Between jobs a thread spins for up to [`SPIN`] before it
+//! sleeps: a frame's phases follow one another within microseconds, and
+//! a sleeping thread took 30–60 µs to wake here (a VM's vCPU).
 
 use std::marker::PhantomData;
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 /// The job lent to the workers: valid until `run` returns.
 #[derive(Clone, Copy)]
@@ -35,8 +38,27 @@ struct State {
     shutdown: bool,
 }
 
+/// How long a thread that waits for the next job, or for the workers to
+/// finish one, watches for it before sleeping.
+const SPIN: Duration = Duration::from_micros(100);
+
+/// Spins while `waiting()` holds, for up to [`SPIN`]; the mutex path
+/// decides after it either way.
+fn spin_while(waiting: impl Fn() -> bool) {
+    let start = Instant::now();
+    while waiting() && start.elapsed() < SPIN {
+        for _ in 0..64 {
+            std::hint::spin_loop();
+        }
+    }
+}
+
 struct Shared {
     state: Mutex<State>,
+    /// `State::generation` and `State::busy` as written last (under the
+    /// lock), for the spinning threads to watch without it.
+    published: AtomicU64,
+    running: AtomicUsize,
     start: Condvar,
     done: Condvar,
 }
@@ -85,6 +107,8 @@ impl Pool {
             }),
             start: Condvar::new(),
             done: Condvar::new(),
+            published: AtomicU64::new(0),
+            running: AtomicUsize::new(0),
         });
         let workers = (1..threads.max(1))
             .map(|_| {
@@ -125,9 +149,12 @@ impl Pool {
             s.job = Some(job);
             s.generation = s.generation.wrapping_add(1);
             s.busy = self.workers.len();
+            self.shared.running.store(s.busy, Ordering::Release);
+            self.shared.published.store(s.generation, Ordering::Release);
             self.shared.start.notify_all();
         }
         let mine = catch_unwind(AssertUnwindSafe(|| unsafe { drain(job) }));
+        spin_while(|| self.shared.running.load(Ordering::Acquire) > 0);
         let mut s = self.shared.lock();
         while s.busy > 0 {
             s = self
@@ -149,6 +176,7 @@ impl Pool {
 fn worker(shared: &Shared) {
     let mut seen = 0u64;
     loop {
+        spin_while(|| shared.published.load(Ordering::Acquire) == seen);
         let job = {
             let mut s = shared.lock();
             while s.generation == seen && !s.shutdown {
@@ -169,6 +197,7 @@ fn worker(shared: &Shared) {
         let mut s = shared.lock();
         s.panicked |= !ok;
         s.busy -= 1;
+        shared.running.store(s.busy, Ordering::Release);
         if s.busy == 0 {
             shared.done.notify_all();
         }
