@@ -114,8 +114,10 @@ impl Tables {
             .then(|| Kernel::mean(sampler, self, wrap, fp))
     }
 
-    /// `n` rounded up to a whole number of `sampler`'s batch groups
-    /// ([`Kernel::lanes`]; filtering in another space goes one at a time).
+    /// `n` rounded up to a whole number of the groups `sampler`'s batch
+    /// path takes at once (eight with AVX2 for most filters; filtering in
+    /// another space goes one at a time), so that a batch padded to it
+    /// leaves no remainder to the one-at-a-time path.
     #[must_use]
     pub fn padded_len<S: Sampler>(&self, sampler: &S, n: usize) -> usize {
         match &self.wide {
