@@ -188,10 +188,11 @@ fn lit_diffuse_avx2(
     #[allow(clippy::wildcard_imports)]
     use std::arch::x86_64::*;
 
-    use crate::sample::simd::lanes::{lanes_i, load_f, load_i};
+    use crate::sample::simd::lanes::{lane_index, lanes_i, load_f, load_i};
     use crate::sample::simd::rgb::{channel, div256_even8, load_rgb, place, store_rgb};
+    use crate::texture::unpack;
 
-    let iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let iota = lane_index();
     let mut k = 0;
     while k + 8 <= n {
         let words = load_rgb(color, k);
@@ -226,7 +227,7 @@ fn lit_diffuse_avx2(
             }
             _ => {
                 for (&i, w) in at.iter().zip(lanes_i(lit)) {
-                    out[i as usize] = [w as u8, (w >> 8) as u8, (w >> 16) as u8];
+                    out[i as usize] = unpack(w);
                 }
             }
         }
@@ -238,6 +239,7 @@ fn lit_diffuse_avx2(
 #[cfg(test)]
 mod tests {
     use super::{lit, lit_diffuse};
+    use crate::sample::testing::xorshift;
     use glam::Vec2;
 
     /// Every byte at every diffuse step up to 4 (exact in f32), with and
@@ -260,14 +262,10 @@ mod tests {
     /// runs of consecutive pixels and scattered ones, a pixel twice (the
     /// later colour stays), intensities below 0, above 4, NaN, infinite.
     #[test]
-    fn lit_diffuse_writes_what_lit_gives_one_at_a_time() {
+    fn avx2_lit_diffuse_writes_what_lit_gives_one_at_a_time() {
+        crate::sample::simd::require_avx2();
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut next = move || xorshift(&mut x);
         let odd = [f32::NAN, f32::INFINITY, -f32::INFINITY, -0.5, 7.0, 4.0, 0.0];
         for n in [0, 5, 8, 13, 56, 64] {
             for scattered in [false, true] {

@@ -127,6 +127,8 @@ impl Pending {
     ) -> u32 {
         #[allow(clippy::wildcard_imports)]
         use std::arch::x86_64::*;
+
+        use crate::sample::simd::lanes::lane_index;
         // SAFETY: eight floats each; loadu/storeu have no alignment need.
         let (d, z) = unsafe {
             (
@@ -136,7 +138,7 @@ impl Pending {
         };
         let valid = _mm256_castsi256_ps(_mm256_cmpgt_epi32(
             _mm256_set1_epi32(n as i32),
-            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+            lane_index(),
         ));
         let pass = if test {
             _mm256_and_ps(valid, _mm256_cmp_ps::<_CMP_NLE_UQ>(z, d))
@@ -156,6 +158,8 @@ impl Pending {
     pub(super) fn push8(&mut self, i: usize, pass: u32, lanes: &Lanes, derivatives: bool) {
         #[allow(clippy::wildcard_imports)]
         use std::arch::x86_64::*;
+
+        use crate::sample::simd::lanes::lane_index;
         debug_assert!(self.n + LANES <= BATCH && pass < 256);
         let k = self.n;
         // Lane j of the packed vector takes lane perm[j].
@@ -183,10 +187,7 @@ impl Pending {
             put(&mut self.d_dy[0], &lanes.du[1]);
             put(&mut self.d_dy[1], &lanes.dv[1]);
         }
-        let index = _mm256_add_epi32(
-            _mm256_set1_epi32(i as i32),
-            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-        );
+        let index = _mm256_add_epi32(_mm256_set1_epi32(i as i32), lane_index());
         // SAFETY: as above, eight u32 at k ≤ BATCH − 8.
         unsafe {
             _mm256_storeu_si256(
@@ -239,7 +240,7 @@ mod tests {
     }
 
     #[test]
-    fn depth_test8_passes_what_one_at_a_time_does() {
+    fn avx2_depth_test8_passes_what_one_at_a_time_does() {
         require_avx2();
         let depth = [0.5, 0.5, 0.5, 0.0, 1.0, f32::NAN, 0.25, 0.75];
         let z = [0.25, 0.5, 0.75, f32::NAN, 1.0, 0.5, -0.0, 0.8];
@@ -265,7 +266,7 @@ mod tests {
     }
 
     #[test]
-    fn push8_queues_the_passing_lanes_in_order_as_push_does() {
+    fn avx2_push8_queues_the_passing_lanes_in_order_as_push_does() {
         require_avx2();
         let (mut got, mut want) = (Pending::new(), Pending::new());
         let mut batch = 0;

@@ -174,6 +174,17 @@ fn footprint(layer: &PreparedLayer, w: u32, h: u32, st: Vec2, d_dx: Vec2, d_dy: 
 }
 
 impl<S: Sampler> Shade<'_, '_, S> {
+    /// Flushes the queue unless it has room for `count` more pixels of
+    /// `model` (a batch is of one model), and makes it that model's.
+    #[inline]
+    fn make_room(&mut self, model: u32, count: usize) {
+        let q = &self.pending;
+        if q.n + count > BATCH || (q.n > 0 && q.model != model) {
+            self.flush();
+        }
+        self.pending.model = model;
+    }
+
     /// Samples, blends, lights and writes the waiting pixels.
     pub(super) fn flush(&mut self) {
         let n = std::mem::take(&mut self.pending.n);
@@ -348,12 +359,11 @@ impl<S: Sampler> Shade<'_, '_, S> {
         let model = &p.models[pending.model as usize];
         let (lighting, material) = (&p.lighting, &model.material);
         let (bumps, pattern) = (model.bumps, model.periodic.is_some());
-        let pixels = pending.index[..n].iter().zip(&color[..n]);
         // The common cases in loops of their own.
         if !bumps && !pattern {
             match p.shading {
                 Shading::None => {
-                    for (&i, &c) in pixels {
+                    for (&i, &c) in pending.index[..n].iter().zip(&color[..n]) {
                         self.rows.color[i as usize] = c;
                     }
                     return;
@@ -455,10 +465,7 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
         if self.depth_only {
             return true;
         }
-        if self.pending.n == BATCH || (self.pending.n > 0 && self.pending.model != model) {
-            self.flush();
-        }
-        self.pending.model = model;
+        self.make_room(model, 1);
         self.pending.push(i, frag);
         true
     }
@@ -476,14 +483,9 @@ impl<S: Sampler> PixelOp for Shade<'_, '_, S> {
             if self.depth_only || pass == 0 {
                 return u64::from(pass.count_ones());
             }
-            let q = &self.pending;
-            if q.n + LANES > BATCH || (q.n > 0 && q.model != model) {
-                self.flush();
-            }
-            let q = &mut self.pending;
-            q.model = model;
+            self.make_room(model, LANES);
             // SAFETY: the CPU has AVX2; the queue has room for eight.
-            unsafe { q.push8(i, pass, lanes, S::NEEDS_DERIVATIVES) };
+            unsafe { self.pending.push8(i, pass, lanes, S::NEEDS_DERIVATIVES) };
             return u64::from(pass.count_ones());
         }
         super::raster::pixels_one_at_a_time(self, x, n, model, lanes)

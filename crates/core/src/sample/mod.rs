@@ -54,7 +54,7 @@ pub(crate) mod simd;
 mod supersample;
 mod tables;
 #[cfg(test)]
-mod testing;
+pub(crate) mod testing;
 mod wrap;
 
 pub use crate::color_space::FilterSpace;

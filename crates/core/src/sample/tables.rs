@@ -367,7 +367,7 @@ mod tests {
     /// space filters one at a time; and the padded batch's first colours
     /// are the unpadded batch's.
     #[test]
-    fn padding_reaches_whole_vector_groups_only_where_there_are_some() {
+    fn avx2_padding_reaches_whole_vector_groups_only_where_there_are_some() {
         crate::sample::simd::require_avx2();
         let mut x = 0x9e37_79b9_7f4a_7c15_u64;
         let tex = random_texture(37, 29, &mut x);

@@ -187,18 +187,14 @@ impl Setup {
 mod tests {
     use super::super::{RasterTri, ScreenVert};
     use super::*;
+    use crate::sample::testing::xorshift;
 
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx2_lanes_equal_the_scalar_definition() {
         crate::sample::simd::require_avx2();
         let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = || (xorshift(&mut seed) >> 11) as f64 / (1u64 << 53) as f64;
         let mut compared = 0;
         for n in 0..2000 {
             let v = [0, 1, 2].map(|_| ScreenVert {

@@ -8,7 +8,7 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::super::simd::lanes::{REM8_LIMIT, wrap8};
+use super::super::simd::lanes::{REM8_LIMIT, lane_index, wrap8};
 use super::super::{Wrap, wrap_index};
 use super::walk::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
 use crate::texture::Texture;
@@ -139,7 +139,7 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let (coarse, fine, floor) = factor_vectors();
     let (width, words) = (tex.width() as usize, tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
-    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let lane = lane_index();
     let i = _mm256_add_epi32(_mm256_set1_epi32(i0), lane);
     let inside = i0 >= 0 && (i1 as usize) < width && width >= LANES;
     // Inside: the eight columns read from `start`, lane l taking the one
@@ -201,7 +201,7 @@ fn rows8(
     let (coarse, fine, floor) = factor_vectors();
     let (width, words) = (tex.width(), tex.words());
     let ((i0, i1), (k0, k1)) = (e.cols, e.rows);
-    let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    let lane = lane_index();
     let (a, b, s) = (
         _mm256_set1_ps(e.a),
         _mm256_set1_ps(e.b),

@@ -192,6 +192,14 @@ fn general(table: &SumTable, tex: &Texture, wrap: Wrap, fp: &Footprint) -> [u8; 
     general_mean(table, tex, wrap, fp).map(round_byte)
 }
 
+/// Whether `sample_batch` takes `table` eight footprints at a time: the
+/// CPU has AVX2 and the table under 2²⁷ entries (its indices fit the
+/// vector path's lanes).
+#[inline]
+fn vector_path(table: &SumTable) -> bool {
+    crate::sample::simd::avx2() && table.sums.len() < 1 << 27
+}
+
 impl Kernel for Sat {
     const NEEDS_DERIVATIVES: bool = true;
 
@@ -218,7 +226,7 @@ impl Kernel for Sat {
     #[inline]
     fn lanes(&self, tables: &Tables) -> usize {
         match &tables.sat {
-            Some(table) if table.sums.len() < 1 << 27 => crate::sample::simd::batch_lanes(),
+            Some(table) if vector_path(table) => 8,
             _ => 1,
         }
     }
@@ -234,7 +242,7 @@ impl Kernel for Sat {
             return;
         };
         #[cfg(target_arch = "x86_64")]
-        if crate::sample::simd::avx2() && table.sums.len() < 1 << 27 {
+        if vector_path(table) {
             let scalar = |fp: &Footprint| self.sample(tables, wrap, fp);
             // SAFETY: the CPU has AVX2 (checked just now), and the table
             // has under 2²⁷ entries.

@@ -101,6 +101,13 @@ pub(crate) fn minified(f: [__m256; 6]) -> __m256 {
     )
 }
 
+/// Each lane's own index, 0 to 7.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn lane_index() -> __m256i {
+    _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)
+}
+
 /// How many of eight footprints are minified.
 #[target_feature(enable = "avx2")]
 #[inline]

@@ -81,7 +81,8 @@ mod tests {
     /// The count is the one-at-a-time count: whole groups and the rest,
     /// derivatives either side of one texel, NaN and infinite fields.
     #[test]
-    fn count_magnified_counts_what_is_minified_refuses() {
+    fn avx2_count_magnified_counts_what_is_minified_refuses() {
+        super::require_avx2();
         let mut x = 0x0123_4567_89ab_cdef_u64;
         let odd = [f32::NAN, f32::INFINITY, -f32::INFINITY, 1.0, -1.0, 0.0];
         let fps: Vec<Footprint> = (0..203)

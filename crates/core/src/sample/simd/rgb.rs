@@ -87,7 +87,7 @@ mod tests {
     /// a batch; and the vector rounding is the scalar one over the range
     /// the blends reach (and past it), odd and even quotients alike.
     #[test]
-    fn words_round_trip_and_round_as_the_scalar_steps() {
+    fn avx2_words_round_trip_and_round_as_the_scalar_steps() {
         require_avx2();
         let colors: Vec<[u8; 3]> = (0..64u32)
             .map(|k| [k * 7 % 256, k * 31 % 256, 255 - k * 3].map(|v| v as u8))
