@@ -64,29 +64,44 @@ pub(crate) enum Outcome {
     Crossing,
 }
 
-/// Classifies a triangle without clipping it. A triangle wholly outside
-/// the view volume proper (|x|, |y| ≤ w) is outside even within the guard
-/// band.
+/// A vertex's outcode: bit k (k < 6) when it is outside guard-band plane
+/// k (see [`distances`]), bit 6 + k when outside the view volume proper
+/// (|x|, |y| ≤ w) on side plane k = 2..6, and [`NAN`] when a distance is
+/// not a number. Computed once per vertex; [`classify`] combines three.
 #[inline]
-pub(crate) fn classify(v: &[ClipVert; 3], g: f32) -> Outcome {
-    let screen = v.map(|v| distances(v.pos, 1.0));
-    for k in 2..6 {
-        if screen.iter().all(|d| d[k] < 0.0) {
-            return Outcome::Outside;
+pub(crate) fn outcode(p: Vec4, g: f32) -> u16 {
+    let mut code = 0;
+    for (k, d) in distances(p, g).into_iter().enumerate() {
+        code |= u16::from(d < 0.0) << k;
+        if d.is_nan() {
+            code |= NAN;
         }
     }
-    let d = v.map(|v| distances(v.pos, g));
-    let mut crossing = false;
-    for k in 0..6 {
-        let outside = [d[0][k] < 0.0, d[1][k] < 0.0, d[2][k] < 0.0];
-        // NaN counts as outside, so a broken vertex never reaches setup.
-        let nan = d.iter().any(|d| d[k].is_nan());
-        if nan || outside.iter().all(|&o| o) {
-            return Outcome::Outside;
-        }
-        crossing |= outside.iter().any(|&o| o);
+    for (k, d) in distances(p, 1.0).into_iter().enumerate().skip(2) {
+        code |= u16::from(d < 0.0) << (6 + k);
     }
-    if crossing {
+    code
+}
+
+/// The outcode bit of a vertex with a distance that is not a number.
+const NAN: u16 = 1 << 15;
+/// The outcode bits of the guard-band planes.
+const GUARD: u16 = 0b11_1111;
+/// The outcode bits of the view volume's side planes.
+const SCREEN: u16 = 0b1111 << 8;
+
+/// Classifies a triangle from its vertices' [`outcode`]s without
+/// clipping it. A triangle wholly outside the view volume proper (|x|,
+/// |y| ≤ w) is outside even within the guard band; a vertex with a
+/// distance that is not a number makes it outside, so a broken vertex
+/// never reaches setup.
+#[inline]
+pub(crate) fn classify(codes: [u16; 3]) -> Outcome {
+    let all = codes[0] & codes[1] & codes[2];
+    let any = codes[0] | codes[1] | codes[2];
+    if all & (GUARD | SCREEN) != 0 || any & NAN != 0 {
+        Outcome::Outside
+    } else if any & GUARD != 0 {
         Outcome::Crossing
     } else {
         Outcome::Inside
@@ -134,4 +149,83 @@ pub(crate) fn clip(v: &[ClipVert; 3], g: f32, out: &mut [ClipVert; MAX_CLIPPED])
     }
     out[..n].copy_from_slice(&a[..n]);
     n
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::Vec4;
+
+    use super::{Outcome, classify, distances, outcode};
+    use crate::sample::testing::xorshift;
+
+    /// The classification written out plane by plane on the three
+    /// vertices (the rule before outcodes): the independent truth.
+    fn classify_directly(v: &[Vec4; 3], g: f32) -> Outcome {
+        let screen = v.map(|p| distances(p, 1.0));
+        for k in 2..6 {
+            if screen.iter().all(|d| d[k] < 0.0) {
+                return Outcome::Outside;
+            }
+        }
+        let d = v.map(|p| distances(p, g));
+        let mut crossing = false;
+        for k in 0..6 {
+            let outside = [d[0][k] < 0.0, d[1][k] < 0.0, d[2][k] < 0.0];
+            let nan = d.iter().any(|d| d[k].is_nan());
+            if nan || outside.iter().all(|&o| o) {
+                return Outcome::Outside;
+            }
+            crossing |= outside.iter().any(|&o| o);
+        }
+        if crossing {
+            Outcome::Crossing
+        } else {
+            Outcome::Inside
+        }
+    }
+
+    #[test]
+    fn outcodes_classify_as_the_planes_do() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let specials = [
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+            0.0,
+            -0.0,
+            1e30,
+            -1e30,
+        ];
+        let mut seen = [0usize; 3];
+        for _ in 0..200_000 {
+            let near = xorshift(&mut state).is_multiple_of(2);
+            let mut coord = || {
+                let r = xorshift(&mut state);
+                if r.is_multiple_of(40) {
+                    specials[(r >> 8) as usize % specials.len()]
+                } else {
+                    // Mostly near the volume, so all outcomes occur.
+                    ((r >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0) as f32
+                }
+            };
+            // Half the triangles near the volume: |x|, |y| ≲ 1.2·w and
+            // z ≈ 0..w, so that inside ones are common.
+            let v = [0; 3].map(|_| {
+                let p = Vec4::new(coord(), coord(), coord(), coord());
+                if near {
+                    let w = p.w.abs() + 0.5;
+                    Vec4::new(p.x * 0.4 * w, p.y * 0.4 * w, (p.z + 3.0) / 5.5 * w, w)
+                } else {
+                    p
+                }
+            });
+            for g in [1.0, 2.0, 63.0] {
+                let want = classify_directly(&v, g);
+                let got = classify(v.map(|p| outcode(p, g)));
+                assert_eq!(got, want, "{v:?} with guard band {g}");
+                seen[want as usize] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 1000), "outcomes seen: {seen:?}");
+    }
 }

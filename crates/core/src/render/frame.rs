@@ -83,7 +83,7 @@ pub(super) fn render(
         ..RenderStats::default()
     };
 
-    stats.vertices_lit = transform_vertices(pool, p, &mut target.scratch.verts);
+    stats.vertices_lit = transform_vertices(pool, p, &mut target.scratch);
     let chunks = build_triangles(pool, p, target, &mut stats);
     if control.cancel.load(Ordering::Relaxed) {
         fill_rgb(&mut target.color, p.background);
@@ -108,21 +108,35 @@ pub(super) fn render(
 }
 
 /// Phase 1: every vertex to clip space, with its Gouraud light when the
-/// frame shows it; returns the vertices lit.
-fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) -> u64 {
+/// frame shows it, its outcode and its projection (used by the triangles
+/// that need no clipping); returns the vertices lit.
+fn transform_vertices(pool: &Pool, p: &Prepared, s: &mut super::target::Scratch) -> u64 {
     let total = *p.vertex_start.last().unwrap_or(&0);
-    verts.resize(total, ClipVert::default());
+    s.verts.resize(total, ClipVert::default());
+    s.screen.resize(total, ScreenVert::default());
+    s.codes.resize(total, 0);
     let clip_from_world = p.view.clip_from_world.as_mat4();
+    let [w, h] = p.view.size;
+    let g = guard_band(w, h);
     // A wireframe shows no shading.
     let lit = p.shading == Shading::Gouraud && p.mode != Mode::Wireframe;
-    let chunks = Cut::new(verts, VERTEX_CHUNK);
-    pool.for_each_chunk_mut(total.div_ceil(VERTEX_CHUNK), chunks, &|c, out| {
+    let chunks = (
+        Cut::new(&mut s.verts, VERTEX_CHUNK),
+        Cut::new(&mut s.screen, VERTEX_CHUNK),
+        Cut::new(&mut s.codes, VERTEX_CHUNK),
+    );
+    pool.for_each_chunk_mut(total.div_ceil(VERTEX_CHUNK), chunks, &|c,
+                                                                    (
+        verts,
+        screen,
+        codes,
+    )| {
         let start = c * VERTEX_CHUNK;
         let mut m = model_of(&p.vertex_start, start);
-        for (k, o) in out.iter_mut().enumerate() {
-            let g = start + k;
-            advance(&p.vertex_start, &mut m, g);
-            let v = &p.models[m].mesh.vertices[g - p.vertex_start[m]];
+        for (k, ((o, sv), code)) in verts.iter_mut().zip(screen).zip(codes).enumerate() {
+            let g_index = start + k;
+            advance(&p.vertex_start, &mut m, g_index);
+            let v = &p.models[m].mesh.vertices[g_index - p.vertex_start[m]];
             let shade = if lit {
                 let l = &p.lighting;
                 l.at(
@@ -139,6 +153,8 @@ fn transform_vertices(pool: &Pool, p: &Prepared, verts: &mut Vec<ClipVert>) -> u
                 shade,
                 normal: v.normal,
             };
+            *code = clip::outcode(o.pos, g);
+            *sv = ScreenVert::project(o, w, h);
         }
     });
     if lit { total as u64 } else { 0 }
@@ -160,7 +176,7 @@ fn build_triangles(
     if scratch.chunks.len() < count {
         scratch.chunks.resize_with(count, Vec::new);
     }
-    let verts = &scratch.verts;
+    let (verts, screen, codes) = (&scratch.verts, &scratch.screen, &scratch.codes);
     let lists = Cut::new(&mut scratch.chunks[..count], 1);
     let [outside, culled, clipped, drawn, empty] = [0; 5].map(AtomicU64::new);
     pool.for_each_chunk_mut(count, lists, &|c, list| {
@@ -175,19 +191,26 @@ fn build_triangles(
             advance(&p.triangle_start, &mut m, t);
             let base = p.vertex_start[m];
             let tri = p.models[m].mesh.triangles[t - p.triangle_start[m]];
-            let cv = tri.map(|i| verts[base + i as usize]);
-            let n = match clip::classify(&cv, g) {
+            let at = tri.map(|i| base + i as usize);
+            let mut sv = [ScreenVert::default(); MAX_CLIPPED];
+            let n = match clip::classify(at.map(|i| codes[i])) {
                 Outcome::Outside => {
                     local[0] += 1;
                     continue;
                 }
                 Outcome::Inside => {
-                    poly[..3].copy_from_slice(&cv);
+                    for (s, &i) in sv.iter_mut().zip(&at) {
+                        *s = screen[i];
+                    }
                     3
                 }
                 Outcome::Crossing => {
                     local[2] += 1;
-                    clip::clip(&cv, g, &mut poly)
+                    let n = clip::clip(&at.map(|i| verts[i]), g, &mut poly);
+                    for (s, v) in sv.iter_mut().zip(&poly[..n]) {
+                        *s = ScreenVert::project(v, w, h);
+                    }
+                    n
                 }
             };
             if n < 3 {
@@ -195,10 +218,6 @@ fn build_triangles(
                 continue;
             }
             let before = list.len();
-            let mut sv = [ScreenVert::default(); MAX_CLIPPED];
-            for (s, v) in sv.iter_mut().zip(&poly[..n]) {
-                *s = ScreenVert::project(v, w, h);
-            }
             let mut back = false;
             for k in 1..n - 1 {
                 let v = [sv[0], sv[k], sv[k + 1]];

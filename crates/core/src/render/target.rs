@@ -31,6 +31,10 @@ pub(crate) fn fill_rgb(dst: &mut [[u8; 3]], c: [u8; 3]) {
 pub(crate) struct Scratch {
     /// Clip-space vertices of every model, concatenated.
     pub verts: Vec<super::clip::ClipVert>,
+    /// Each vertex's projection (meaningful where it is in front of the eye).
+    pub screen: Vec<super::raster::ScreenVert>,
+    /// Each vertex's outcode (`clip::outcode`).
+    pub codes: Vec<u16>,
     /// Triangles after culling and clipping, one list per geometry chunk.
     pub chunks: Vec<Vec<RasterTri>>,
     /// Draw order as (chunk, index) pairs: chunk order, or painter's
