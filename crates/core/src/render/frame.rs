@@ -278,11 +278,25 @@ fn bin(p: &Prepared, s: &mut super::target::Scratch, chunks: usize) {
         }
     }
     let band_of = |row: i32| (row as u32 / BAND_ROWS) as usize;
+    // A triangle's bands: those of the rows whose centres it may cover,
+    // or for a wireframe those its edges can ink (the rows its corners'
+    // y run through), so that each band sees every edge that reaches
+    // it, wherever the band boundaries fall.
+    let last_row = p.view.size[1] as i32 - 1;
+    let wire = p.mode == Mode::Wireframe;
+    let bands_of = |t: &RasterTri| {
+        let [first, last] = if wire {
+            let ys = t.v.map(|v| v.y >> super::raster::SUBPIXEL);
+            [ys.into_iter().min(), ys.into_iter().max()].map(|y| y.unwrap_or(0).clamp(0, last_row))
+        } else {
+            t.rows
+        };
+        band_of(first)..=band_of(last)
+    };
     s.bin_start.clear();
     s.bin_start.resize(bands + 1, 0);
     for &(c, i) in &s.order {
-        let t = &s.chunks[c as usize][i as usize];
-        for b in band_of(t.rows[0])..=band_of(t.rows[1]) {
+        for b in bands_of(&s.chunks[c as usize][i as usize]) {
             s.bin_start[b + 1] += 1;
         }
     }
@@ -292,8 +306,7 @@ fn bin(p: &Prepared, s: &mut super::target::Scratch, chunks: usize) {
     s.bin.clear();
     s.bin.resize(s.bin_start[bands] as usize, (0, 0));
     for &(c, i) in &s.order {
-        let t = &s.chunks[c as usize][i as usize];
-        for b in band_of(t.rows[0])..=band_of(t.rows[1]) {
+        for b in bands_of(&s.chunks[c as usize][i as usize]) {
             s.bin[s.bin_start[b] as usize] = (c, i);
             s.bin_start[b] += 1;
         }
@@ -447,9 +460,13 @@ fn band<'t, P: PixelOp>(
     let mut n = 0;
     let mut lanes = Lanes::default();
     for t in tris {
-        let setup = Setup::new(t, w, perspective);
         let first = (t.rows[0] as u32).max(y0);
         let last = (t.rows[1] as u32).min(y1 - 1);
+        if first > last {
+            // Binned for its edges only (a wireframe).
+            continue;
+        }
+        let setup = Setup::new(t, w, perspective);
         let mut walk = setup.walk(i64::from(first));
         for y in first..=last {
             op.set_row(((y - y0) * w) as usize);
