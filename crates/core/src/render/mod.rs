@@ -8,7 +8,7 @@
 //! has seen the scene: its working memory lives in the target and keeps
 //! its capacity. It runs in four phases on the renderer's threads —
 //! vertices, then triangles (cull, clip, project) in fixed chunks, then a
-//! serial binning into 16-row bands, then the bands — and every result is
+//! serial binning into 32-row bands, then the bands — and every result is
 //! independent of the thread count, so frames are bit-identical for any.
 //!
 //! Its files are the stages in order: `clip` (homogeneous clipping),
@@ -47,7 +47,7 @@ use pool::Pool;
 use raster::Needs;
 
 /// Rows per band: the unit of parallel work and of progress.
-pub const BAND_ROWS: u32 = 16;
+pub const BAND_ROWS: u32 = 32;
 
 /// What a frame did, for tests and `--verbose`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
