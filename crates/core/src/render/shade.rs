@@ -155,21 +155,29 @@ fn blend(below: [u8; 3], new: [u8; 3], keep: u32) -> [u8; 3] {
     out
 }
 
-/// The footprint of `layer` at texture coordinates `st` with derivatives
-/// `d_dx`, `d_dy` (per unit texture), in that texture's texels.
+/// The position in texels of `layer`'s `w × h` texture at texture
+/// coordinates `st`, and the texels per unit texture along s and t.
 #[inline]
-fn footprint(layer: &PreparedLayer, w: u32, h: u32, st: Vec2, d_dx: Vec2, d_dy: Vec2) -> Footprint {
+fn position(layer: &PreparedLayer, w: u32, h: u32, st: Vec2) -> ([f32; 2], [f32; 2]) {
     let (sw, sh) = (layer.repeat[0] * w as f32, layer.repeat[1] * h as f32);
     let (t, dir) = if layer.flip_v {
         (1.0 - st.y, -1.0)
     } else {
         (st.y, 1.0)
     };
+    ([st.x * sw, t * sh], [sw, dir * sh])
+}
+
+/// The footprint of `layer` at texture coordinates `st` with derivatives
+/// `d_dx`, `d_dy` (per unit texture), in that texture's texels.
+#[inline]
+fn footprint(layer: &PreparedLayer, w: u32, h: u32, st: Vec2, d_dx: Vec2, d_dy: Vec2) -> Footprint {
+    let ([s, t], [ds, dt]) = position(layer, w, h, st);
     Footprint {
-        s: st.x * sw,
-        t: t * sh,
-        d_dx: [d_dx.x * sw, dir * d_dx.y * sh],
-        d_dy: [d_dy.x * sw, dir * d_dy.y * sh],
+        s,
+        t,
+        d_dx: [d_dx.x * ds, d_dx.y * dt],
+        d_dy: [d_dy.x * ds, d_dy.y * dt],
     }
 }
 
@@ -227,6 +235,14 @@ impl<S: Sampler> Shade<'_, '_, S> {
                     let tex = &self.p.textures[*texture];
                     let (w, h) = (tex.texture.width(), tex.texture.height());
                     match map {
+                        // Where nothing reads the derivatives, only the
+                        // position is set (what the footprints hold past it
+                        // is stale and unread).
+                        None if !derivatives => {
+                            for (k, fp) in fps[..n].iter_mut().enumerate() {
+                                [fp.s, fp.t] = position(layer, w, h, pending.uv(k)).0;
+                            }
+                        }
                         None => {
                             for (k, fp) in fps[..n].iter_mut().enumerate() {
                                 let (d_dx, d_dy) = pending.derivatives(k);
