@@ -9,7 +9,7 @@ use super::raster::{Fragment, LANES, Lanes, SurfaceDerivatives};
 use crate::mapping::surface::{Eye, Surface};
 
 /// Pixels whose colour waits for one batch of sampling.
-pub(super) const BATCH: usize = 64;
+pub(super) const BATCH: usize = 256;
 
 /// The fragments of the waiting pixels, all of one model.
 pub(super) struct Pending {
@@ -270,7 +270,9 @@ mod tests {
         require_avx2();
         let (mut got, mut want) = (Pending::new(), Pending::new());
         let mut batch = 0;
-        for pass in 0..256u32 {
+        // Every mask of eight lanes, over and over: many whole batches.
+        for round in 0..2048u32 {
+            let pass = round % 256;
             if got.n + LANES > BATCH {
                 assert_eq!(got.n, want.n);
                 let n = got.n;
@@ -284,8 +286,8 @@ mod tests {
                 (got.n, want.n) = (0, 0);
                 batch += 1;
             }
-            let i = 3 + pass as usize * 5;
-            let lanes = lanes_with(std::array::from_fn(|j| j as f32), pass as f32);
+            let i = 3 + round as usize * 5;
+            let lanes = lanes_with(std::array::from_fn(|j| j as f32), round as f32);
             // SAFETY: checked above.
             unsafe { got.push8(i, pass, &lanes, true) };
             for j in (0..LANES).filter(|j| pass & (1 << j) != 0) {
