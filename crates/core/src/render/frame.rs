@@ -22,9 +22,9 @@ use crate::sample::{Sampler, WithSampler};
 use crate::scene::{Hidden, Mode, Shading};
 
 /// Vertices per task of the vertex phase.
-const VERTEX_CHUNK: usize = 16_384;
+const VERTEX_CHUNK: usize = 4_096;
 /// Triangles per task of the triangle phase.
-const TRIANGLE_CHUNK: usize = 8_192;
+const TRIANGLE_CHUNK: usize = 4_096;
 
 /// What the band phase does at each pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
