@@ -299,22 +299,31 @@ struct EdgeWalk {
     excess: i64,
     /// The step along y as ⌊dy/|s|⌋ and its remainder.
     carry: (i64, i64),
+    /// |s|, or `i64::MAX` where s = 0 (so the excess never overflows and
+    /// the end stays put).
+    size: i64,
+    /// How the end moves per unit of carry: −1 (s > 0), 1 (s < 0), 0.
+    sign: i64,
 }
 
 impl Walk {
     /// The current row's covered span `lo..=hi` with the edge values at
-    /// `lo` (`None` if it has none), moving on to the next row.
+    /// `lo` (`None` if it has none), moving on to the next row. Branch
+    /// free per edge (selects), as the edges' kinds change from one
+    /// small triangle to the next.
     #[inline]
     fn next(&mut self) -> Option<(i64, i64, [i64; 3])> {
         let (mut lo, mut hi) = (0, self.width);
         for e in &self.edges {
-            if e.step > 0 {
-                lo = lo.max(e.end);
-            } else if e.step < 0 {
-                hi = hi.min(e.end);
-            } else if e.at + e.bias < 0 {
-                hi = -1;
-            }
+            lo = lo.max(if e.step > 0 { e.end } else { i64::MIN });
+            let bound = if e.step < 0 {
+                e.end
+            } else if e.step == 0 && e.at + e.bias < 0 {
+                -1
+            } else {
+                i64::MAX
+            };
+            hi = hi.min(bound);
         }
         let span = (lo <= hi).then(|| {
             let ev = self.edges.map(|e| e.at + e.step * lo);
@@ -322,14 +331,11 @@ impl Walk {
         });
         for e in &mut self.edges {
             e.at += e.dy;
-            if e.step != 0 {
-                let (q, r) = e.carry;
-                let x = e.excess + r;
-                let over = x >= e.step.abs();
-                e.excess = if over { x - e.step.abs() } else { x };
-                let moved = q + i64::from(over);
-                e.end += if e.step > 0 { -moved } else { moved };
-            }
+            let (q, r) = e.carry;
+            let x = e.excess + r;
+            let over = x >= e.size;
+            e.excess = if over { x - e.size } else { x };
+            e.end += e.sign * (q + i64::from(over));
         }
         span
     }
@@ -502,6 +508,7 @@ impl Setup {
                     bias: e.bias,
                     step,
                     dy,
+                    size: i64::MAX,
                     ..EdgeWalk::default()
                 };
                 if step != 0 {
@@ -513,6 +520,8 @@ impl Setup {
                     w.end = if step > 0 { -q } else { q };
                     w.excess = v.rem_euclid(s);
                     w.carry = (dy.div_euclid(s), dy.rem_euclid(s));
+                    w.size = s;
+                    w.sign = -step.signum();
                 }
                 w
             }),
