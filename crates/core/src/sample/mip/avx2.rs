@@ -12,7 +12,7 @@ use std::arch::x86_64::*;
 use super::super::Wrap;
 use super::super::bilinear::bilinear8_words;
 use super::super::footprint::{Footprint, MAX_FOOTPRINT};
-use super::super::simd::lanes::{fields, lanes_i, minified, sq};
+use super::super::simd::lanes::{fields, minified, sq};
 use super::super::simd::rgb::{channel, div256_even8, place, store_rgb};
 use super::lod::{C1, C3, C5, C7, SQRT_HALF_BITS};
 use super::pyramid::MipPyramid;
@@ -82,6 +82,19 @@ fn mix8(at: [__m256i; 3], code: __m256i, lo: usize) -> __m256i {
     out
 }
 
+/// The eight lanes of `v` folded by `f` (min or max of u32 lanes).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn across(v: __m256i, f: unsafe fn(__m128i, __m128i) -> __m128i) -> usize {
+    // SAFETY: `f` is an SSE4.1 intrinsic, which AVX2 implies.
+    unsafe {
+        let a = f(_mm256_castsi256_si128(v), _mm256_extracti128_si256::<1>(v));
+        let b = f(a, _mm_shuffle_epi32::<0b01_00_11_10>(a));
+        let c = f(b, _mm_shuffle_epi32::<0b10_11_00_01>(b));
+        _mm_cvtsi128_si32(c) as u32 as usize
+    }
+}
+
 /// `out[i]` = the trilinear colour of `fps[i]` on `base` and its pyramid,
 /// eight at a time (the last few one at a time).
 #[target_feature(enable = "avx2")]
@@ -118,16 +131,16 @@ pub(crate) fn trilinear_batch(
             _mm256_castps_si256(minified(v)),
             _mm256_min_epi32(lod256(width2([v[2], v[3], v[4], v[5]])), top),
         );
-        let codes = lanes_i(code);
-        let level = |c: u32| (c >> 8) as usize;
-        let lo = codes.iter().map(|&c| level(c)).min().unwrap_or(0);
-        let hi = codes.iter().map(|&c| level(c)).max().unwrap_or(0);
+        let level = _mm256_srli_epi32::<8>(code);
+        let (lo, hi) = (across(level, _mm_min_epu32), across(level, _mm_max_epu32));
         // The coarser level of the finest pair too, when it is weighed.
-        let last = if codes.iter().any(|&c| level(c) == hi && c & 255 != 0) {
-            hi + 1
-        } else {
-            hi
-        };
+        let at_hi = _mm256_cmpeq_epi32(level, _mm256_set1_epi32(hi as i32));
+        let unweighed = _mm256_cmpeq_epi32(
+            _mm256_and_si256(code, _mm256_set1_epi32(255)),
+            _mm256_setzero_si256(),
+        );
+        let weighed_at_hi = _mm256_movemask_epi8(_mm256_andnot_si256(unweighed, at_hi)) != 0;
+        let last = hi + usize::from(weighed_at_hi);
         if last - lo > 2 {
             for (o, fp) in o.iter_mut().zip(f) {
                 *o = sample_one(base, mips, wrap, fp);
@@ -141,7 +154,15 @@ pub(crate) fn trilinear_batch(
             let t = _mm256_mul_ps(v[1], _mm256_set1_ps(sy));
             *words = bilinear8_words(tex, wrap, s, t);
         }
-        store_rgb(mix8(at, code, lo), o);
+        // One level (every lane on it at weight 0: magnified, or all on
+        // the coarsest): its colours as they are, which is what the blend
+        // gives.
+        let words = if last == lo {
+            at[0]
+        } else {
+            mix8(at, code, lo)
+        };
+        store_rgb(words, o);
     }
     for (o, fp) in o8.into_remainder().iter_mut().zip(f8.remainder()) {
         *o = sample_one(base, mips, wrap, fp);
