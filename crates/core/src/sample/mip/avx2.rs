@@ -126,11 +126,17 @@ pub(crate) fn trilinear_batch(
         let f: &[Footprint; 8] = f.try_into().unwrap_or_else(|_| unreachable!());
         let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
         let v = fields(f);
-        // Magnified lanes take level 0 at weight 0: bilinear on the base.
-        let code = _mm256_and_si256(
-            _mm256_castps_si256(minified(v)),
-            _mm256_min_epi32(lod256(width2([v[2], v[3], v[4], v[5]])), top),
-        );
+        // Magnified lanes take level 0 at weight 0: bilinear on the base
+        // (a group of only such lanes needs no level of detail at all).
+        let minified = minified(v);
+        let code = if _mm256_movemask_ps(minified) == 0 {
+            _mm256_setzero_si256()
+        } else {
+            _mm256_and_si256(
+                _mm256_castps_si256(minified),
+                _mm256_min_epi32(lod256(width2([v[2], v[3], v[4], v[5]])), top),
+            )
+        };
         let level = _mm256_srli_epi32::<8>(code);
         let (lo, hi) = (across(level, _mm_min_epu32), across(level, _mm_max_epu32));
         // The coarser level of the finest pair too, when it is weighed.
