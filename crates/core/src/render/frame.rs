@@ -187,12 +187,12 @@ fn build_triangles(
         let mut m = model_of(&p.triangle_start, start);
         let mut local = [0u64; 5];
         let mut poly = [ClipVert::default(); MAX_CLIPPED];
+        let mut sv = [ScreenVert::default(); MAX_CLIPPED];
         for t in start..end {
             advance(&p.triangle_start, &mut m, t);
             let base = p.vertex_start[m];
             let tri = p.models[m].mesh.triangles[t - p.triangle_start[m]];
             let at = tri.map(|i| base + i as usize);
-            let mut sv = [ScreenVert::default(); MAX_CLIPPED];
             let n = match clip::classify(at.map(|i| codes[i])) {
                 Outcome::Outside => {
                     local[0] += 1;

@@ -326,7 +326,11 @@ impl Working {
                 low.push(l);
                 last = Some(next);
             }
-            (MipPyramid::from_levels(high), MipPyramid::from_levels(low))
+            let sides = [base.width, base.height];
+            (
+                MipPyramid::from_levels(sides, high),
+                MipPyramid::from_levels(sides, low),
+            )
         });
         let (high_mips, low_mips) = mips.unzip();
         let (high, low) = base.split();

@@ -106,20 +106,6 @@ pub(crate) fn trilinear_batch(
     out: &mut [[u8; 3]],
 ) {
     let top = _mm256_set1_epi32((256 * (mips.len() - 1)) as i32);
-    // Each level and its scale found once a batch (two divisions a level),
-    // not once a group.
-    let mut levels = [(base, [1.0f32; 2]); 32];
-    let known = mips.len().min(levels.len());
-    for (l, slot) in levels[..known].iter_mut().enumerate() {
-        *slot = mips.scaled_level(base, l);
-    }
-    let scaled = |l: usize| {
-        if l < known {
-            levels[l]
-        } else {
-            mips.scaled_level(base, l)
-        }
-    };
     let mut o8 = out.chunks_exact_mut(8);
     let f8 = fps.chunks_exact(8);
     for (f, o) in f8.clone().zip(&mut o8) {
@@ -155,7 +141,7 @@ pub(crate) fn trilinear_batch(
         }
         let mut at = [_mm256_setzero_si256(); 3];
         for (l, words) in (lo..=last).zip(&mut at) {
-            let (tex, [sx, sy]) = scaled(l);
+            let (tex, [sx, sy]) = mips.scaled_level(base, l);
             let s = _mm256_mul_ps(v[0], _mm256_set1_ps(sx));
             let t = _mm256_mul_ps(v[1], _mm256_set1_ps(sy));
             *words = bilinear8_words(tex, wrap, s, t);

@@ -10,9 +10,13 @@
 use crate::texture::{Texture, pack};
 
 /// Levels 1, 2, … of a texture (level 0 is the texture itself).
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MipPyramid {
     levels: Vec<Texture>,
+    /// The base's sides, and for each level (0 the base) the factors that
+    /// take base-texel coordinates to its texels, divided once here.
+    base: [u32; 2],
+    scales: Vec<[f32; 2]>,
 }
 
 /// The texels of a side of `n` texels that texel `i` one level down
@@ -126,12 +130,21 @@ impl MipPyramid {
             let next = half(last);
             levels.push(next);
         }
-        Self { levels }
+        Self::from_levels([base.width(), base.height()], levels)
     }
 
-    /// The pyramid of the given levels 1, 2, … (each half the one before).
-    pub(crate) fn from_levels(levels: Vec<Texture>) -> Self {
-        Self { levels }
+    /// The pyramid of the given levels 1, 2, … (each half the one before)
+    /// of a base with sides `base`.
+    pub(crate) fn from_levels(base: [u32; 2], levels: Vec<Texture>) -> Self {
+        let sides = std::iter::once(base).chain(levels.iter().map(|t| [t.width(), t.height()]));
+        let scales = sides
+            .map(|[w, h]| [w as f32 / base[0] as f32, h as f32 / base[1] as f32])
+            .collect();
+        Self {
+            levels,
+            base,
+            scales,
+        }
     }
 
     /// Level `l` (0 is `base`), clamped to the coarsest.
@@ -147,12 +160,12 @@ impl MipPyramid {
     /// coordinates to its texels.
     #[must_use]
     pub fn scaled_level<'a>(&'a self, base: &'a Texture, l: usize) -> (&'a Texture, [f32; 2]) {
-        let tex = self.level(base, l);
-        let scale = [
-            tex.width() as f32 / base.width() as f32,
-            tex.height() as f32 / base.height() as f32,
-        ];
-        (tex, scale)
+        debug_assert_eq!(
+            [base.width(), base.height()],
+            self.base,
+            "not this pyramid's base"
+        );
+        (self.level(base, l), self.scales[l.min(self.levels.len())])
     }
 
     /// Number of levels, the base included.
