@@ -16,6 +16,7 @@ use crate::texture::Texture;
 /// Σ w·texel and Σ w over the texels of the box inside the ellipse.
 #[target_feature(enable = "avx2")]
 pub(crate) fn walk8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+    let e = &e.near_origin(tex.width(), tex.height(), wrap);
     let Some(steps) = e.steps() else {
         return ([0.0; 3], 0.0);
     };
@@ -273,12 +274,13 @@ fn rows8(
 mod tests {
     use super::Wrap;
     use super::walk8;
-    use crate::sample::ewa::walk::{Walk, ellipse, walk_lanes};
+    use crate::sample::ewa::walk::{Walk, ellipse, sum_lanes};
     use crate::sample::testing::{random_texture, xorshift};
 
     /// The AVX2 walk gives the portable walk's sums bit for bit: boxes
     /// inside, across seams and edges of every wrap, wider than the list
-    /// of wrapped columns, cut short of the ellipse, and empty.
+    /// of wrapped columns, cut short of the ellipse, and empty; and boxes
+    /// many copies of the texture away, which it moves near the origin.
     #[test]
     fn avx2_walk_equals_the_lane_walk() {
         crate::sample::simd::require_avx2();
@@ -299,7 +301,13 @@ mod tests {
                 [major * cs, major * sn],
                 [-major / ratio * sn, major / ratio * cs],
             );
-            let (s, t) = (200.0 * unit() - 70.0, 150.0 * unit() - 55.0);
+            // Every fifth box hundreds of copies away.
+            let far = if round % 5 == 4 {
+                61.0 * 37.0 * 300.0
+            } else {
+                0.0
+            };
+            let (s, t) = (200.0 * unit() - 70.0 + far, 150.0 * unit() - 55.0 - far);
             let det = 4.0 * a * c - b * b;
             let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
             // Every fourth box cut short by a column and a row, so that
@@ -314,7 +322,7 @@ mod tests {
                 cols: ((s - du).floor() as i32 + 1, (s + du).floor() as i32 - cut),
                 rows: ((t - dv).floor() as i32 + 1, (t + dv).floor() as i32 - cut),
             };
-            let want = walk_lanes(&walk, &tex, wrap);
+            let want = sum_lanes(&walk, &tex, wrap);
             // SAFETY: the CPU has AVX2 (checked above).
             let got = unsafe { walk8(&walk, &tex, wrap) };
             let bits = |(s, t): ([f32; 3], f32)| (s.map(f32::to_bits), t.to_bits());

@@ -60,6 +60,7 @@ pub(crate) const LANES: usize = 8;
 
 /// One footprint's ellipse at its level: `a u² + b u v + c v² < 1` with
 /// u = i − s, v = k − t, over texel columns and rows (inclusive).
+#[derive(Clone, Debug)]
 pub(crate) struct Walk {
     pub(crate) a: f32,
     pub(crate) b: f32,
@@ -78,6 +79,54 @@ impl Walk {
         let span = i64::from(self.cols.1) - i64::from(self.cols.0) + 1;
         (span > 0 && self.rows.0 <= self.rows.1).then(|| (span as usize).div_ceil(LANES))
     }
+}
+
+impl Walk {
+    /// The same walk moved by whole periods of the wrap (`Repeat` tiles
+    /// every side, `Mirror` every two) so that its centre lies within a
+    /// period of the texture's origin: the same texels at the same
+    /// u = i − s and v = k − t, so the same sums bit for bit, but rows and
+    /// columns that mostly need no wrapping (a tiled texture's far copies
+    /// otherwise wrap every row by a division).
+    #[must_use]
+    #[inline]
+    pub(crate) fn near_origin(&self, width: u32, height: u32, wrap: Wrap) -> Walk {
+        let periods = match wrap {
+            Wrap::Repeat => 1,
+            Wrap::Mirror => 2,
+            Wrap::Clamp => return self.clone(),
+        };
+        let (ds, dt) = (
+            period_shift(self.s, periods * width),
+            period_shift(self.t, periods * height),
+        );
+        let moved = |(lo, hi): (i32, i32), d: i32| Some((lo.checked_sub(d)?, hi.checked_sub(d)?));
+        let (Some(cols), Some(rows)) = (moved(self.cols, ds), moved(self.rows, dt)) else {
+            return self.clone();
+        };
+        Walk {
+            s: self.s - ds as f32,
+            t: self.t - dt as f32,
+            cols,
+            rows,
+            ..*self
+        }
+    }
+}
+
+/// A multiple d of the period `p` that leaves x − d in [−p, 2p) and exact
+/// in f32; 0 for |x| ≥ 2²⁴ (or NaN) or d past it. Exact because x is a
+/// multiple of its ulp (at most 1) and so is the integer d, and
+/// |x − d| ≤ |x| whenever d ≠ 0: the quotient's truncation is within one
+/// of x/p's, toward or past zero only when |x| ≥ p.
+#[inline]
+fn period_shift(x: f32, p: u32) -> i32 {
+    const LIMIT: f32 = (1u32 << 24) as f32;
+    if x.abs() >= LIMIT || x.is_nan() || p == 0 {
+        return 0;
+    }
+    let d = (x / p as f32) as i32 as f32 * p as f32;
+    if d.abs() < LIMIT { d as i32 } else { 0 }
 }
 
 /// Fills `wrapped` with a walk's columns, wrapped once (the last repeated
@@ -104,8 +153,13 @@ pub(crate) fn columns(
 /// The walk, [`LANES`] columns of a row at a step, each lane with its own
 /// sums, added up pairwise at the end (a fixed order, so every build
 /// gives the same bits). Lanes past the box or outside the ellipse weigh
-/// zero.
+/// zero. The walk is first moved [`near_origin`](Walk::near_origin).
 pub(crate) fn walk_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
+    sum_lanes(&e.near_origin(tex.width(), tex.height(), wrap), tex, wrap)
+}
+
+/// [`walk_lanes`] where the walk is: the definition of the sums.
+pub(crate) fn sum_lanes(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let table = weights();
     let (width, words) = (tex.width(), tex.words());
     let Some(steps) = e.steps() else {
@@ -241,6 +295,70 @@ pub(crate) fn mean<'a>(tex: &'a Texture, e: &Walk, (sum, total): ([f32; 3], f32)
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sample::testing::{random_texture, unit_f32, xorshift};
+
+    /// A walk moved near the origin sums the same texels to the same bits
+    /// as where it was, for centres up to 2²⁴ away in every wrap (tiny
+    /// negative ones included, which an upward move would make inexact);
+    /// and it is moved: its centre ends within a period of the texture.
+    #[test]
+    fn walks_moved_near_the_origin_keep_their_sums() {
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let tex = random_texture(23, 17, &mut x);
+        let mut moved = 0;
+        for round in 0..4000 {
+            let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][round % 3];
+            let far = 2f32.powf(24.0 * unit_f32(&mut x)) - 1.0;
+            let sign = |x: &mut u64| if xorshift(x) & 1 == 0 { 1.0 } else { -1.0 };
+            let (s, t) = (sign(&mut x) * far, sign(&mut x) * far * unit_f32(&mut x));
+            let (a, b, c) = ellipse(
+                [4.0 * unit_f32(&mut x), 3.0 * unit_f32(&mut x)],
+                [-2.0 * unit_f32(&mut x), unit_f32(&mut x)],
+            );
+            let det = 4.0 * a * c - b * b;
+            let (du, dv) = (2.0 * (c / det).sqrt(), 2.0 * (a / det).sqrt());
+            let walk = Walk {
+                a,
+                b,
+                c,
+                s,
+                t,
+                cols: (floor_index(s - du) + 1, floor_index(s + du)),
+                rows: (floor_index(t - dv) + 1, floor_index(t + dv)),
+            };
+            let near = walk.near_origin(tex.width(), tex.height(), wrap);
+            let bits = |(s, t): ([f32; 3], f32)| (s.map(f32::to_bits), t.to_bits());
+            assert_eq!(
+                bits(sum_lanes(&near, &tex, wrap)),
+                bits(sum_lanes(&walk, &tex, wrap)),
+                "{wrap:?} {walk:?} {near:?}"
+            );
+            // Moved exactly: by the columns' and rows' own whole periods
+            // (what makes every u and v, so every weight, the same).
+            let period = if wrap == Wrap::Mirror { 2.0 } else { 1.0 };
+            let by = |from: f32, to: f32, lo: i32, moved_lo: i32, side: f64| {
+                let d = f64::from(from) - f64::from(to);
+                d == f64::from(lo) - f64::from(moved_lo) && d % (period * side) == 0.0
+            };
+            assert!(
+                by(walk.s, near.s, walk.cols.0, near.cols.0, 23.0)
+                    && by(walk.t, near.t, walk.rows.0, near.rows.0, 17.0)
+                    && walk.cols.1 - walk.cols.0 == near.cols.1 - near.cols.0
+                    && walk.rows.1 - walk.rows.0 == near.rows.1 - near.rows.0,
+                "{wrap:?} {walk:?} {near:?}"
+            );
+            if wrap != Wrap::Clamp
+                && f64::from(near.s.abs()) < 2.0 * period * 23.0
+                && f64::from(near.t.abs()) < 2.0 * period * 17.0
+            {
+                moved += 1;
+            }
+            if wrap == Wrap::Clamp {
+                assert_eq!((near.s, near.cols), (walk.s, walk.cols));
+            }
+        }
+        assert!(moved > 2600, "{moved} of 2667 walks moved near the origin");
+    }
 
     /// The factored table is the Gaussian to f32 precision: within 2⁻²²
     /// of `e^(−α r²) − e^(−α)` computed in f64, never negative, falling.
