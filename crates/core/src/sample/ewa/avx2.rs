@@ -8,7 +8,7 @@
 #[allow(clippy::wildcard_imports)]
 use std::arch::x86_64::*;
 
-use super::super::simd::lanes::{REM8_LIMIT, lane_index, wrap8};
+use super::super::simd::lanes::{REM8_LIMIT, lane_index, lanes_f, wrap8};
 use super::super::{Wrap, wrap_index};
 use super::walk::{COLUMNS, LANES, WEIGHTS, Walk, columns, factors};
 use crate::texture::Texture;
@@ -63,37 +63,29 @@ fn factor_vectors() -> ([__m256; 2], __m256, __m256) {
     }
 }
 
-/// The index of r² into the weight table, saturating at 0 and 127 as the
-/// scalar walk does (lanes it would put elsewhere, r² past 2³¹/127, weigh
-/// zero anyway).
+/// The weight of each lane at r², and the lanes that weigh: those whose
+/// table index ⌊127 r²⌋ is under the last, 127 (inside the ellipse; the
+/// last entry is 0, so lanes there add nothing in the scalar walk
+/// either). Their weight is the table entry from its factors (see
+/// `Factors`): the coarse one by the index's high bits, the fine by its
+/// low three (a permute reads only those); the entry's clamp at 0 is
+/// needed only for the last (`weights` checks so).
 #[target_feature(enable = "avx2")]
 #[inline]
-fn index8(r2: __m256) -> __m256i {
-    _mm256_min_epi32(
-        _mm256_max_epi32(
-            _mm256_cvttps_epi32(_mm256_mul_ps(r2, _mm256_set1_ps((WEIGHTS - 1) as f32))),
-            _mm256_setzero_si256(),
-        ),
-        _mm256_set1_epi32((WEIGHTS - 1) as i32),
-    )
-}
-
-/// The table entry of each index from its factors (see `Factors`): the
-/// coarse one by the index's high bits, the fine by its low three (a
-/// permute reads only those).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn weight8(index: __m256i, coarse: [__m256; 2], fine: __m256, floor: __m256) -> __m256 {
+fn weight8(r2: __m256, coarse: [__m256; 2], fine: __m256, floor: __m256) -> (__m256, __m256) {
+    let last = (WEIGHTS - 1) as f32;
+    let scaled = _mm256_mul_ps(r2, _mm256_set1_ps(last));
+    let weighs = _mm256_cmp_ps::<_CMP_LT_OQ>(scaled, _mm256_set1_ps(last));
+    // Rounding may put a tiny negative r² under 0: index 0, as the
+    // scalar walk's saturating cast.
+    let index = _mm256_max_epi32(_mm256_cvttps_epi32(scaled), _mm256_setzero_si256());
     let hi = _mm256_blendv_ps(
         _mm256_permutevar8x32_ps(coarse[0], _mm256_srli_epi32::<3>(index)),
         _mm256_permutevar8x32_ps(coarse[1], _mm256_srli_epi32::<3>(index)),
         _mm256_castsi256_ps(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(63))),
     );
     let lo = _mm256_permutevar8x32_ps(fine, index);
-    _mm256_max_ps(
-        _mm256_sub_ps(_mm256_mul_ps(hi, lo), floor),
-        _mm256_setzero_ps(),
-    )
+    (_mm256_sub_ps(_mm256_mul_ps(hi, lo), floor), weighs)
 }
 
 /// Adds w · texel per channel and w to the four sums.
@@ -163,27 +155,36 @@ fn narrow8(e: &Walk, tex: &Texture, wrap: Wrap) -> ([f32; 3], f32) {
     let bu = _mm256_mul_ps(_mm256_set1_ps(e.b), u);
     let in_box = in_box(i, i1);
     let mut acc = [_mm256_setzero_ps(); 4];
-    for k in k0..=k1 {
-        let v = k as f32 - e.t;
-        let row = wrap_index(k, tex.height(), wrap) as usize * width;
-        let r2 = _mm256_add_ps(
-            _mm256_add_ps(auu, _mm256_mul_ps(bu, _mm256_set1_ps(v))),
-            _mm256_set1_ps(e.c * v * v),
+    // Rows eight at a time: their v = k − t and c·v·v in lanes (the
+    // scalar operations, lane by lane), each row then reading its own.
+    let (t, c) = (_mm256_set1_ps(e.t), _mm256_set1_ps(e.c));
+    for first in (k0..=k1).step_by(LANES) {
+        let v = _mm256_sub_ps(
+            _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(first), lane)),
+            t,
         );
-        let keep = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(r2, _mm256_set1_ps(1.0)), in_box);
-        let w = _mm256_and_ps(weight8(index8(r2), coarse, fine, floor), keep);
-        let texels = if inside {
-            debug_assert!(row + start + LANES <= words.len());
-            // SAFETY: start + 8 ≤ width, and the row is wrapped into the
-            // texture: row + start + 8 ≤ height · width.
-            let run = unsafe { _mm256_loadu_si256(words.as_ptr().add(row + start).cast()) };
-            _mm256_permutevar8x32_epi32(run, turn)
-        } else {
-            // SAFETY: wrapped columns are under the width, and the row
-            // starts at most width words before the end.
-            unsafe { _mm256_i32gather_epi32::<4>(words.as_ptr().add(row).cast(), cols) }
-        };
-        accumulate(&mut acc, w, texels);
+        let (vs, cvvs) = (lanes_f(v), lanes_f(_mm256_mul_ps(_mm256_mul_ps(c, v), v)));
+        for (n, k) in (first..=k1).take(LANES).enumerate() {
+            let row = wrap_index(k, tex.height(), wrap) as usize * width;
+            let r2 = _mm256_add_ps(
+                _mm256_add_ps(auu, _mm256_mul_ps(bu, _mm256_set1_ps(vs[n]))),
+                _mm256_set1_ps(cvvs[n]),
+            );
+            let (w, weighs) = weight8(r2, coarse, fine, floor);
+            let w = _mm256_and_ps(w, _mm256_and_ps(weighs, in_box));
+            let texels = if inside {
+                debug_assert!(row + start + LANES <= words.len());
+                // SAFETY: start + 8 ≤ width, and the row is wrapped into the
+                // texture: row + start + 8 ≤ height · width.
+                let run = unsafe { _mm256_loadu_si256(words.as_ptr().add(row + start).cast()) };
+                _mm256_permutevar8x32_epi32(run, turn)
+            } else {
+                // SAFETY: wrapped columns are under the width, and the row
+                // starts at most width words before the end.
+                unsafe { _mm256_i32gather_epi32::<4>(words.as_ptr().add(row).cast(), cols) }
+            };
+            accumulate(&mut acc, w, texels);
+        }
     }
     reduce(acc)
 }
@@ -208,7 +209,6 @@ fn rows8(
         _mm256_set1_ps(e.b),
         _mm256_set1_ps(e.s),
     );
-    let one = _mm256_set1_ps(1.0);
     let mut acc = [_mm256_setzero_ps(); 4];
     for k in k0..=k1 {
         let v = k as f32 - e.t;
@@ -227,8 +227,8 @@ fn rows8(
                 ),
                 cvv,
             );
-            let index = index8(r2);
-            let keep = _mm256_and_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(r2, one), in_box(i, i1));
+            let (w, weighs) = weight8(r2, coarse, fine, floor);
+            let keep = _mm256_and_ps(weighs, in_box(i, i1));
             // No lane inside the ellipse: it would add only zeros (to
             // sums that are never −0), so the same bits without it. (Long
             // boxes have many such steps; in a one-step box the test
@@ -236,7 +236,6 @@ fn rows8(
             if steps > 1 && _mm256_movemask_ps(keep) == 0 {
                 continue;
             }
-            let w = weight8(index, coarse, fine, floor);
             let w = _mm256_and_ps(w, keep);
             let texels = match wrapped {
                 Some((list, listed))

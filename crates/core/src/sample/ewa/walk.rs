@@ -21,8 +21,9 @@ const ALPHA: f32 = 2.0;
 
 /// The weight table in two factors, e^(−α r²) = e^(−α·8h/127) · e^(−α·l/127)
 /// for entry i = 8h + l: entry i is `max(coarse[h] · fine[l] − floor, 0)`
-/// in f32 (floor = e^(−α)), so that vector code can look weights up by
-/// permuting registers instead of gathering, to the same bits.
+/// in f32 (floor = e^(−α)), but the last, which is 0, so that vector code
+/// can look weights up by permuting registers instead of gathering, to
+/// the same bits.
 pub(crate) struct Factors {
     pub(crate) coarse: [f32; WEIGHTS / 8],
     pub(crate) fine: [f32; 8],
@@ -47,7 +48,15 @@ pub(crate) fn weights() -> &'static [f32; WEIGHTS] {
     static TABLE: OnceLock<[f32; WEIGHTS]> = OnceLock::new();
     TABLE.get_or_init(|| {
         let f = factors();
-        std::array::from_fn(|i| (f.coarse[i / 8] * f.fine[i % 8] - f.floor).max(0.0))
+        // The last entry, r² = 1, is the Gaussian's floor: 0 exactly,
+        // whatever the factors round to (the vector walk counts on it).
+        std::array::from_fn(|i| {
+            if i == WEIGHTS - 1 {
+                0.0
+            } else {
+                (f.coarse[i / 8] * f.fine[i % 8] - f.floor).max(0.0)
+            }
+        })
     })
 }
 
@@ -374,6 +383,12 @@ mod tests {
             );
             assert!(w >= 0.0 && (i == 0 || w <= table[i - 1]), "{i}: {w}");
         }
-        assert!(table[0] > 0.86 && table[WEIGHTS - 1] < 1e-6);
+        assert!(table[0] > 0.86);
+        // The vector walk relies on this: the product of factors is over
+        // the floor at every entry but the last (so its clamp is idle).
+        let f = factors();
+        for i in 0..WEIGHTS - 1 {
+            assert!(f.coarse[i / 8] * f.fine[i % 8] - f.floor > 0.0, "{i}");
+        }
     }
 }
