@@ -1,6 +1,7 @@
 //! `txtmp`: batch use of txtmp from scene files.
 
 mod args;
+mod machine;
 mod mesh_cmd;
 mod quality_cmd;
 mod quality_peer;

@@ -380,10 +380,11 @@ fn csv(rows: &[Row]) -> String {
 type Column<'a> = (&'a dyn Fn(&Row) -> f64, bool, usize);
 
 fn markdown(rows: &[Row], notes: &[String], threads: usize, frames: u32) -> String {
+    let machine = crate::machine::describe();
     let mut out = format!(
         "# txtmp quality report\n\nMedian of {frames} timed frames, each right after an untimed \
          one of the same filter, in rounds across the filters (each round starting one filter \
-         further on), {threads} threads. \
+         further on), {threads} threads, on {machine}. \
          Errors in 8-bit units over the pixels the reference covers; the best \
          value of each column is in bold; bias is the mean signed error (frame − reference).\n"
     );
