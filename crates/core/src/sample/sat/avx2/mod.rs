@@ -2,7 +2,8 @@
 //! CPU has it (detected at run time). Plans are made lane by lane with the
 //! operations of [`SumTable::plan`] and weighed one at a time by
 //! `weigh_at8` of `weigh.rs`, so every colour equals the scalar path's
-//! bit for bit.
+//! bit for bit; a group whose eight lanes all have plans without seams
+//! is divided, rounded and packed eight at a time.
 //! The next eight are planned (and their table lines asked for) before
 //! these are weighed. Eight magnified lanes go to the bilinear batch, and
 //! so do two or more of a group as one padded group; other lanes without
@@ -18,6 +19,7 @@ use super::super::Wrap;
 use super::super::bilinear::bilinear_many;
 use super::super::footprint::Footprint;
 use super::super::simd::lanes::{abs, bits, clean, fields, lanes_f, lanes_i, minified};
+use super::super::simd::rgb::store_rgb;
 use super::plan::ENTRY;
 use super::table::SumTable;
 use crate::texture::Texture;
@@ -225,6 +227,14 @@ fn prefetch(table: &SumTable, p: &Plans8) {
 #[target_feature(enable = "avx2")]
 #[inline]
 fn colour<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
+    finish(sums::<SEAMS>(table, p, j), p.area[j])
+}
+
+/// The sums (r, g, b, 0) of planned lane j of `p` by `weigh_at8`, `SEAMS`
+/// when the lane reads across seams.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn sums<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> __m128 {
     let at = [p.at[0][j], p.at[1][j], p.at[2][j], p.at[3][j]].map(|a| a as usize);
     let w = [
         p.w[0][j], p.w[1][j], p.w[2][j], p.w[3][j], p.w[4][j], p.w[5][j],
@@ -239,14 +249,51 @@ fn colour<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] 
     // corners and extra entries, and the entries right of them, lie in the
     // table (its box is inside the texture or, for repeat, its padding and
     // a period more, read a period back).
-    let acc = unsafe { weigh_at8::<SEAMS>(&table.sums, at, seams, extra, w) };
-    let m = _mm_add_ps(_mm_div_ps(acc, _mm_set1_ps(p.area[j])), _mm_set1_ps(0.5));
+    unsafe { weigh_at8::<SEAMS>(&table.sums, at, seams, extra, w) }
+}
+
+/// A lane's rounded colour from its sums (r, g, b, 0) and area: `mean_of`
+/// of `plan.rs`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn finish(acc: __m128, area: f32) -> [u8; 3] {
+    let m = _mm_add_ps(_mm_div_ps(acc, _mm_set1_ps(area)), _mm_set1_ps(0.5));
     // As `clamp` then `as u8`: NaN (max takes the second operand) to 0.
     let m = _mm_min_ps(_mm_max_ps(m, _mm_setzero_ps()), _mm_set1_ps(255.0));
     let v = _mm_cvttps_epi32(m);
     let bytes = _mm_packus_epi16(_mm_packs_epi32(v, v), v);
     let [r, g, b, _] = _mm_cvtsi128_si32(bytes).to_le_bytes();
     [r, g, b]
+}
+
+/// [`finish`] of eight lanes at once, `acc[j]` the sums of lane j: the
+/// same operations on each value (a division is correctly rounded, in a
+/// lane of eight as of four), so the same bits.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn finish8(acc: [__m128; 8], area: &[f32; 8], o: &mut [[u8; 3]; 8]) {
+    // Lanes j and j + 4 side by side, then the channels gathered:
+    // r = [r0 r1 r2 r3 | r4 r5 r6 r7], likewise g and b.
+    let pair = |j: usize| _mm256_set_m128(acc[j + 4], acc[j]);
+    let (a0, a1, a2, a3) = (pair(0), pair(1), pair(2), pair(3));
+    let (lo01, lo23) = (_mm256_unpacklo_ps(a0, a1), _mm256_unpacklo_ps(a2, a3));
+    let (hi01, hi23) = (_mm256_unpackhi_ps(a0, a1), _mm256_unpackhi_ps(a2, a3));
+    let r = _mm256_shuffle_ps::<0x44>(lo01, lo23);
+    let g = _mm256_shuffle_ps::<0xEE>(lo01, lo23);
+    let b = _mm256_shuffle_ps::<0x44>(hi01, hi23);
+    // SAFETY: eight f32; loadu has no alignment need.
+    let area = unsafe { _mm256_loadu_ps(area.as_ptr()) };
+    let byte = |c: __m256| {
+        let m = _mm256_add_ps(_mm256_div_ps(c, area), _mm256_set1_ps(0.5));
+        // As `finish`: NaN (max takes the second operand) to 0.
+        let m = _mm256_min_ps(_mm256_max_ps(m, _mm256_setzero_ps()), _mm256_set1_ps(255.0));
+        _mm256_cvttps_epi32(m)
+    };
+    let words = _mm256_or_si256(
+        _mm256_or_si256(byte(r), _mm256_slli_epi32::<8>(byte(g))),
+        _mm256_slli_epi32::<16>(byte(b)),
+    );
+    store_rgb(words, o);
 }
 
 /// [`colour`] of a lane that reads across seams (rare: kept out of the
@@ -318,6 +365,15 @@ pub(crate) fn sample_batch8(
         }
         let across = (p.seams | p.seams >> 8) & 0xFF;
         debug_assert_eq!(across & !p.mask, 0, "seams of lanes not planned");
+        if p.mask & !across == 0xFF {
+            let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
+            finish8(
+                std::array::from_fn(|j| sums::<false>(table, p, j)),
+                &p.area,
+                o,
+            );
+            continue;
+        }
         for j in bits(p.mask & !across) {
             o[j] = colour::<false>(table, p, j);
         }
@@ -341,10 +397,51 @@ pub(crate) fn sample_batch8(
 
 #[cfg(test)]
 mod tests {
-    use super::{Plans8, SumTable, Wrap, plans8};
-    use crate::sample::Footprint;
-    use crate::sample::testing::xorshift;
+    use super::{Plans8, SumTable, Wrap, plans8, sample_batch8};
+    use crate::sample::testing::{random_texture, unit_f32, xorshift};
+    use crate::sample::{Footprint, Sat, Tables};
+    use crate::scene::Filter;
     use crate::texture::Texture;
+
+    /// Groups whose eight lanes are all planned, without seams, are
+    /// finished eight at a time (`finish8`): their colours are the scalar
+    /// path's, for random texels, boxes and areas in every wrap.
+    #[test]
+    fn avx2_whole_planned_groups_equal_single_samples() {
+        crate::sample::simd::require_avx2();
+        let mut x = 0x51f1_5eed_u64;
+        let tables = Tables::for_filter(random_texture(101, 83, &mut x), Filter::SAT);
+        let table = tables.sat.as_ref().expect("a SAT filter's tables");
+        let mut whole = 0;
+        for round in 0..600 {
+            let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][round % 3];
+            let fps: Vec<Footprint> = (0..64)
+                .map(|_| {
+                    let size = 1.2 + 9.0 * unit_f32(&mut x);
+                    Footprint {
+                        s: 15.0 + 70.0 * unit_f32(&mut x),
+                        t: 15.0 + 50.0 * unit_f32(&mut x),
+                        d_dx: [size, size * (unit_f32(&mut x) - 0.5)],
+                        d_dy: [size * (unit_f32(&mut x) - 0.5), size],
+                    }
+                })
+                .collect();
+            let mut p = Plans8::NONE;
+            for g in fps.chunks_exact(8) {
+                // SAFETY: the CPU has AVX2 (checked above); the table is small.
+                unsafe { plans8(table, wrap, g.try_into().unwrap(), &mut p) };
+                whole += usize::from(p.mask == 0xFF && p.seams == 0);
+            }
+            let mut out = vec![[0u8; 3]; fps.len()];
+            let scalar = |fp: &Footprint| tables.sample(&Sat, wrap, fp);
+            // SAFETY: as above.
+            unsafe { sample_batch8(table, &tables.texture, wrap, &fps, &mut out, scalar) };
+            for (fp, got) in fps.iter().zip(&out) {
+                assert_eq!(*got, tables.sample(&Sat, wrap, fp), "{wrap:?} {fp:?}");
+            }
+        }
+        assert!(whole > 2000, "{whole} whole planned groups");
+    }
 
     #[test]
     fn avx2_plans_equal_the_scalar_ones() {
