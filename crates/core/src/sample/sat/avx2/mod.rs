@@ -2,8 +2,7 @@
 //! CPU has it (detected at run time). Plans are made lane by lane with the
 //! operations of [`SumTable::plan`] and weighed one at a time by
 //! `weigh_at8` of `weigh.rs`, so every colour equals the scalar path's
-//! bit for bit; a group whose eight lanes all have plans without seams
-//! is divided, rounded and packed eight at a time.
+//! bit for bit, and divided, rounded and packed eight at a time.
 //! The next eight are planned (and their table lines asked for) before
 //! these are weighed. Eight magnified lanes go to the bilinear batch, and
 //! so do two or more of a group as one padded group; other lanes without
@@ -19,7 +18,7 @@ use super::super::Wrap;
 use super::super::bilinear::bilinear_many;
 use super::super::footprint::Footprint;
 use super::super::simd::lanes::{abs, bits, clean, fields, lanes_f, lanes_i, minified};
-use super::super::simd::rgb::store_rgb;
+use super::super::simd::rgb::{place, store_rgb};
 use super::plan::ENTRY;
 use super::table::SumTable;
 use crate::texture::Texture;
@@ -222,14 +221,6 @@ fn prefetch(table: &SumTable, p: &Plans8) {
     }
 }
 
-/// The rounded colour of planned lane j of `p`: `weigh_at8` and `mean_of`
-/// of `plan.rs`, `SEAMS` when the lane reads across seams.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn colour<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
-    finish(sums::<SEAMS>(table, p, j), p.area[j])
-}
-
 /// The sums (r, g, b, 0) of planned lane j of `p` by `weigh_at8`, `SEAMS`
 /// when the lane reads across seams.
 #[target_feature(enable = "avx2")]
@@ -252,23 +243,9 @@ fn sums<const SEAMS: bool>(table: &SumTable, p: &Plans8, j: usize) -> __m128 {
     unsafe { weigh_at8::<SEAMS>(&table.sums, at, seams, extra, w) }
 }
 
-/// A lane's rounded colour from its sums (r, g, b, 0) and area: `mean_of`
-/// of `plan.rs`.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn finish(acc: __m128, area: f32) -> [u8; 3] {
-    let m = _mm_add_ps(_mm_div_ps(acc, _mm_set1_ps(area)), _mm_set1_ps(0.5));
-    // As `clamp` then `as u8`: NaN (max takes the second operand) to 0.
-    let m = _mm_min_ps(_mm_max_ps(m, _mm_setzero_ps()), _mm_set1_ps(255.0));
-    let v = _mm_cvttps_epi32(m);
-    let bytes = _mm_packus_epi16(_mm_packs_epi32(v, v), v);
-    let [r, g, b, _] = _mm_cvtsi128_si32(bytes).to_le_bytes();
-    [r, g, b]
-}
-
-/// [`finish`] of eight lanes at once, `acc[j]` the sums of lane j: the
-/// same operations on each value (a division is correctly rounded, in a
-/// lane of eight as of four), so the same bits.
+/// The rounded colours of eight lanes, `acc[j]` the sums (r, g, b, 0) of
+/// lane j: `mean_of` of `plan.rs` (a quotient in f32, plus a half, clamped
+/// and truncated) on each value.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn finish8(acc: [__m128; 8], area: &[f32; 8], o: &mut [[u8; 3]; 8]) {
@@ -285,23 +262,23 @@ fn finish8(acc: [__m128; 8], area: &[f32; 8], o: &mut [[u8; 3]; 8]) {
     let area = unsafe { _mm256_loadu_ps(area.as_ptr()) };
     let byte = |c: __m256| {
         let m = _mm256_add_ps(_mm256_div_ps(c, area), _mm256_set1_ps(0.5));
-        // As `finish`: NaN (max takes the second operand) to 0.
+        // As `clamp` then `as u8`: NaN (max takes the second operand) to 0.
         let m = _mm256_min_ps(_mm256_max_ps(m, _mm256_setzero_ps()), _mm256_set1_ps(255.0));
         _mm256_cvttps_epi32(m)
     };
     let words = _mm256_or_si256(
-        _mm256_or_si256(byte(r), _mm256_slli_epi32::<8>(byte(g))),
-        _mm256_slli_epi32::<16>(byte(b)),
+        _mm256_or_si256(byte(r), place(byte(g), 1)),
+        place(byte(b), 2),
     );
     store_rgb(words, o);
 }
 
-/// [`colour`] of a lane that reads across seams (rare: kept out of the
+/// [`sums`] of a lane that reads across seams (rare: kept out of the
 /// common loop).
 #[target_feature(enable = "avx2")]
 #[inline(never)]
-fn colour_across(table: &SumTable, p: &Plans8, j: usize) -> [u8; 3] {
-    colour::<true>(table, p, j)
+fn sums_across(table: &SumTable, p: &Plans8, j: usize) -> __m128 {
+    sums::<true>(table, p, j)
 }
 
 /// The bilinear colours of lanes `lanes` (a bit mask) of `f` into `o`:
@@ -365,21 +342,23 @@ pub(crate) fn sample_batch8(
         }
         let across = (p.seams | p.seams >> 8) & 0xFF;
         debug_assert_eq!(across & !p.mask, 0, "seams of lanes not planned");
-        if p.mask & !across == 0xFF {
-            let o: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
-            finish8(
-                std::array::from_fn(|j| sums::<false>(table, p, j)),
-                &p.area,
-                o,
-            );
-            continue;
-        }
-        for j in bits(p.mask & !across) {
-            o[j] = colour::<false>(table, p, j);
-        }
-        for j in bits(across) {
-            o[j] = colour_across(table, p, j);
-        }
+        // The planned lanes' colours eight at a time; those without a plan
+        // (zero sums here) are written over below. (Whole groups without
+        // seams, the common case, fill the sums without a loop's branches.)
+        let acc = if p.mask & !across == 0xFF {
+            std::array::from_fn(|j| sums::<false>(table, p, j))
+        } else {
+            let mut acc = [_mm_setzero_ps(); 8];
+            for j in bits(p.mask & !across) {
+                acc[j] = sums::<false>(table, p, j);
+            }
+            for j in bits(across) {
+                acc[j] = sums_across(table, p, j);
+            }
+            acc
+        };
+        let o8: &mut [[u8; 3]; 8] = o.try_into().unwrap_or_else(|_| unreachable!());
+        finish8(acc, &p.area, o8);
         let mut rest = !p.mask & 0xFF;
         let magnified = !p.minified & 0xFF;
         if magnified.count_ones() >= 2 {
@@ -403,9 +382,10 @@ mod tests {
     use crate::scene::Filter;
     use crate::texture::Texture;
 
-    /// Groups whose eight lanes are all planned, without seams, are
-    /// finished eight at a time (`finish8`): their colours are the scalar
-    /// path's, for random texels, boxes and areas in every wrap.
+    /// Groups whose eight lanes are all planned, without seams (the common
+    /// case of `finish8`, no lane written over after it): their colours
+    /// are the scalar path's, for random texels, boxes and areas in every
+    /// wrap.
     #[test]
     fn avx2_whole_planned_groups_equal_single_samples() {
         crate::sample::simd::require_avx2();
